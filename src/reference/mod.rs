@@ -1,0 +1,1 @@
+//! f64 CPU reference of the SPH equations (filled in by the reference work).

@@ -1,0 +1,120 @@
+//! The validated scene: what the simulation is built from. Parsing and validation live in
+//! `file.rs`; every value here has already been checked against its allowed range.
+
+use crate::kernel::KernelKind;
+use glam::DVec3;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// Display name (`name`, defaults to the file stem).
+    pub name: String,
+    /// Simulated seconds a plain `tamshy run` covers (`end_time`).
+    pub end_time: f64,
+    pub domain: Domain,
+    pub fluid: Fluid,
+    pub solver: Solver,
+    pub viscosity: Viscosity,
+    pub forces: Forces,
+    pub time: TimeControl,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GridKind {
+    /// One cell per h³ of the domain box: no collisions, memory grows with the box volume.
+    Dense,
+    /// Cells hashed into a table of a power-of-two size ≥ 2N: for sparse or unbounded scenes.
+    Hash,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Domain {
+    pub min: DVec3,
+    pub max: DVec3,
+    pub grid: GridKind,
+    /// Fraction of the normal velocity kept when a particle is pushed back from a wall, [0, 1].
+    pub restitution: f64,
+    /// Fraction of the tangential velocity removed at a wall contact, [0, 1].
+    pub friction: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    Box { min: DVec3, max: DVec3 },
+    Sphere { center: DVec3, radius: f64 },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct FluidBlock {
+    pub shape: Shape,
+    pub velocity: DVec3,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fluid {
+    /// Lattice spacing of the initial particles (m).
+    pub spacing: f64,
+    pub rest_density: f64,
+    /// Random displacement of each initial particle, as a fraction of `spacing`, [0, 0.5).
+    pub jitter: f64,
+    pub seed: u64,
+    pub blocks: Vec<FluidBlock>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PressureLaw {
+    /// Seed's state equation p = k (ρ − ρ0), `stiffness` k in m²/s² (so c = √k).
+    Sesph { stiffness: f64 },
+    /// Tait's equation p = B((ρ/ρ0)^7 − 1), B = ρ0 c0² / 7.
+    Wcsph { sound_speed: f64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solver {
+    pub pressure: PressureLaw,
+    pub clamp_negative_pressure: bool,
+    pub kernel: KernelKind,
+    /// Support radius h as a multiple of the particle spacing.
+    pub support: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Viscosity {
+    /// Kinematic viscosity ν (m²/s) of the Laplacian term (seed eq. 6); 0 leaves the term out.
+    pub kinematic: f64,
+    /// Monaghan's artificial viscosity α; 0 leaves the term out.
+    pub artificial: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ForceField {
+    /// Constant acceleration inside an axis-aligned region (everywhere when no region is given).
+    Uniform { acceleration: DVec3, region: Option<(DVec3, DVec3)> },
+    /// Radial acceleration toward `center` (negative strength pushes away) within `radius`,
+    /// falling linearly to zero at the radius.
+    Point { center: DVec3, strength: f64, radius: f64 },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Forces {
+    pub gravity: DVec3,
+    pub fields: Vec<ForceField>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepMode {
+    /// dt from the CFL, viscous and force conditions, clamped to [dt_min, dt_max].
+    Adaptive,
+    /// Every step uses `dt` (still clamped by nothing: the user asked for it).
+    Fixed { dt: f64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeControl {
+    pub mode: StepMode,
+    /// CFL number λ in dt ≤ λ h / (c0 + v_max), (0, 1].
+    pub cfl: f64,
+    pub dt_min: f64,
+    pub dt_max: f64,
+    /// Interval between statistics rows / frames (s).
+    pub frame_interval: f64,
+}
