@@ -1,1 +1,369 @@
-//! f64 CPU reference of the SPH equations (filled in by the reference work).
+//! f64 CPU reference of exactly the SPH equations the GPU passes implement. It is the truth the
+//! WGSL passes are tested against, and the CPU baseline the GPU path is benchmarked against, so it
+//! favours plain, auditable code that is still O(N · neighbours) per step.
+//!
+//! Notation: h is the kernel's support radius, m the particle mass, ρ0 the rest density,
+//! x_ij = x_i − x_j, v_ij = v_i − v_j, r = |x_ij|, ∇W = W'(r) x_ij / r.
+//!
+//! - density   ρ_i = Σ_j m W(r_ij), the particle itself included (W(0));
+//! - pressure  SESPH p = k (ρ − ρ0), WCSPH p = B((ρ/ρ0)^7 − 1) with B = ρ0 c0² / 7, optionally
+//!   clamped at 0;
+//! - pressure acceleration (seed eq. 4 / ρ_i)  a_i −= (m / ρ_i) Σ_j (p_i + p_j) / (2 ρ_j) ∇W;
+//! - Laplacian viscosity (seed eq. 6), μ = ν ρ0  a_i += (μ m / ρ_i) Σ_j (v_j − v_i) / ρ_j L(r);
+//! - Monaghan artificial viscosity for approaching pairs (v_ij · x_ij < 0):
+//!   μ_ij = h v_ij·x_ij / (r² + 0.01 h²), Π_ij = −α c0 μ_ij / ρ̄_ij, a_i −= m Σ_j Π_ij ∇W;
+//! - gravity and force fields, then symplectic Euler and wall reflection.
+//!
+//! Pairs closer than 1e-6 h are left out of every force term (x_ij / r is undefined for them) but
+//! still count in the density.
+
+mod neighbours;
+#[cfg(test)]
+mod tests;
+
+pub use neighbours::{NeighbourList, BRUTE_FORCE_BELOW};
+
+use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};
+use crate::scene::{ForceField, PressureLaw, Scene, StepMode, TimeControl, Viscosity};
+use glam::DVec3;
+
+/// Pairs closer than this fraction of h are skipped in the force terms.
+const MIN_PAIR_DISTANCE: f64 = 1e-6;
+/// The ε h² in the artificial viscosity's denominator (Monaghan 1992), keeping μ_ij finite.
+const ARTIFICIAL_EPSILON: f64 = 0.01;
+
+/// Everything the equations need, as plain values (no GPU or scene-file types).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceParams {
+    pub kernel: KernelKind,
+    /// Support radius (m).
+    pub h: f64,
+    /// Mass of every particle (kg).
+    pub mass: f64,
+    pub rest_density: f64,
+    pub pressure: PressureLaw,
+    pub clamp_negative_pressure: bool,
+    pub viscosity: Viscosity,
+    pub gravity: DVec3,
+    pub fields: Vec<ForceField>,
+    pub domain_min: DVec3,
+    pub domain_max: DVec3,
+    /// Fraction of the normal velocity kept (reversed) at a wall.
+    pub restitution: f64,
+    /// Fraction of the tangential velocity removed at a wall.
+    pub friction: f64,
+    pub time: TimeControl,
+}
+
+impl ReferenceParams {
+    /// The parameters of `scene`, given its support radius `h` and particle mass (which the
+    /// simulation derives, so they are taken as values rather than recomputed here).
+    pub fn from_scene(scene: &Scene, h: f64, mass: f64) -> Self {
+        Self {
+            kernel: scene.solver.kernel,
+            h,
+            mass,
+            rest_density: scene.fluid.rest_density,
+            pressure: scene.solver.pressure,
+            clamp_negative_pressure: scene.solver.clamp_negative_pressure,
+            viscosity: scene.viscosity,
+            gravity: scene.forces.gravity,
+            fields: scene.forces.fields.clone(),
+            domain_min: scene.domain.min,
+            domain_max: scene.domain.max,
+            restitution: scene.domain.restitution,
+            friction: scene.domain.friction,
+            time: scene.time,
+        }
+    }
+
+    /// Numerical sound speed c0: given for WCSPH, √k for SESPH (p = k(ρ − ρ0) = c²(ρ − ρ0)).
+    pub fn sound_speed(&self) -> f64 {
+        match self.pressure {
+            PressureLaw::Sesph { stiffness } => stiffness.sqrt(),
+            PressureLaw::Wcsph { sound_speed } => sound_speed,
+        }
+    }
+
+    /// The equation of state, clamped at zero when asked (clamping removes the tensile
+    /// attraction that makes free surfaces clump).
+    pub fn pressure_at(&self, density: f64) -> f64 {
+        let rho0 = self.rest_density;
+        let p = match self.pressure {
+            PressureLaw::Sesph { stiffness } => stiffness * (density - rho0),
+            PressureLaw::Wcsph { sound_speed } => {
+                let b = rho0 * sound_speed * sound_speed / 7.0;
+                b * ((density / rho0).powi(7) - 1.0)
+            }
+        };
+        if self.clamp_negative_pressure {
+            p.max(0.0)
+        } else {
+            p
+        }
+    }
+
+    /// Gravity plus every force field acting at `x`.
+    pub fn external_acceleration(&self, x: DVec3) -> DVec3 {
+        self.fields.iter().fold(self.gravity, |a, field| a + field_acceleration(field, x))
+    }
+}
+
+/// The acceleration one force field gives a particle at `x`.
+pub fn field_acceleration(field: &ForceField, x: DVec3) -> DVec3 {
+    match *field {
+        ForceField::Uniform { acceleration, region } => {
+            // The region is inclusive on both faces.
+            let inside = region.is_none_or(|(min, max)| x.cmpge(min).all() && x.cmple(max).all());
+            if inside {
+                acceleration
+            } else {
+                DVec3::ZERO
+            }
+        }
+        ForceField::Point { center, strength, radius } => {
+            let d = center - x;
+            let dist = d.length();
+            // At the centre the direction is undefined (and the pull would be strength anyway).
+            if dist < radius && dist > MIN_PAIR_DISTANCE * radius {
+                d * (strength * (1.0 - dist / radius) / dist)
+            } else {
+                DVec3::ZERO
+            }
+        }
+    }
+}
+
+/// Per-particle results of one evaluation of the equations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    pub density: Vec<f64>,
+    pub pressure: Vec<f64>,
+    /// Total acceleration: pressure, both viscosities, gravity and fields.
+    pub acceleration: Vec<DVec3>,
+    /// m × (pressure + viscosity accelerations): pairwise antisymmetric, so it sums to zero.
+    pub internal_force: Vec<DVec3>,
+}
+
+/// Densities, pressures and accelerations of the particles, with the neighbours searched here.
+pub fn evaluate(params: &ReferenceParams, positions: &[DVec3], velocities: &[DVec3]) -> Evaluation {
+    let neighbours = NeighbourList::build(positions, params.h);
+    evaluate_with(params, &neighbours, positions, velocities)
+}
+
+/// As [`evaluate`], with neighbours already found (they must be those within `params.h`).
+pub fn evaluate_with(
+    params: &ReferenceParams,
+    neighbours: &NeighbourList,
+    positions: &[DVec3],
+    velocities: &[DVec3],
+) -> Evaluation {
+    assert_eq!(positions.len(), velocities.len(), "one velocity per position");
+    assert_eq!(neighbours.len(), positions.len(), "neighbour list built for these positions");
+    // Dispatch once to a concrete kernel so the per-pair kernel calls inline.
+    let h = params.h;
+    match params.kernel {
+        KernelKind::Muller => Evaluator::new(params, Muller::new(h)).run(neighbours, positions, velocities),
+        KernelKind::CubicSpline => Evaluator::new(params, CubicSpline::new(h)).run(neighbours, positions, velocities),
+        KernelKind::WendlandC2 => Evaluator::new(params, WendlandC2::new(h)).run(neighbours, positions, velocities),
+    }
+}
+
+/// The equations specialised to one kernel.
+struct Evaluator<'a, K> {
+    params: &'a ReferenceParams,
+    kernel: K,
+    /// Dynamic viscosity μ = ν ρ0 of the Laplacian term.
+    mu: f64,
+    /// α c0 of the artificial viscosity.
+    alpha_c0: f64,
+}
+
+impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
+    fn new(params: &'a ReferenceParams, kernel: K) -> Self {
+        Self {
+            params,
+            kernel,
+            mu: params.viscosity.kinematic * params.rest_density,
+            alpha_c0: params.viscosity.artificial * params.sound_speed(),
+        }
+    }
+
+    fn run(&self, neighbours: &NeighbourList, positions: &[DVec3], velocities: &[DVec3]) -> Evaluation {
+        let density = self.densities(neighbours, positions);
+        let pressure: Vec<f64> = density.iter().map(|&rho| self.params.pressure_at(rho)).collect();
+        let m = self.params.mass;
+        let internal: Vec<DVec3> = (0..positions.len())
+            .map(|i| self.internal_acceleration(i, neighbours.of(i), positions, velocities, &density, &pressure))
+            .collect();
+        let acceleration =
+            internal.iter().zip(positions).map(|(&a, &x)| a + self.params.external_acceleration(x)).collect();
+        let internal_force = internal.iter().map(|&a| m * a).collect();
+        Evaluation { density, pressure, acceleration, internal_force }
+    }
+
+    fn densities(&self, neighbours: &NeighbourList, positions: &[DVec3]) -> Vec<f64> {
+        let m = self.params.mass;
+        let self_weight = self.kernel.w(0.0);
+        (0..positions.len())
+            .map(|i| {
+                let xi = positions[i];
+                let sum: f64 =
+                    neighbours.of(i).iter().map(|&j| self.kernel.w(xi.distance(positions[j as usize]))).sum();
+                m * (self_weight + sum)
+            })
+            .collect()
+    }
+
+    /// Pressure plus viscosity acceleration of particle `i`.
+    fn internal_acceleration(
+        &self,
+        i: usize,
+        neighbours: &[u32],
+        positions: &[DVec3],
+        velocities: &[DVec3],
+        density: &[f64],
+        pressure: &[f64],
+    ) -> DVec3 {
+        let h = self.params.h;
+        let (xi, vi, rho_i, p_i) = (positions[i], velocities[i], density[i], pressure[i]);
+        let viscous = self.mu > 0.0;
+        let artificial = self.alpha_c0 > 0.0;
+        // Σ_j (p_i + p_j) / (2 ρ_j) ∇W, Σ_j v_ij / ρ_j L(r), Σ_j Π_ij ∇W.
+        let (mut pressure_sum, mut viscous_sum, mut artificial_sum) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        for &j in neighbours {
+            let j = j as usize;
+            let x_ij = xi - positions[j];
+            let r = x_ij.length();
+            if r < MIN_PAIR_DISTANCE * h {
+                continue;
+            }
+            let rho_j = density[j];
+            let grad = x_ij * (self.kernel.dw(r) / r);
+            let v_ij = vi - velocities[j];
+            pressure_sum += grad * ((p_i + pressure[j]) / (2.0 * rho_j));
+            if viscous {
+                viscous_sum += v_ij * (self.kernel.laplacian(r) / rho_j);
+            }
+            if artificial {
+                artificial_sum += grad * self.monaghan_pi(v_ij, x_ij, r, rho_i, rho_j);
+            }
+        }
+        let m = self.params.mass;
+        // v_j − v_i = −v_ij, hence the sign of the viscous term.
+        -pressure_sum * (m / rho_i) - viscous_sum * (self.mu * m / rho_i) - artificial_sum * m
+    }
+
+    /// Monaghan's Π_ij: non-zero only for approaching pairs, where it acts as a bulk viscosity
+    /// that damps the pressure oscillations of a weakly compressible fluid.
+    fn monaghan_pi(&self, v_ij: DVec3, x_ij: DVec3, r: f64, rho_i: f64, rho_j: f64) -> f64 {
+        let approach = v_ij.dot(x_ij);
+        if approach >= 0.0 {
+            return 0.0;
+        }
+        let h = self.params.h;
+        let mu_ij = h * approach / (r * r + ARTIFICIAL_EPSILON * h * h);
+        -self.alpha_c0 * mu_ij / (0.5 * (rho_i + rho_j))
+    }
+}
+
+/// The time step for the state with these velocities and accelerations.
+///
+/// Adaptive: the smallest of the CFL condition λ h / (c0 + v_max), the viscous condition
+/// 0.125 h² / ν and the force condition 0.25 √(h / a_max), clamped to [dt_min, dt_max] (dt_max
+/// wins should the two cross). Fixed: the given dt, untouched.
+pub fn stable_dt(params: &ReferenceParams, velocities: &[DVec3], accelerations: &[DVec3]) -> f64 {
+    let time = &params.time;
+    if let StepMode::Fixed { dt } = time.mode {
+        return dt;
+    }
+    let h = params.h;
+    let max_length = |vs: &[DVec3]| vs.iter().map(|v| v.length()).fold(0.0, f64::max);
+    let (v_max, a_max) = (max_length(velocities), max_length(accelerations));
+    let mut dt = time.cfl * h / (params.sound_speed() + v_max);
+    let nu = params.viscosity.kinematic;
+    if nu > 0.0 {
+        dt = dt.min(0.125 * h * h / nu);
+    }
+    if a_max > 0.0 {
+        dt = dt.min(0.25 * (h / a_max).sqrt());
+    }
+    dt.max(time.dt_min).min(time.dt_max)
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport {
+    /// The time step used (s).
+    pub dt: f64,
+    /// Particles pushed back inside the domain (each counted once, however many walls it crossed).
+    pub corrected: usize,
+}
+
+/// Particle positions and velocities at a time: the state the reference integrates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceState {
+    pub positions: Vec<DVec3>,
+    pub velocities: Vec<DVec3>,
+    pub time: f64,
+}
+
+impl ReferenceState {
+    /// The state at time 0.
+    pub fn new(positions: Vec<DVec3>, velocities: Vec<DVec3>) -> Self {
+        assert_eq!(positions.len(), velocities.len(), "one velocity per position");
+        Self { positions, velocities, time: 0.0 }
+    }
+
+    /// One full step: evaluate, choose dt from the current state, integrate, resolve walls.
+    pub fn step(&mut self, params: &ReferenceParams) -> StepReport {
+        let evaluation = evaluate(params, &self.positions, &self.velocities);
+        let dt = stable_dt(params, &self.velocities, &evaluation.acceleration);
+        self.advance(params, &evaluation.acceleration, dt)
+    }
+
+    /// Symplectic Euler with the given accelerations (v += dt a, then x += dt v with the new v),
+    /// then wall resolution; time advances by dt.
+    pub fn advance(&mut self, params: &ReferenceParams, accelerations: &[DVec3], dt: f64) -> StepReport {
+        assert_eq!(accelerations.len(), self.positions.len(), "one acceleration per particle");
+        let mut corrected = 0;
+        for ((x, v), &a) in self.positions.iter_mut().zip(&mut self.velocities).zip(accelerations) {
+            *v += dt * a;
+            *x += dt * *v;
+            if resolve_walls(params, x, v) {
+                corrected += 1;
+            }
+        }
+        self.time += dt;
+        StepReport { dt, corrected }
+    }
+}
+
+/// Puts a particle that left the domain back on the wall it crossed: the outward normal velocity
+/// is reversed and scaled by the restitution, and the two tangential components lose the friction
+/// fraction. Returns whether any axis was corrected.
+pub fn resolve_walls(params: &ReferenceParams, x: &mut DVec3, v: &mut DVec3) -> bool {
+    let mut corrected = false;
+    for k in 0..3 {
+        let (lo, hi) = (params.domain_min[k], params.domain_max[k]);
+        // Only a velocity still pointing out of the domain is reflected; one already heading back
+        // in is left as it is.
+        let outward = if x[k] < lo {
+            x[k] = lo;
+            v[k] < 0.0
+        } else if x[k] > hi {
+            x[k] = hi;
+            v[k] > 0.0
+        } else {
+            continue;
+        };
+        if outward {
+            v[k] *= -params.restitution;
+        }
+        let keep = 1.0 - params.friction;
+        v[(k + 1) % 3] *= keep;
+        v[(k + 2) % 3] *= keep;
+        corrected = true;
+    }
+    corrected
+}

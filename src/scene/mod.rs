@@ -1,3 +1,12 @@
 //! Scenes: TOML files under assets/scenes describing a domain, fluid blocks and solver settings.
+//!
+//! - `model`: the validated types the simulation is built from;
+//! - `file`: the TOML schema, `Scene::load` / `Scene::from_toml_str` and every range check;
+//! - `spawn`: derived quantities (h, c0, particle mass, grid size) and the initial particles.
+mod file;
 mod model;
+mod spawn;
+
+pub use file::{SceneError, MAX_DENSE_CELLS, MAX_FORCE_FIELDS, MAX_PARTICLES};
 pub use model::*;
+pub use spawn::InitialParticles;

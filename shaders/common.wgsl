@@ -1,0 +1,100 @@
+// Shared declarations: the scene's constants (`SimParams`, one uniform), the step's GPU-side
+// state (`StepState`: dt, time and the reductions the time step needs), and index helpers for
+// dispatches split over two dimensions. Mirrors src/sim/params.rs field by field.
+
+const WORKGROUP_SIZE: u32 = 256u;
+const MAX_FORCE_FIELDS: u32 = 4u;
+const FIELD_UNIFORM: u32 = 0u;
+const FIELD_POINT: u32 = 1u;
+
+struct ForceField {
+    // xyz: acceleration (uniform) or centre (point); w: strength (point)
+    vector: vec4<f32>,
+    // xyz: region min (uniform); w: radius (point)
+    region_min: vec4<f32>,
+    // xyz: region max (uniform); w: 1 when the uniform field has a region
+    region_max: vec4<f32>,
+    kind: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+struct SimParams {
+    domain_min: vec3<f32>,
+    h: f32,
+    domain_max: vec3<f32>,
+    mass: f32,
+    gravity: vec3<f32>,
+    rest_density: f32,
+    grid_dims: vec3<u32>,
+    particle_count: u32,
+    inv_h: f32,
+    // k (SESPH) or B = rho0 c0^2 / 7 (Tait)
+    pressure_coefficient: f32,
+    sound_speed: f32,
+    // dynamic viscosity mu = nu rho0 of the Laplacian term
+    dynamic_viscosity: f32,
+    kinematic_viscosity: f32,
+    artificial_alpha: f32,
+    restitution: f32,
+    friction: f32,
+    cfl: f32,
+    dt_min: f32,
+    dt_max: f32,
+    // > 0: every step uses this dt
+    dt_fixed: f32,
+    target_time: f32,
+    hash_mask: u32,
+    field_count: u32,
+    // normalisation of W, dW/dr and the viscosity weight for the chosen kernel and h
+    kernel_w: f32,
+    kernel_dw: f32,
+    kernel_laplacian: f32,
+    _pad0: u32,
+    _pad1: u32,
+    fields: array<ForceField, 4>,
+}
+
+struct StepState {
+    dt: f32,
+    // simulated time, as a compensated (Kahan) sum so long runs do not drift in f32
+    time: f32,
+    time_compensation: f32,
+    steps: u32,
+    max_speed_bits: atomic<u32>,
+    max_acceleration_bits: atomic<u32>,
+    wall_corrections: atomic<u32>,
+    // steps whose stability bound fell below dt_min (the step used dt_min anyway)
+    steps_below_dt_min: u32,
+    last_max_speed: f32,
+    last_max_acceleration: f32,
+    // the stability bound before clamping to [dt_min, dt_max]
+    last_dt_bound: f32,
+    // dt of the last step that advanced time (dt is 0 once a target time is reached)
+    last_step_dt: f32,
+}
+
+// One digit pass of the counting sort (radix_histogram, radix_scatter).
+struct SortConfig {
+    n: u32,
+    shift: u32,
+    num_blocks: u32,
+    _pad: u32,
+}
+
+// One level of the prefix scan.
+struct ScanConfig {
+    n: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+fn workgroup_index(wid: vec3<u32>, nwg: vec3<u32>) -> u32 {
+    return wid.x + wid.y * nwg.x;
+}
+
+fn global_index(wid: vec3<u32>, nwg: vec3<u32>, lid: u32) -> u32 {
+    return workgroup_index(wid, nwg) * WORKGROUP_SIZE + lid;
+}

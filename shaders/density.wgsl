@@ -1,0 +1,49 @@
+// Density and pressure (fused: pressure needs only the particle's own density).
+// rho_i = sum_j m W_ij over all j within h, i included (seed eq. 2), then the equation of state:
+//   EOS_TAIT:  p = B ((rho / rho0)^7 - 1)   (WCSPH)
+//   otherwise: p = k (rho - rho0)           (the seed's SESPH law)
+//   CLAMP_NEGATIVE_PRESSURE: p = max(p, 0)  (no tensile attraction at the free surface)
+// in:  params, sorted_position, sorted_key, cell_start
+// out: density, pressure (sorted order)
+
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read> sorted_position: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> sorted_key: array<u32>;
+@group(0) @binding(3) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(4) var<storage, read_write> density: array<f32>;
+@group(0) @binding(5) var<storage, read_write> pressure: array<f32>;
+
+var<private> kernel_sum: f32;
+
+fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
+    kernel_sum += kernel_w(sqrt(r2) * params.inv_h);
+}
+
+fn equation_of_state(rho: f32) -> f32 {
+#if EOS_TAIT
+    let x = rho / params.rest_density;
+    let x2 = x * x;
+    let x3 = x2 * x;
+    var p = params.pressure_coefficient * (x3 * x3 * x - 1.0);
+#else
+    var p = params.pressure_coefficient * (rho - params.rest_density);
+#endif
+#if CLAMP_NEGATIVE_PRESSURE
+    p = max(p, 0.0);
+#endif
+    return p;
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let i = global_index(wid, nwg, lid);
+    if (i >= params.particle_count) {
+        return;
+    }
+    kernel_sum = 0.0;
+    visit_neighbours(i, sorted_position[i].xyz);
+    let rho = params.mass * kernel_sum;
+    density[i] = rho;
+    pressure[i] = equation_of_state(rho);
+}

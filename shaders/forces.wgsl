@@ -1,0 +1,123 @@
+// Accelerations of every particle, and the maxima the adaptive time step needs.
+//   pressure (seed eq. 4 / rho_i):  a_i -= (1/rho_i) sum_j m (p_i + p_j) / (2 rho_j) grad W_ij
+//   VISCOSITY_LAPLACIAN (eq. 6):    a_i += (mu/rho_i) sum_j m (v_j - v_i) / rho_j L(r_ij)
+//   VISCOSITY_ARTIFICIAL (Monaghan): a_i -= sum_j m Pi_ij grad W_ij, Pi_ij for approaching pairs
+//   gravity, and FORCE_FIELDS: the scene's uniform and point fields
+// Pairs closer than 1e-6 h are skipped (their direction is undefined); they still count in density.
+// in:  params, sorted_position, sorted_velocity, sorted_key, cell_start, density, pressure
+// out: acceleration (sorted order); state.max_speed_bits, state.max_acceleration_bits (atomicMax
+//      of non-negative f32 bit patterns, which order like the floats)
+
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read> sorted_position: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> sorted_velocity: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> sorted_key: array<u32>;
+@group(0) @binding(4) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(5) var<storage, read> density: array<f32>;
+@group(0) @binding(6) var<storage, read> pressure: array<f32>;
+@group(0) @binding(7) var<storage, read_write> acceleration: array<vec4<f32>>;
+@group(0) @binding(8) var<storage, read_write> state: StepState;
+
+var<private> v_i: vec3<f32>;
+var<private> rho_i: f32;
+var<private> p_i: f32;
+var<private> pressure_sum: vec3<f32>;
+#if VISCOSITY_LAPLACIAN
+var<private> viscosity_sum: vec3<f32>;
+#endif
+#if VISCOSITY_ARTIFICIAL
+var<private> artificial_sum: vec3<f32>;
+#endif
+
+var<workgroup> workgroup_max_speed: atomic<u32>;
+var<workgroup> workgroup_max_acceleration: atomic<u32>;
+
+fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
+    let h = params.h;
+    if (r2 < 1e-12 * h * h) {
+        return;
+    }
+    let r = sqrt(r2);
+    let q = r * params.inv_h;
+    let grad_w = (kernel_dw(q) / r) * x_ij;
+    let rho_j = density[j];
+    pressure_sum += params.mass * (p_i + pressure[j]) / (2.0 * rho_j) * grad_w;
+#if VISCOSITY_LAPLACIAN
+    viscosity_sum += params.mass * (sorted_velocity[j].xyz - v_i) / rho_j * kernel_laplacian(q);
+#endif
+#if VISCOSITY_ARTIFICIAL
+    let v_ij = v_i - sorted_velocity[j].xyz;
+    let approach = dot(v_ij, x_ij);
+    if (approach < 0.0) {
+        let mu_ij = h * approach / (r2 + 0.01 * h * h);
+        let pi_ij = -params.artificial_alpha * params.sound_speed * mu_ij / (0.5 * (rho_i + rho_j));
+        artificial_sum += params.mass * pi_ij * grad_w;
+    }
+#endif
+}
+
+#if FORCE_FIELDS
+fn field_acceleration(x: vec3<f32>) -> vec3<f32> {
+    var a = vec3<f32>(0.0);
+    for (var f = 0u; f < params.field_count; f++) {
+        let field = params.fields[f];
+        if (field.kind == FIELD_UNIFORM) {
+            let inside = all(x >= field.region_min.xyz) && all(x <= field.region_max.xyz);
+            if (field.region_max.w == 0.0 || inside) {
+                a += field.vector.xyz;
+            }
+        } else {
+            let d = field.vector.xyz - x;
+            let dist = length(d);
+            let radius = field.region_min.w;
+            if (dist < radius && dist > 1e-6 * radius) {
+                a += field.vector.w * (1.0 - dist / radius) * d / dist;
+            }
+        }
+    }
+    return a;
+}
+#endif
+
+fn particle_acceleration(i: u32) -> vec3<f32> {
+    let x_i = sorted_position[i].xyz;
+    v_i = sorted_velocity[i].xyz;
+    rho_i = density[i];
+    p_i = pressure[i];
+    pressure_sum = vec3<f32>(0.0);
+#if VISCOSITY_LAPLACIAN
+    viscosity_sum = vec3<f32>(0.0);
+#endif
+#if VISCOSITY_ARTIFICIAL
+    artificial_sum = vec3<f32>(0.0);
+#endif
+    visit_neighbours(i, x_i);
+    var a = -pressure_sum / rho_i + params.gravity;
+#if VISCOSITY_LAPLACIAN
+    a += params.dynamic_viscosity / rho_i * viscosity_sum;
+#endif
+#if VISCOSITY_ARTIFICIAL
+    a -= artificial_sum;
+#endif
+#if FORCE_FIELDS
+    a += field_acceleration(x_i);
+#endif
+    return a;
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let i = global_index(wid, nwg, lid);
+    if (i < params.particle_count) {
+        let a = particle_acceleration(i);
+        acceleration[i] = vec4<f32>(a, 0.0);
+        atomicMax(&workgroup_max_speed, bitcast<u32>(length(v_i)));
+        atomicMax(&workgroup_max_acceleration, bitcast<u32>(length(a)));
+    }
+    workgroupBarrier();
+    if (lid == 0u) {
+        atomicMax(&state.max_speed_bits, atomicLoad(&workgroup_max_speed));
+        atomicMax(&state.max_acceleration_bits, atomicLoad(&workgroup_max_acceleration));
+    }
+}

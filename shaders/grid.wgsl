@@ -1,0 +1,34 @@
+// The uniform grid of cell size h: a particle's cell and the cell's key in the counting sort.
+//   dense (default): cells of the domain box numbered x-fastest; positions are clamped into the box
+//   GRID_HASH: unbounded cell coordinates hashed into a power-of-two table (Teschner et al. 2003);
+//              several cells can share a key, which the neighbour loop resolves
+// Needs `params: SimParams`.
+
+fn cell_of(x: vec3<f32>) -> vec3<i32> {
+#if GRID_HASH
+    return vec3<i32>(floor(x * params.inv_h));
+#else
+    let c = vec3<i32>(floor((x - params.domain_min) * params.inv_h));
+    return clamp(c, vec3<i32>(0), vec3<i32>(params.grid_dims) - vec3<i32>(1));
+#endif
+}
+
+fn cell_in_grid(c: vec3<i32>) -> bool {
+#if GRID_HASH
+    return true;
+#else
+    return all(c >= vec3<i32>(0)) && all(c < vec3<i32>(params.grid_dims));
+#endif
+}
+
+fn cell_key(c: vec3<i32>) -> u32 {
+#if GRID_HASH
+    // Teschner et al. 2003 spatial hash
+    let u = bitcast<vec3<u32>>(c);
+    return ((u.x * 73856093u) ^ (u.y * 19349663u) ^ (u.z * 83492791u)) & params.hash_mask;
+#else
+    let u = vec3<u32>(c);
+    return u.x + params.grid_dims.x * (u.y + params.grid_dims.y * u.z);
+#endif
+}
+

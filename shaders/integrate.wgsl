@@ -1,0 +1,55 @@
+// Symplectic Euler (seed eqs. 12-13): v += dt a, then x += dt v with the new v; then the box
+// walls: a particle past a wall is put back on it, its normal velocity reversed and scaled by
+// the restitution if it still points outward, its tangential velocity reduced by the friction.
+// No particle can leave the box. Writes the new state back in the sorted order, which becomes the
+// order the next step starts from.
+// in:  params, state.dt, sorted_position, sorted_velocity, sorted_id, acceleration
+// out: position, velocity, particle_id; state.wall_corrections (particles put back)
+
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read_write> state: StepState;
+@group(0) @binding(2) var<storage, read> sorted_position: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> sorted_velocity: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> sorted_id: array<u32>;
+@group(0) @binding(5) var<storage, read> acceleration: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> position: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> velocity: array<vec4<f32>>;
+@group(0) @binding(8) var<storage, read_write> particle_id: array<u32>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let i = global_index(wid, nwg, lid);
+    if (i >= params.particle_count) {
+        return;
+    }
+    let dt = state.dt;
+    var v = sorted_velocity[i].xyz + dt * acceleration[i].xyz;
+    var x = sorted_position[i].xyz + dt * v;
+    var corrected = false;
+    for (var k = 0; k < 3; k++) {
+        var outward = 0.0;
+        if (x[k] < params.domain_min[k]) {
+            x[k] = params.domain_min[k];
+            outward = -1.0;
+        } else if (x[k] > params.domain_max[k]) {
+            x[k] = params.domain_max[k];
+            outward = 1.0;
+        }
+        if (outward != 0.0) {
+            corrected = true;
+            let normal_speed = v[k];
+            v *= 1.0 - params.friction;
+            v[k] = normal_speed;
+            if (normal_speed * outward > 0.0) {
+                v[k] = -params.restitution * normal_speed;
+            }
+        }
+    }
+    position[i] = vec4<f32>(x, 1.0);
+    velocity[i] = vec4<f32>(v, 0.0);
+    particle_id[i] = sorted_id[i];
+    if (corrected) {
+        atomicAdd(&state.wall_corrections, 1u);
+    }
+}

@@ -1,0 +1,10 @@
+//! GPU plumbing shared by the simulation and the renderer: device creation, WGSL assembly,
+//! compute-kernel helpers and buffer readback.
+
+pub mod compute;
+pub mod context;
+pub mod readback;
+pub mod shader;
+
+pub use compute::{ComputeKernel, Workgroups};
+pub use context::{AdapterChoice, BackendChoice, GpuContext, GpuError};

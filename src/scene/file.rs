@@ -1,0 +1,940 @@
+//! The scene file: its raw TOML schema and the conversion into a validated [`Scene`].
+//!
+//! The raw structs mirror the file one to one (`deny_unknown_fields` everywhere, so a misspelt
+//! key is an error rather than a silently ignored default). Keys whose presence depends on another
+//! key (`solver.stiffness` vs `solver.sound_speed`, a block's `radius` vs `min`/`max`, ...) are all
+//! optional here and checked by hand, so the error can say which choice wants which key.
+//! Every number is range-checked with a message that names its key and the allowed range.
+
+use super::model::*;
+use crate::kernel::KernelKind;
+use glam::DVec3;
+use serde::Deserialize;
+use std::fmt;
+use std::path::Path;
+
+/// Most particles a scene may spawn, whatever the adapter (its memory is checked elsewhere): a
+/// fixed ceiling that also keeps counting and spawning a mistyped spacing from running away.
+pub const MAX_PARTICLES: usize = 1 << 28;
+/// Most cells of a dense grid: its cell-start table is allocated for the whole domain box.
+pub const MAX_DENSE_CELLS: usize = 1 << 24;
+/// Most `[[forces.fields]]` entries: the GPU uniform block has room for this many.
+pub const MAX_FORCE_FIELDS: usize = 4;
+
+/// A scene file that could not be read, parsed or validated.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SceneError {
+    /// The file (or origin name) the scene came from.
+    pub file: String,
+    /// Dotted path of the offending key, e.g. `solver.sound_speed` or `fluid.blocks[1].radius`.
+    pub key: Option<String>,
+    pub message: String,
+}
+
+impl SceneError {
+    pub(crate) fn new(file: &str, key: Option<&str>, message: impl Into<String>) -> Self {
+        Self { file: file.to_owned(), key: key.map(str::to_owned), message: message.into() }
+    }
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.key {
+            Some(key) => write!(f, "{}: {}: {}", self.file, key, self.message),
+            None => write!(f, "{}: {}", self.file, self.message),
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+impl Scene {
+    /// Reads and validates the scene file at `path`; errors name the path as given.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::new(&file, None, format!("cannot read {file}: {e}")))?;
+        Scene::from_toml_str(&text, &file)
+    }
+
+    /// Parses and validates a scene from TOML text; `origin` is the file name used in errors and
+    /// (its stem) the default `name`.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
+        let raw: RawScene = toml::from_str(text).map_err(|e| toml_error(origin, text, &e))?;
+        let scene = Checker { file: origin }.scene(raw, origin)?;
+        scene.check_spawn(origin)?;
+        Ok(scene)
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Raw schema
+// ---------------------------------------------------------------------------------------------
+
+type Vec3 = [f64; 3];
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    name: Option<String>,
+    end_time: f64,
+    domain: RawDomain,
+    fluid: RawFluid,
+    solver: RawSolver,
+    viscosity: Option<RawViscosity>,
+    forces: Option<RawForces>,
+    time: Option<RawTime>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDomain {
+    min: Vec3,
+    max: Vec3,
+    grid: Option<RawGrid>,
+    restitution: Option<f64>,
+    friction: Option<f64>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum RawGrid {
+    Dense,
+    Hash,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFluid {
+    spacing: f64,
+    rest_density: Option<f64>,
+    jitter: Option<f64>,
+    seed: Option<u64>,
+    // Optional in serde so that a scene without blocks gets our own "at least one" message.
+    #[serde(default)]
+    blocks: Vec<RawBlock>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBlock {
+    shape: RawShape,
+    min: Option<Vec3>,
+    max: Option<Vec3>,
+    center: Option<Vec3>,
+    radius: Option<f64>,
+    velocity: Option<Vec3>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum RawShape {
+    Box,
+    Sphere,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSolver {
+    method: RawMethod,
+    stiffness: Option<f64>,
+    sound_speed: Option<f64>,
+    clamp_negative_pressure: Option<bool>,
+    kernel: Option<KernelKind>,
+    support: Option<f64>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum RawMethod {
+    Sesph,
+    Wcsph,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawViscosity {
+    kinematic: Option<f64>,
+    artificial: Option<f64>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawForces {
+    gravity: Option<Vec3>,
+    #[serde(default)]
+    fields: Vec<RawField>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawField {
+    kind: RawFieldKind,
+    acceleration: Option<Vec3>,
+    region_min: Option<Vec3>,
+    region_max: Option<Vec3>,
+    center: Option<Vec3>,
+    strength: Option<f64>,
+    radius: Option<f64>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum RawFieldKind {
+    Uniform,
+    Point,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawTime {
+    mode: Option<RawMode>,
+    dt: Option<f64>,
+    cfl: Option<f64>,
+    dt_min: Option<f64>,
+    dt_max: Option<f64>,
+    frame_interval: Option<f64>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum RawMode {
+    Adaptive,
+    Fixed,
+}
+
+// ---------------------------------------------------------------------------------------------
+// TOML errors
+// ---------------------------------------------------------------------------------------------
+
+/// Keeps the toml crate's own text (it shows the line and what was expected) and adds the dotted
+/// key path, found by locating the error's byte offset in a spanned parse of the same text.
+fn toml_error(file: &str, text: &str, error: &toml::de::Error) -> SceneError {
+    let message = error.to_string().trim_end().to_owned();
+    let key = match missing_field(error.message()) {
+        // A missing field is reported on the span of its enclosing table.
+        Some(field) => Some(match error.span().and_then(|span| table_with_span(text, span)) {
+            Some(table) if !table.is_empty() => format!("{table}.{field}"),
+            _ => field.to_owned(),
+        }),
+        None => error.span().and_then(|span| key_at(text, span.start)),
+    };
+    SceneError { file: file.to_owned(), key, message }
+}
+
+fn missing_field(message: &str) -> Option<&str> {
+    message.strip_prefix("missing field `")?.split('`').next()
+}
+
+/// Dotted path of the innermost key whose name or value covers byte offset `pos`.
+fn key_at(text: &str, pos: usize) -> Option<String> {
+    let nodes = document_nodes(text)?;
+    let covers = |span: &Span| span.contains(&pos);
+    let hit = nodes.into_iter().find(|n| n.key.as_ref().is_some_and(covers) || covers(&n.value))?;
+    (!hit.path.is_empty()).then_some(hit.path)
+}
+
+/// Dotted path of the table (or array-of-tables item) spanning exactly `span`; "" for the root.
+fn table_with_span(text: &str, span: Span) -> Option<String> {
+    let nodes = document_nodes(text)?;
+    nodes.into_iter().find(|n| n.is_table && n.value == span).map(|n| n.path)
+}
+
+type Span = std::ops::Range<usize>;
+
+/// A key (or an item of an array of tables) of the parsed document, with its byte spans.
+struct Node {
+    path: String,
+    key: Option<Span>,
+    value: Span,
+    is_table: bool,
+}
+
+/// Every node of `text`, children before their parent, so the first match is the innermost one.
+/// A table opened by a `[header]` spans only the header, not its body, hence the full walk
+/// rather than a descent by span. The root comes last, with path "".
+fn document_nodes(text: &str) -> Option<Vec<Node>> {
+    let root = toml::de::DeTable::parse(text).ok()?;
+    let mut nodes = Vec::new();
+    collect_nodes(root.get_ref(), "", &mut nodes);
+    nodes.push(Node { path: String::new(), key: None, value: root.span(), is_table: true });
+    Some(nodes)
+}
+
+fn collect_nodes(table: &toml::de::DeTable<'_>, prefix: &str, out: &mut Vec<Node>) {
+    use toml::de::DeValue;
+    for (key, value) in table.iter() {
+        let path = if prefix.is_empty() { key.get_ref().to_string() } else { format!("{prefix}.{}", key.get_ref()) };
+        match value.get_ref() {
+            DeValue::Table(inner) => collect_nodes(inner, &path, out),
+            DeValue::Array(items) => {
+                // Only arrays of tables get indexed paths: `domain.min` is clearer than `domain.min[2]`.
+                for (i, item) in items.iter().enumerate() {
+                    if let DeValue::Table(inner) = item.get_ref() {
+                        let indexed = format!("{path}[{i}]");
+                        collect_nodes(inner, &indexed, out);
+                        out.push(Node { path: indexed, key: None, value: item.span(), is_table: true });
+                    }
+                }
+            }
+            _ => {}
+        }
+        let is_table = matches!(value.get_ref(), DeValue::Table(_));
+        out.push(Node { path, key: Some(key.span()), value: value.span(), is_table });
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validation
+// ---------------------------------------------------------------------------------------------
+
+/// An allowed range of a number, able to test a value and to describe itself in a message.
+#[derive(Clone, Copy)]
+enum Range {
+    /// Any finite value.
+    Finite,
+    /// (0, ∞)
+    Positive,
+    /// [lo, hi]
+    Closed(f64, f64),
+    /// [lo, hi)
+    UpToBelow(f64, f64),
+    /// (lo, hi]
+    AboveUpTo(f64, f64),
+    /// |value| ≤ limit
+    Magnitude(f64),
+}
+
+impl Range {
+    fn contains(self, v: f64) -> bool {
+        match self {
+            Range::Finite => v.is_finite(),
+            Range::Positive => v > 0.0 && v.is_finite(),
+            Range::Closed(lo, hi) => lo <= v && v <= hi,
+            Range::UpToBelow(lo, hi) => lo <= v && v < hi,
+            Range::AboveUpTo(lo, hi) => lo < v && v <= hi,
+            Range::Magnitude(limit) => v.abs() <= limit,
+        }
+    }
+
+    fn describe(self) -> String {
+        match self {
+            Range::Finite => "must be a finite number".into(),
+            Range::Positive => "must be > 0".into(),
+            Range::Closed(lo, hi) => format!("must be in [{lo}, {hi}]"),
+            Range::UpToBelow(lo, hi) => format!("must be in [{lo}, {hi})"),
+            Range::AboveUpTo(lo, hi) => format!("must be in ({lo}, {hi}]"),
+            Range::Magnitude(limit) => format!("must be between -{limit} and {limit}"),
+        }
+    }
+}
+
+/// Bound on every acceleration component (m/s²): keeps dt from collapsing and f32 sane.
+const MAX_ACCELERATION: f64 = 1e4;
+
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({unit})")
+    }
+}
+
+/// Builds the validated scene section by section; `file` goes into every error.
+struct Checker<'a> {
+    file: &'a str,
+}
+
+impl Checker<'_> {
+    fn error(&self, key: &str, message: impl Into<String>) -> SceneError {
+        SceneError::new(self.file, Some(key), message)
+    }
+
+    /// `value` if it is finite and inside `range`; the message names the key, value and range.
+    fn number(&self, key: &str, value: f64, range: Range, unit: &str) -> Result<f64, SceneError> {
+        let rule = format!("{}{}", range.describe(), unit_suffix(unit));
+        if !value.is_finite() {
+            let rule = match range {
+                Range::Finite => unit_suffix(unit),
+                _ => format!(": {rule}"),
+            };
+            Err(self.error(key, format!("{key} = {value} is not a finite number{rule}")))
+        } else if !range.contains(value) {
+            Err(self.error(key, format!("{key} = {value} is out of range: {rule}")))
+        } else {
+            Ok(value)
+        }
+    }
+
+    fn optional(
+        &self,
+        key: &str,
+        value: Option<f64>,
+        default: f64,
+        range: Range,
+        unit: &str,
+    ) -> Result<f64, SceneError> {
+        value.map_or(Ok(default), |v| self.number(key, v, range, unit))
+    }
+
+    /// A 3-vector whose every component is finite and inside `range` (the TOML key is reported;
+    /// the message says which component).
+    fn vec3(&self, key: &str, value: Vec3, range: Range, unit: &str) -> Result<DVec3, SceneError> {
+        for (axis, &component) in ["x", "y", "z"].iter().zip(&value) {
+            let label = format!("{key}.{axis}");
+            self.number(&label, component, range, unit).map_err(|e| SceneError { key: Some(key.to_owned()), ..e })?;
+        }
+        Ok(DVec3::from_array(value))
+    }
+
+    /// The value of a key that `reason` (e.g. `shape = "box"`) requires.
+    fn require<T>(&self, key: &str, value: Option<T>, reason: &str) -> Result<T, SceneError> {
+        value.ok_or_else(|| self.error(key, format!("{key} is required for {reason}")))
+    }
+
+    /// Refuses a key that does not apply under `reason`, saying where it does apply.
+    fn forbid<T>(&self, key: &str, value: &Option<T>, reason: &str, applies_to: &str) -> Result<(), SceneError> {
+        match value {
+            Some(_) => {
+                Err(self.error(key, format!("{key} is not allowed for {reason}; it only applies to {applies_to}")))
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// An axis-aligned box: finite corners with `max > min` on every axis.
+    fn ordered_box(
+        &self,
+        min_key: &str,
+        max_key: &str,
+        min: Vec3,
+        max: Vec3,
+        unit: &str,
+    ) -> Result<(DVec3, DVec3), SceneError> {
+        let lo = self.vec3(min_key, min, Range::Finite, unit)?;
+        let hi = self.vec3(max_key, max, Range::Finite, unit)?;
+        for (axis, (l, h)) in ["x", "y", "z"].iter().zip(min.iter().zip(&max)) {
+            if h <= l {
+                return Err(self.error(
+                    max_key,
+                    format!("{max_key}.{axis} = {h} is out of range: must be > {min_key}.{axis} = {l}"),
+                ));
+            }
+        }
+        Ok((lo, hi))
+    }
+
+    fn scene(&self, raw: RawScene, origin: &str) -> Result<Scene, SceneError> {
+        let fluid = self.fluid(&raw.fluid)?;
+        let scene = Scene {
+            name: raw.name.unwrap_or_else(|| default_name(origin)),
+            end_time: self.number("end_time", raw.end_time, Range::AboveUpTo(0.0, 1e6), "s")?,
+            domain: self.domain(&raw.domain)?,
+            solver: self.solver(&raw.solver, fluid.spacing)?,
+            fluid,
+            viscosity: self.viscosity(&raw.viscosity.unwrap_or_default())?,
+            forces: self.forces(&raw.forces.unwrap_or_default())?,
+            time: self.time(&raw.time.unwrap_or_default())?,
+        };
+        self.blocks_inside_domain(&scene)?;
+        Ok(scene)
+    }
+
+    fn domain(&self, raw: &RawDomain) -> Result<Domain, SceneError> {
+        let (min, max) = self.ordered_box("domain.min", "domain.max", raw.min, raw.max, "m")?;
+        Ok(Domain {
+            min,
+            max,
+            grid: match raw.grid.unwrap_or(RawGrid::Dense) {
+                RawGrid::Dense => GridKind::Dense,
+                RawGrid::Hash => GridKind::Hash,
+            },
+            restitution: self.optional("domain.restitution", raw.restitution, 0.0, Range::Closed(0.0, 1.0), "")?,
+            friction: self.optional("domain.friction", raw.friction, 0.0, Range::Closed(0.0, 1.0), "")?,
+        })
+    }
+
+    fn fluid(&self, raw: &RawFluid) -> Result<Fluid, SceneError> {
+        let spacing = self.number("fluid.spacing", raw.spacing, Range::Positive, "metres")?;
+        let rest_density = self.optional("fluid.rest_density", raw.rest_density, 1000.0, Range::Positive, "kg/m^3")?;
+        let jitter =
+            self.optional("fluid.jitter", raw.jitter, 0.0, Range::UpToBelow(0.0, 0.5), "fraction of fluid.spacing")?;
+        if raw.blocks.is_empty() {
+            return Err(self.error("fluid.blocks", "at least one [[fluid.blocks]] table is required"));
+        }
+        let blocks = raw.blocks.iter().enumerate().map(|(i, b)| self.block(i, b)).collect::<Result<_, _>>()?;
+        Ok(Fluid { spacing, rest_density, jitter, seed: raw.seed.unwrap_or(1), blocks })
+    }
+
+    fn block(&self, index: usize, raw: &RawBlock) -> Result<FluidBlock, SceneError> {
+        let key = |name: &str| format!("fluid.blocks[{index}].{name}");
+        let shape = match raw.shape {
+            RawShape::Box => {
+                let reason = "shape = \"box\"";
+                self.forbid(&key("center"), &raw.center, reason, "shape = \"sphere\"")?;
+                self.forbid(&key("radius"), &raw.radius, reason, "shape = \"sphere\"")?;
+                let min = self.require(&key("min"), raw.min, reason)?;
+                let max = self.require(&key("max"), raw.max, reason)?;
+                let (min, max) = self.ordered_box(&key("min"), &key("max"), min, max, "m")?;
+                Shape::Box { min, max }
+            }
+            RawShape::Sphere => {
+                let reason = "shape = \"sphere\"";
+                self.forbid(&key("min"), &raw.min, reason, "shape = \"box\"")?;
+                self.forbid(&key("max"), &raw.max, reason, "shape = \"box\"")?;
+                let center = self.require(&key("center"), raw.center, reason)?;
+                let radius = self.require(&key("radius"), raw.radius, reason)?;
+                Shape::Sphere {
+                    center: self.vec3(&key("center"), center, Range::Finite, "m")?,
+                    radius: self.number(&key("radius"), radius, Range::Positive, "m")?,
+                }
+            }
+        };
+        let velocity = match raw.velocity {
+            Some(v) => self.vec3(&key("velocity"), v, Range::Finite, "m/s")?,
+            None => DVec3::ZERO,
+        };
+        Ok(FluidBlock { shape, velocity })
+    }
+
+    fn solver(&self, raw: &RawSolver, spacing: f64) -> Result<Solver, SceneError> {
+        let pressure = match raw.method {
+            RawMethod::Sesph => {
+                let reason = "method = \"sesph\" (p = k (rho - rho0); k > 0 in m^2/s^2)";
+                self.forbid("solver.sound_speed", &raw.sound_speed, "method = \"sesph\"", "method = \"wcsph\"")?;
+                let k = self.require("solver.stiffness", raw.stiffness, reason)?;
+                PressureLaw::Sesph { stiffness: self.number("solver.stiffness", k, Range::Positive, "m^2/s^2")? }
+            }
+            RawMethod::Wcsph => {
+                let reason = "method = \"wcsph\" (Tait equation; sound speed c0 > 0 in m/s)";
+                self.forbid("solver.stiffness", &raw.stiffness, "method = \"wcsph\"", "method = \"sesph\"")?;
+                let c0 = self.require("solver.sound_speed", raw.sound_speed, reason)?;
+                PressureLaw::Wcsph { sound_speed: self.number("solver.sound_speed", c0, Range::Positive, "m/s")? }
+            }
+        };
+        Ok(Solver {
+            pressure,
+            clamp_negative_pressure: raw.clamp_negative_pressure.unwrap_or(true),
+            kernel: raw.kernel.unwrap_or(KernelKind::Muller),
+            support: self.support(raw.support.unwrap_or(2.0), spacing)?,
+        })
+    }
+
+    /// `support` = h / spacing. At or below 1 a particle's lattice neighbours fall outside its
+    /// kernel (every density would be the self term), so the message explains it through h.
+    fn support(&self, support: f64, spacing: f64) -> Result<f64, SceneError> {
+        const KEY: &str = "solver.support";
+        let range = Range::AboveUpTo(1.0, 4.0);
+        if support.is_finite() && support <= 1.0 {
+            let h = support * spacing;
+            return Err(self.error(
+                KEY,
+                format!(
+                    "{KEY} = {support} is out of range: {} (h / spacing): the support radius \
+                     h = support * spacing = {h} m must be > fluid.spacing = {spacing} m",
+                    range.describe()
+                ),
+            ));
+        }
+        self.number(KEY, support, range, "h / spacing")
+    }
+
+    fn viscosity(&self, raw: &RawViscosity) -> Result<Viscosity, SceneError> {
+        Ok(Viscosity {
+            kinematic: self.optional("viscosity.kinematic", raw.kinematic, 0.0, Range::Closed(0.0, 1.0), "m^2/s")?,
+            artificial: self.optional("viscosity.artificial", raw.artificial, 0.0, Range::Closed(0.0, 10.0), "")?,
+        })
+    }
+
+    fn forces(&self, raw: &RawForces) -> Result<Forces, SceneError> {
+        let gravity = match raw.gravity {
+            Some(g) => self.vec3("forces.gravity", g, Range::Magnitude(MAX_ACCELERATION), "m/s^2")?,
+            None => DVec3::new(0.0, -9.81, 0.0),
+        };
+        if raw.fields.len() > MAX_FORCE_FIELDS {
+            return Err(self.error(
+                "forces.fields",
+                format!("{} [[forces.fields]] given: at most {MAX_FORCE_FIELDS} are allowed", raw.fields.len()),
+            ));
+        }
+        let fields = raw.fields.iter().enumerate().map(|(i, f)| self.field(i, f)).collect::<Result<_, _>>()?;
+        Ok(Forces { gravity, fields })
+    }
+
+    fn field(&self, index: usize, raw: &RawField) -> Result<ForceField, SceneError> {
+        let key = |name: &str| format!("forces.fields[{index}].{name}");
+        match raw.kind {
+            RawFieldKind::Uniform => {
+                let reason = "kind = \"uniform\"";
+                self.forbid(&key("center"), &raw.center, reason, "kind = \"point\"")?;
+                self.forbid(&key("strength"), &raw.strength, reason, "kind = \"point\"")?;
+                self.forbid(&key("radius"), &raw.radius, reason, "kind = \"point\"")?;
+                let acceleration = self.require(&key("acceleration"), raw.acceleration, reason)?;
+                let acceleration =
+                    self.vec3(&key("acceleration"), acceleration, Range::Magnitude(MAX_ACCELERATION), "m/s^2")?;
+                let region = match (raw.region_min, raw.region_max) {
+                    (None, None) => None,
+                    (Some(min), Some(max)) => {
+                        Some(self.ordered_box(&key("region_min"), &key("region_max"), min, max, "m")?)
+                    }
+                    (Some(_), None) => return Err(self.error(&key("region_max"), both_or_neither(&key("region_max")))),
+                    (None, Some(_)) => return Err(self.error(&key("region_min"), both_or_neither(&key("region_min")))),
+                };
+                Ok(ForceField::Uniform { acceleration, region })
+            }
+            RawFieldKind::Point => {
+                let reason = "kind = \"point\"";
+                self.forbid(&key("acceleration"), &raw.acceleration, reason, "kind = \"uniform\"")?;
+                self.forbid(&key("region_min"), &raw.region_min, reason, "kind = \"uniform\"")?;
+                self.forbid(&key("region_max"), &raw.region_max, reason, "kind = \"uniform\"")?;
+                let center = self.require(&key("center"), raw.center, reason)?;
+                let strength = self.require(&key("strength"), raw.strength, reason)?;
+                let radius = self.require(&key("radius"), raw.radius, reason)?;
+                Ok(ForceField::Point {
+                    center: self.vec3(&key("center"), center, Range::Finite, "m")?,
+                    strength: self.number(&key("strength"), strength, Range::Magnitude(MAX_ACCELERATION), "m/s^2")?,
+                    radius: self.number(&key("radius"), radius, Range::Positive, "m")?,
+                })
+            }
+        }
+    }
+
+    fn time(&self, raw: &RawTime) -> Result<TimeControl, SceneError> {
+        let mode = match raw.mode.unwrap_or(RawMode::Adaptive) {
+            RawMode::Adaptive => {
+                self.forbid(
+                    "time.dt",
+                    &raw.dt,
+                    "mode = \"adaptive\"",
+                    "mode = \"fixed\" (adaptive steps use time.dt_min and time.dt_max)",
+                )?;
+                StepMode::Adaptive
+            }
+            RawMode::Fixed => {
+                let dt = self.require("time.dt", raw.dt, "mode = \"fixed\" (0 < dt <= 1 s)")?;
+                StepMode::Fixed { dt: self.number("time.dt", dt, Range::AboveUpTo(0.0, 1.0), "s")? }
+            }
+        };
+        let dt_min = self.optional("time.dt_min", raw.dt_min, 1e-7, Range::Positive, "s")?;
+        let dt_max = self.optional("time.dt_max", raw.dt_max, 2e-3, Range::Positive, "s")?;
+        if dt_max < dt_min {
+            return Err(self.error(
+                "time.dt_max",
+                format!("time.dt_max = {dt_max} is out of range: must be >= time.dt_min = {dt_min} (s)"),
+            ));
+        }
+        Ok(TimeControl {
+            mode,
+            cfl: self.optional("time.cfl", raw.cfl, 0.3, Range::AboveUpTo(0.0, 1.0), "")?,
+            dt_min,
+            dt_max,
+            frame_interval: self.optional(
+                "time.frame_interval",
+                raw.frame_interval,
+                1.0 / 60.0,
+                Range::Positive,
+                "s",
+            )?,
+        })
+    }
+
+    /// Every block's bounding box must lie in the domain box: particles outside it would be
+    /// pushed through a wall on the first step.
+    fn blocks_inside_domain(&self, scene: &Scene) -> Result<(), SceneError> {
+        let (dmin, dmax) = (scene.domain.min, scene.domain.max);
+        // Forgive rounding in hand-written corners such as 0.1 + 0.2.
+        let tolerance = 1e-9 * (dmax - dmin).length();
+        for (i, block) in scene.fluid.blocks.iter().enumerate() {
+            let (bmin, bmax) = block.shape.bounding_box();
+            for axis in 0..3 {
+                let name = ["x", "y", "z"][axis];
+                let range = format!("the domain's {name} range is [{}, {}]", dmin[axis], dmax[axis]);
+                let face = if bmin[axis] < dmin[axis] - tolerance {
+                    Some(("min", bmin[axis]))
+                } else if bmax[axis] > dmax[axis] + tolerance {
+                    Some(("max", bmax[axis]))
+                } else {
+                    None
+                };
+                if let Some((side, value)) = face {
+                    return Err(self.error(
+                        &format!("fluid.blocks[{i}]"),
+                        format!(
+                            "the {} leaves the domain through its {name}-{side} face: it reaches \
+                             {name} = {value} but {range}",
+                            block.shape.describe()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn both_or_neither(key: &str) -> String {
+    format!("{key} is missing: give both region_min and region_max, or neither (the whole space)")
+}
+
+/// `name` default: the file stem of the origin, or the origin itself.
+fn default_name(origin: &str) -> String {
+    Path::new(origin).file_stem().map_or_else(|| origin.to_owned(), |s| s.to_string_lossy().into_owned())
+}
+
+impl Shape {
+    /// Axis-aligned bounding box (min, max).
+    pub(crate) fn bounding_box(&self) -> (DVec3, DVec3) {
+        match *self {
+            Shape::Box { min, max } => (min, max),
+            Shape::Sphere { center, radius } => (center - DVec3::splat(radius), center + DVec3::splat(radius)),
+        }
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            Shape::Box { min, max } => format!("box from {min} to {max}"),
+            Shape::Sphere { center, radius } => format!("sphere of radius {radius} around {center}"),
+        }
+    }
+}
+
+impl Scene {
+    /// The checks that depend on the spawn as a whole: at least one particle, at most
+    /// [`MAX_PARTICLES`], and a dense grid of at most [`MAX_DENSE_CELLS`] cells. Shared by
+    /// loading and [`Scene::with_particle_count`]; `file` names the scene in errors.
+    pub(crate) fn check_spawn(&self, file: &str) -> Result<(), SceneError> {
+        let spacing = self.fluid.spacing;
+        let count = self.count_particles_up_to(MAX_PARTICLES + 1);
+        if count == 0 {
+            return Err(SceneError::new(
+                file,
+                Some("fluid.spacing"),
+                format!("fluid.spacing = {spacing} spawns zero particles: spacing {spacing} is larger than every fluid block"),
+            ));
+        }
+        if count > MAX_PARTICLES {
+            return Err(SceneError::new(
+                file,
+                Some("fluid.spacing"),
+                format!(
+                    "fluid.spacing = {spacing} spawns {} particles, more than the limit of 2^28 = \
+                     {MAX_PARTICLES}: use a larger spacing",
+                    self.describe_large_count()
+                ),
+            ));
+        }
+        self.check_dense_grid(file)
+    }
+
+    fn check_dense_grid(&self, file: &str) -> Result<(), SceneError> {
+        if self.domain.grid != GridKind::Dense {
+            return Ok(());
+        }
+        let dims = self.dense_grid_extent();
+        let cells = dims.iter().product::<f64>();
+        if cells <= MAX_DENSE_CELLS as f64 {
+            return Ok(());
+        }
+        Err(SceneError::new(
+            file,
+            Some("domain.grid"),
+            format!(
+                "a dense grid of {} x {} x {} = {cells} cells (cell size h = solver.support * \
+                 fluid.spacing = {} m) is more than the limit of 2^24 = {MAX_DENSE_CELLS} cells: \
+                 use grid = \"hash\" or a larger fluid.spacing",
+                dims[0],
+                dims[1],
+                dims[2],
+                self.smoothing_length()
+            ),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+        end_time = 1.0
+        [domain]
+        min = [0, 0, 0]
+        max = [1, 1, 1]
+        [fluid]
+        spacing = 0.1
+        [[fluid.blocks]]
+        shape = "box"
+        min = [0, 0, 0]
+        max = [0.5, 0.5, 0.5]
+        [solver]
+        method = "wcsph"
+        sound_speed = 20
+    "#;
+
+    #[test]
+    fn every_scene_file_in_assets_parses() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+        let mut found = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                assert!(scene.particle_count() > 0, "{}", path.display());
+                found += 1;
+            }
+        }
+        assert!(found >= 3, "expected the bundled scenes in {}", dir.display());
+    }
+
+    #[test]
+    fn defaults_are_applied() {
+        let scene = Scene::from_toml_str(MINIMAL, "scenes/minimal.toml").unwrap();
+        assert_eq!(scene.name, "minimal");
+        assert_eq!(scene.domain.grid, GridKind::Dense);
+        assert_eq!((scene.domain.restitution, scene.domain.friction), (0.0, 0.0));
+        assert_eq!((scene.fluid.rest_density, scene.fluid.jitter, scene.fluid.seed), (1000.0, 0.0, 1));
+        assert_eq!(scene.solver.kernel, KernelKind::Muller);
+        assert_eq!(scene.solver.support, 2.0);
+        assert!(scene.solver.clamp_negative_pressure);
+        assert_eq!(scene.viscosity, Viscosity { kinematic: 0.0, artificial: 0.0 });
+        assert_eq!(scene.forces, Forces { gravity: DVec3::new(0.0, -9.81, 0.0), fields: vec![] });
+        assert_eq!(
+            scene.time,
+            TimeControl { mode: StepMode::Adaptive, cfl: 0.3, dt_min: 1e-7, dt_max: 2e-3, frame_interval: 1.0 / 60.0 }
+        );
+        assert_eq!(scene.fluid.blocks[0].velocity, DVec3::ZERO);
+    }
+
+    #[test]
+    fn full_schema_round_trips_into_the_model() {
+        let text = r#"
+            name = "Everything"
+            end_time = 3
+            [domain]
+            min = [-1, 0, 0]
+            max = [1, 2, 1]
+            grid = "hash"
+            restitution = 0.5
+            friction = 0.25
+            [fluid]
+            spacing = 0.05
+            rest_density = 998
+            jitter = 0.1
+            seed = 7
+            [[fluid.blocks]]
+            shape = "sphere"
+            center = [0, 1, 0.5]
+            radius = 0.3
+            velocity = [1, 0, 0]
+            [solver]
+            method = "sesph"
+            stiffness = 500
+            clamp_negative_pressure = false
+            kernel = "wendland_c2"
+            support = 2.5
+            [viscosity]
+            kinematic = 1e-3
+            artificial = 0.2
+            [forces]
+            gravity = [0, -1, 0]
+            [[forces.fields]]
+            kind = "uniform"
+            acceleration = [1, 0, 0]
+            region_min = [0, 0, 0]
+            region_max = [1, 1, 1]
+            [[forces.fields]]
+            kind = "point"
+            center = [0, 1, 0]
+            strength = -5
+            radius = 0.5
+            [time]
+            mode = "fixed"
+            dt = 1e-4
+            cfl = 0.5
+            dt_min = 1e-6
+            dt_max = 1e-3
+            frame_interval = 0.02
+        "#;
+        let s = Scene::from_toml_str(text, "all.toml").unwrap();
+        assert_eq!(s.name, "Everything");
+        assert_eq!(s.domain.grid, GridKind::Hash);
+        assert_eq!(s.fluid.seed, 7);
+        assert_eq!(s.fluid.blocks[0].shape, Shape::Sphere { center: DVec3::new(0.0, 1.0, 0.5), radius: 0.3 });
+        assert_eq!(s.solver.pressure, PressureLaw::Sesph { stiffness: 500.0 });
+        assert_eq!(s.solver.kernel, KernelKind::WendlandC2);
+        assert!(!s.solver.clamp_negative_pressure);
+        assert_eq!(
+            s.forces.fields,
+            vec![
+                ForceField::Uniform { acceleration: DVec3::X, region: Some((DVec3::ZERO, DVec3::ONE)) },
+                ForceField::Point { center: DVec3::Y, strength: -5.0, radius: 0.5 },
+            ]
+        );
+        assert_eq!(s.time.mode, StepMode::Fixed { dt: 1e-4 });
+        assert_eq!((s.time.cfl, s.time.dt_min, s.time.dt_max, s.time.frame_interval), (0.5, 1e-6, 1e-3, 0.02));
+    }
+
+    #[test]
+    fn key_paths_are_found_for_nested_and_array_keys() {
+        let text = "a = 1\n[b]\nc = 2\n[[d.e]]\nf = 3\n[[d.e]]\ng = 4\n";
+        assert_eq!(key_at(text, text.find("c =").unwrap()).as_deref(), Some("b.c"));
+        assert_eq!(key_at(text, text.find("g =").unwrap()).as_deref(), Some("d.e[1].g"));
+        assert_eq!(key_at(text, text.find("4").unwrap()).as_deref(), Some("d.e[1].g"));
+        assert_eq!(key_at(text, 0).as_deref(), Some("a"));
+    }
+
+    #[test]
+    fn missing_required_key_is_named() {
+        let text = MINIMAL.replace("method = \"wcsph\"", "");
+        let e = Scene::from_toml_str(&text, "m.toml").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("solver.method"), "{e}");
+        // Root-level fields: the error spans the whole document, which must not be read as the
+        // first key's value.
+        let text = MINIMAL.replace("end_time = 1.0", "");
+        let e = Scene::from_toml_str(&text, "m.toml").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("end_time"), "{e}");
+        let e = Scene::from_toml_str("end_time = 1\n[time]\n", "m.toml").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("domain"), "{e}");
+        let text = MINIMAL.replace("shape = \"box\"", "");
+        let e = Scene::from_toml_str(&text, "m.toml").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("fluid.blocks[0].shape"), "{e}");
+        let text = MINIMAL.replace("max = [1, 1, 1]", "");
+        let e = Scene::from_toml_str(&text, "m.toml").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("domain.max"), "{e}");
+    }
+
+    #[test]
+    fn syntax_errors_keep_the_line() {
+        let e = Scene::from_toml_str("end_time = = 1", "m.toml").unwrap_err();
+        assert_eq!(e.key, None);
+        assert!(e.message.contains("line 1"), "{e}");
+    }
+
+    #[test]
+    fn conflicting_shape_keys_are_refused() {
+        let text = MINIMAL.replace("shape = \"box\"", "shape = \"box\"\nradius = 0.1");
+        let e = Scene::from_toml_str(&text, "m.toml").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("fluid.blocks[0].radius"), "{e}");
+        assert!(e.message.contains("sphere"), "{e}");
+    }
+
+    #[test]
+    fn too_many_force_fields_are_refused() {
+        let field = "\n[[forces.fields]]\nkind = \"uniform\"\nacceleration = [0, 1, 0]\n";
+        let text = format!("{MINIMAL}{}", field.repeat(MAX_FORCE_FIELDS + 1));
+        let e = Scene::from_toml_str(&text, "m.toml").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("forces.fields"), "{e}");
+        let text = format!("{MINIMAL}{}", field.repeat(MAX_FORCE_FIELDS));
+        assert_eq!(Scene::from_toml_str(&text, "m.toml").unwrap().forces.fields.len(), MAX_FORCE_FIELDS);
+    }
+
+    #[test]
+    fn dt_only_with_fixed_mode() {
+        let adaptive = format!("{MINIMAL}\n[time]\ndt = 1e-4\n");
+        assert_eq!(Scene::from_toml_str(&adaptive, "m").unwrap_err().key.as_deref(), Some("time.dt"));
+        let fixed = format!("{MINIMAL}\n[time]\nmode = \"fixed\"\n");
+        let e = Scene::from_toml_str(&fixed, "m").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("time.dt"));
+        assert!(e.message.contains("required"), "{e}");
+    }
+}

@@ -1,0 +1,533 @@
+//! Derived quantities of a scene and its initial particles.
+//!
+//! Each fluid block fills its own lattice (a box: cell centres half a spacing in from its faces; a
+//! sphere: integer offsets from its centre). Blocks form a union: a point inside an earlier
+//! block's shape is skipped. Counting and spawning both walk the same x-rows and cut each row into
+//! runs of kept indices, so `particle_count()` is exactly `spawn().positions.len()` and counting
+//! costs O(rows) rather than O(particles).
+
+use super::file::{SceneError, MAX_PARTICLES};
+use super::model::*;
+use glam::DVec3;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use std::ops::{ControlFlow, Range};
+
+/// The particles a scene starts with, in spawn order (block by block, x fastest, then y, then z).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InitialParticles {
+    pub positions: Vec<DVec3>,
+    pub velocities: Vec<DVec3>,
+}
+
+/// Slack in `floor(size / spacing)` so that a block of exactly n spacings gets n particles despite
+/// rounding (0.3 / 0.02 = 14.999999999999998).
+const LATTICE_SLACK: f64 = 1e-9;
+/// Relative widening of a sphere's squared radius, for the same reason: radius 0.1 with spacing
+/// 0.02 must include the offset (5, 0, 0).
+const SPHERE_SLACK: f64 = 1e-9;
+/// Largest lattice index per axis. Far beyond any valid scene (whose count is ≤ 2^28), it keeps
+/// index arithmetic of an absurd spacing from overflowing while the count still exceeds the limit.
+const MAX_INDEX: f64 = (1u64 << 40) as f64;
+/// Integers up to here square exactly in f64.
+const EXACT_SQUARES: f64 = (1u64 << 52) as f64;
+/// Above this many lattice rows an over-limit count is estimated instead of counted exactly.
+const EXACT_COUNT_MAX_ROWS: f64 = 1e7;
+
+impl Scene {
+    /// Support radius h = support × spacing (also the grid cell size).
+    pub fn smoothing_length(&self) -> f64 {
+        self.solver.support * self.fluid.spacing
+    }
+
+    /// Numerical sound speed c0: given for WCSPH, √k for SESPH (p = k(ρ − ρ0) = c²(ρ − ρ0)).
+    pub fn sound_speed(&self) -> f64 {
+        match self.solver.pressure {
+            PressureLaw::Wcsph { sound_speed } => sound_speed,
+            PressureLaw::Sesph { stiffness } => stiffness.sqrt(),
+        }
+    }
+
+    /// Cells of a dense grid of cell size h over the domain box, per axis (at least 1). Particles
+    /// on the max walls fall on index `dims`, so cell lookups must clamp to `dims - 1`.
+    pub fn dense_grid_dims(&self) -> [u32; 3] {
+        // `as` saturates: a hash-grid scene may have a box far too large for a dense grid.
+        self.dense_grid_extent().map(|n| n as u32)
+    }
+
+    /// `dense_grid_dims` in f64, for the cell-count check without overflow.
+    pub(crate) fn dense_grid_extent(&self) -> [f64; 3] {
+        let cells = (self.domain.max - self.domain.min) / self.smoothing_length();
+        // The slack keeps 0.6 / 0.04 = 15.000000000000002 at 15 cells.
+        cells.to_array().map(|n| (n - LATTICE_SLACK).ceil().max(1.0))
+    }
+
+    /// Number of particles `spawn()` creates.
+    pub fn particle_count(&self) -> usize {
+        self.count_particles_up_to(usize::MAX)
+    }
+
+    /// The particle count if it is at most `limit`; otherwise some count above `limit` (the walk
+    /// stops early, so absurd spacings are refused quickly).
+    pub(crate) fn count_particles_up_to(&self, limit: usize) -> usize {
+        let mut count = 0usize;
+        let _ = self.visit_runs(|run| {
+            count = count.saturating_add(run.xs.end.abs_diff(run.xs.start) as usize);
+            if count > limit {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+        count
+    }
+
+    /// The count for an over-limit message: exact while that is cheap, else the lattice bound.
+    pub(crate) fn describe_large_count(&self) -> String {
+        let lattices = self.lattices();
+        let rows: f64 = lattices.iter().map(Lattice::row_bound).sum();
+        if rows <= EXACT_COUNT_MAX_ROWS {
+            self.particle_count().to_string()
+        } else {
+            format!("up to about {:.3e}", lattices.iter().map(Lattice::point_bound).sum::<f64>())
+        }
+    }
+
+    /// The initial particles: lattice points of every block (minus those inside earlier blocks),
+    /// then the seeded jitter, clamped to the domain.
+    pub fn spawn(&self) -> InitialParticles {
+        let count = self.particle_count();
+        let mut positions = Vec::with_capacity(count);
+        let mut velocities = Vec::with_capacity(count);
+        let _ = self.visit_runs(|run| {
+            let velocity = self.fluid.blocks[run.block].velocity;
+            for i in run.xs.clone() {
+                positions.push(DVec3::new(run.lattice.coord(0, i), run.y, run.z));
+                velocities.push(velocity);
+            }
+            ControlFlow::Continue(())
+        });
+        self.apply_jitter(&mut positions);
+        InitialParticles { positions, velocities }
+    }
+
+    /// Adds U(−1, 1) × jitter × spacing to every component, from a Pcg64 seeded with `seed`, in
+    /// spawn order (so a seed always gives the same particles), then clamps into the domain.
+    fn apply_jitter(&self, positions: &mut [DVec3]) {
+        if self.fluid.jitter == 0.0 {
+            return;
+        }
+        let amplitude = self.fluid.jitter * self.fluid.spacing;
+        let mut rng = Pcg64::seed_from_u64(self.fluid.seed);
+        for p in positions {
+            let offset =
+                DVec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+            *p = (*p + offset * amplitude).clamp(self.domain.min, self.domain.max);
+        }
+    }
+
+    /// Particle mass m such that a particle inside a full cubic lattice of this spacing has
+    /// density ρ0: m = ρ0 / Σ W(|(i, j, k)| spacing) over the lattice offsets within h (itself
+    /// included). Calibrating to the lattice rather than using ρ0 spacing³ starts the fluid at rest
+    /// density for whichever kernel is chosen, so it does not jump at t = 0.
+    pub fn particle_mass(&self) -> f64 {
+        let spacing = self.fluid.spacing;
+        let h = self.smoothing_length();
+        let kernel = self.solver.kernel.with_support(h);
+        let reach = self.solver.support.ceil() as i64;
+        let offsets = -reach..=reach;
+        let mut sum = 0.0;
+        for k in offsets.clone() {
+            for j in offsets.clone() {
+                for i in offsets.clone() {
+                    let r = DVec3::new(i as f64, j as f64, k as f64).length() * spacing;
+                    if r < h {
+                        sum += kernel.w(r);
+                    }
+                }
+            }
+        }
+        self.fluid.rest_density / sum
+    }
+
+    /// A copy whose spacing gives a particle count as close to `n` as the search finds (h scales
+    /// with it, `support` being a multiple of the spacing). The result passes the same spawn
+    /// checks as a loaded scene; errors name the scene by its `name`.
+    pub fn with_particle_count(&self, n: usize) -> Result<Scene, SceneError> {
+        let fail = |message: String| SceneError::new(&self.name, None, message);
+        if n == 0 {
+            return Err(fail("the requested particle count must be >= 1".into()));
+        }
+        if n > MAX_PARTICLES {
+            return Err(fail(format!("cannot spawn {n} particles: at most 2^28 = {MAX_PARTICLES} are allowed")));
+        }
+        let spacing = self.spacing_for_count(n);
+        let scene = self.with_spacing(spacing);
+        scene.check_spawn(&self.name)?;
+        Ok(scene)
+    }
+
+    /// The spacing search: multiplicative steps by cbrt(count / n) from the volume estimate
+    /// (the count is roughly volume / spacing³), then bisection between the closest spacings seen
+    /// on either side, since lattice counts are step functions that the steps can hop across.
+    fn spacing_for_count(&self, n: usize) -> f64 {
+        // Counting stops past this, so a bad guess costs little; the step still points the right way.
+        let cap = n.saturating_mul(64);
+        let mut search = SpacingSearch::new(n);
+        let mut spacing = (self.fluid_volume() / n as f64).cbrt();
+        for _ in 0..8 {
+            let count = self.with_spacing(spacing).count_particles_up_to(cap);
+            if search.record(spacing, count) {
+                return spacing;
+            }
+            spacing = if count == 0 { spacing / 2.0 } else { spacing * (count as f64 / n as f64).cbrt() };
+        }
+        for _ in 0..40 {
+            let Some(mid) = search.midpoint() else { break };
+            if search.record(mid, self.with_spacing(mid).count_particles_up_to(cap)) {
+                return mid;
+            }
+        }
+        search.best_spacing
+    }
+
+    fn with_spacing(&self, spacing: f64) -> Scene {
+        let mut scene = self.clone();
+        scene.fluid.spacing = spacing;
+        scene
+    }
+
+    /// Sum of the blocks' volumes (overlaps counted twice: only a starting guess).
+    fn fluid_volume(&self) -> f64 {
+        self.fluid.blocks.iter().map(|b| b.shape.volume()).sum()
+    }
+
+    fn lattices(&self) -> Vec<Lattice> {
+        self.fluid.blocks.iter().map(|b| Lattice::new(&b.shape, self.fluid.spacing)).collect()
+    }
+
+    /// Calls `visit` for every run of kept points on an x-row, in spawn order; `Break` stops.
+    fn visit_runs(&self, mut visit: impl FnMut(&Run<'_>) -> ControlFlow<()>) -> ControlFlow<()> {
+        let blocks = &self.fluid.blocks;
+        let (mut covered, mut runs) = (Vec::new(), Vec::new());
+        for (b, lattice) in self.lattices().iter().enumerate() {
+            for (j, k) in lattice.rows() {
+                let own = lattice.row(j, k);
+                let (y, z) = (lattice.coord(1, j), lattice.coord(2, k));
+                covered.clear();
+                for earlier in &blocks[..b] {
+                    if let Some((lo, hi)) = earlier.shape.x_span(y, z) {
+                        covered.push(lattice.indices_within(own.clone(), lo, hi));
+                    }
+                }
+                subtract(own, &mut covered, &mut runs);
+                for xs in runs.drain(..) {
+                    visit(&Run { block: b, lattice, y, z, xs })?;
+                }
+            }
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+/// Consecutive kept points `xs` of one row of block `block`'s lattice, at height `y`, depth `z`.
+struct Run<'a> {
+    block: usize,
+    lattice: &'a Lattice,
+    y: f64,
+    z: f64,
+    xs: Range<i64>,
+}
+
+/// `own` minus the union of `covered` (each within `own`), as ascending runs appended to `out`.
+fn subtract(own: Range<i64>, covered: &mut [Range<i64>], out: &mut Vec<Range<i64>>) {
+    covered.sort_by_key(|r| r.start);
+    let mut next = own.start;
+    for c in covered.iter().filter(|c| !c.is_empty()) {
+        if c.start > next {
+            out.push(next..c.start);
+        }
+        next = next.max(c.end);
+    }
+    if next < own.end {
+        out.push(next..own.end);
+    }
+}
+
+/// The lattice one block fills: point (i, j, k) sits at origin + ((i, j, k) + offset) × spacing.
+struct Lattice {
+    origin: DVec3,
+    offset: f64,
+    spacing: f64,
+    extent: Extent,
+}
+
+enum Extent {
+    /// Indices 0..n per axis (n may be 0 for a block thinner than the spacing).
+    Box([i64; 3]),
+    /// Integer offsets with i² + j² + k² ≤ q2 = (radius / spacing)² (slightly widened), so every
+    /// index lies in −m..=m.
+    Sphere { q2: f64, m: i64 },
+}
+
+impl Lattice {
+    fn new(shape: &Shape, spacing: f64) -> Self {
+        match *shape {
+            Shape::Box { min, max } => {
+                let n = ((max - min) / spacing + LATTICE_SLACK).floor().to_array().map(|n| n.min(MAX_INDEX) as i64);
+                Lattice { origin: min, offset: 0.5, spacing, extent: Extent::Box(n) }
+            }
+            Shape::Sphere { center, radius } => {
+                let q2 = (radius / spacing).powi(2) * (1.0 + SPHERE_SLACK);
+                Lattice {
+                    origin: center,
+                    offset: 0.0,
+                    spacing,
+                    extent: Extent::Sphere { q2, m: floor_sqrt(q2).unwrap_or(0) },
+                }
+            }
+        }
+    }
+
+    fn coord(&self, axis: usize, i: i64) -> f64 {
+        self.origin[axis] + (i as f64 + self.offset) * self.spacing
+    }
+
+    /// (j, k) of every non-empty row, z outermost (spawn order). Only non-empty rows are
+    /// produced, so an early-stopping count of an absurdly fine lattice stops early.
+    fn rows(&self) -> Box<dyn Iterator<Item = (i64, i64)>> {
+        match self.extent {
+            Extent::Box([0, ..]) => Box::new(std::iter::empty()),
+            Extent::Box([_, ny, nz]) => Box::new((0..nz).flat_map(move |k| (0..ny).map(move |j| (j, k)))),
+            Extent::Sphere { q2, m } => Box::new((-m..=m).flat_map(move |k| {
+                let reach = floor_sqrt(q2 - square(k)).map_or(-1, |r| r.min(m));
+                (-reach..=reach).map(move |j| (j, k))
+            })),
+        }
+    }
+
+    /// The x indices of this lattice's own points on row (j, k) (one of `rows()`).
+    fn row(&self, j: i64, k: i64) -> Range<i64> {
+        match self.extent {
+            Extent::Box([nx, ..]) => 0..nx,
+            Extent::Sphere { q2, m } => {
+                let i = floor_sqrt(q2 - square(j) - square(k)).map_or(-1, |i| i.min(m));
+                -i..i + 1
+            }
+        }
+    }
+
+    /// The indices i in `own` whose x lies in [lo, hi]. Estimated by division, then settled by
+    /// comparing the actual coordinates, so the boundary test is exactly `lo <= x && x <= hi`.
+    fn indices_within(&self, own: Range<i64>, lo: f64, hi: f64) -> Range<i64> {
+        let x = |i: i64| self.coord(0, i);
+        let index_of = |v: f64| (v - self.origin.x) / self.spacing - self.offset;
+        let clamp = |t: f64| t.clamp(own.start as f64, own.end as f64) as i64;
+        let mut first = clamp(index_of(lo).ceil());
+        while first > own.start && x(first - 1) >= lo {
+            first -= 1;
+        }
+        while first < own.end && x(first) < lo {
+            first += 1;
+        }
+        let mut end = clamp(index_of(hi).floor() + 1.0);
+        while end < own.end && x(end) <= hi {
+            end += 1;
+        }
+        while end > first && x(end - 1) > hi {
+            end -= 1;
+        }
+        first..end.max(first)
+    }
+
+    /// Upper bound on the number of rows (f64: it may be astronomically large).
+    fn row_bound(&self) -> f64 {
+        match self.extent {
+            Extent::Box([_, ny, nz]) => ny as f64 * nz as f64,
+            Extent::Sphere { m, .. } => (2.0 * m as f64 + 1.0).powi(2),
+        }
+    }
+
+    /// Upper bound on the number of points.
+    fn point_bound(&self) -> f64 {
+        match self.extent {
+            Extent::Box([nx, ny, nz]) => nx as f64 * ny as f64 * nz as f64,
+            Extent::Sphere { m, .. } => (2.0 * m as f64 + 1.0).powi(3),
+        }
+    }
+}
+
+fn square(i: i64) -> f64 {
+    i as f64 * i as f64
+}
+
+/// Largest integer i ≥ 0 with i² ≤ x (None for x < 0), at most [`MAX_INDEX`]. While the squares
+/// are exact in f64 sqrt's rounding is fixed up, so sphere membership is the exact integer test.
+fn floor_sqrt(x: f64) -> Option<i64> {
+    if x < 0.0 {
+        return None;
+    }
+    let mut i = x.sqrt().floor().min(MAX_INDEX) as i64;
+    if x < EXACT_SQUARES {
+        while square(i + 1) <= x {
+            i += 1;
+        }
+        while square(i) > x {
+            i -= 1;
+        }
+    }
+    Some(i)
+}
+
+impl Shape {
+    /// The closed x-interval where the line through (·, y, z) is inside this shape, if any.
+    fn x_span(&self, y: f64, z: f64) -> Option<(f64, f64)> {
+        match *self {
+            Shape::Box { min, max } => (min.y <= y && y <= max.y && min.z <= z && z <= max.z).then_some((min.x, max.x)),
+            Shape::Sphere { center, radius } => {
+                let rest = radius * radius * (1.0 + SPHERE_SLACK) - (y - center.y).powi(2) - (z - center.z).powi(2);
+                (rest >= 0.0).then(|| (center.x - rest.sqrt(), center.x + rest.sqrt()))
+            }
+        }
+    }
+
+    fn volume(&self) -> f64 {
+        match *self {
+            Shape::Box { min, max } => (max - min).element_product(),
+            Shape::Sphere { radius, .. } => 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3),
+        }
+    }
+}
+
+/// The state of `spacing_for_count`: the closest count so far, and the spacings bracketing `n`.
+struct SpacingSearch {
+    target: usize,
+    best_spacing: f64,
+    best_error: usize,
+    /// Largest spacing seen that gives more than `target` particles.
+    too_many: Option<f64>,
+    /// Smallest spacing seen that gives fewer than `target` particles.
+    too_few: Option<f64>,
+}
+
+impl SpacingSearch {
+    fn new(target: usize) -> Self {
+        Self { target, best_spacing: f64::NAN, best_error: usize::MAX, too_many: None, too_few: None }
+    }
+
+    /// Notes one trial; true when it hit the target exactly.
+    fn record(&mut self, spacing: f64, count: usize) -> bool {
+        let error = count.abs_diff(self.target);
+        if error < self.best_error {
+            (self.best_spacing, self.best_error) = (spacing, error);
+        }
+        if count > self.target {
+            self.too_many = Some(self.too_many.map_or(spacing, |s| s.max(spacing)));
+        } else if count < self.target {
+            self.too_few = Some(self.too_few.map_or(spacing, |s| s.min(spacing)));
+        }
+        error == 0
+    }
+
+    /// Middle of the bracket, while it is still wider than rounding.
+    fn midpoint(&self) -> Option<f64> {
+        let (small, large) = (self.too_many?, self.too_few?);
+        (large - small > 1e-12 * large).then_some(0.5 * (small + large))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(blocks: &str, extra: &str) -> Scene {
+        let text = format!(
+            "end_time = 1\n[domain]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n[fluid]\nspacing = 0.02\n{extra}\n\
+             {blocks}\n[solver]\nmethod = \"wcsph\"\nsound_speed = 20\n"
+        );
+        Scene::from_toml_str(&text, "test.toml").unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    const BOX: &str = "[[fluid.blocks]]\nshape = \"box\"\nmin = [0, 0, 0]\nmax = [0.1, 0.1, 0.1]";
+
+    #[test]
+    fn box_lattice_starts_half_a_spacing_in_and_runs_x_fastest() {
+        let s = scene(BOX, "");
+        let p = s.spawn().positions;
+        assert_eq!(p.len(), 125);
+        assert!((p[0] - DVec3::splat(0.01)).length() < 1e-12);
+        assert!((p[1] - DVec3::new(0.03, 0.01, 0.01)).length() < 1e-12);
+        assert!((p[5] - DVec3::new(0.01, 0.03, 0.01)).length() < 1e-12);
+        assert!((p[25] - DVec3::new(0.01, 0.01, 0.03)).length() < 1e-12);
+    }
+
+    #[test]
+    fn sphere_row_widths_match_brute_force() {
+        let s = scene("[[fluid.blocks]]\nshape = \"sphere\"\ncenter = [0.5, 0.5, 0.5]\nradius = 0.1", "");
+        // Radius 5 spacings: count integer points with i² + j² + k² ≤ 25.
+        let brute = (-5i64..=5)
+            .flat_map(|i| (-5i64..=5).flat_map(move |j| (-5i64..=5).map(move |k| i * i + j * j + k * k)))
+            .filter(|&d| d <= 25)
+            .count();
+        assert_eq!(s.particle_count(), brute);
+        assert_eq!(s.spawn().positions.len(), brute);
+    }
+
+    #[test]
+    fn subtract_handles_overlapping_and_nested_cover() {
+        let mut out = Vec::new();
+        subtract(0..10, &mut [5..7, 2..3, 6..8, 9..10], &mut out);
+        assert_eq!(out, vec![0..2, 3..5, 8..9]);
+        out.clear();
+        subtract(0..4, &mut [1..2, 0..4], &mut out);
+        assert!(out.is_empty());
+    }
+
+    #[test]
+    fn indices_within_matches_the_coordinate_test() {
+        let lattice = Lattice::new(&Shape::Box { min: DVec3::ZERO, max: DVec3::ONE }, 0.1);
+        for (lo, hi) in [(0.05, 0.45), (0.0, 1.0), (0.3, 0.31), (-5.0, 0.05), (0.95, 9.0), (0.5, 0.4)] {
+            let expected: Vec<i64> =
+                (0..10).filter(|&i| lo <= lattice.coord(0, i) && lattice.coord(0, i) <= hi).collect();
+            let got: Vec<i64> = lattice.indices_within(0..10, lo, hi).collect();
+            assert_eq!(got, expected, "[{lo}, {hi}]");
+        }
+    }
+
+    #[test]
+    fn sound_speed_and_smoothing_length() {
+        let s = scene(BOX, "");
+        assert_eq!(s.sound_speed(), 20.0);
+        assert!((s.smoothing_length() - 0.04).abs() < 1e-15);
+        assert_eq!(s.dense_grid_dims(), [25, 25, 25]);
+        let mut sesph = s.clone();
+        sesph.solver.pressure = PressureLaw::Sesph { stiffness: 400.0 };
+        assert_eq!(sesph.sound_speed(), 20.0);
+    }
+
+    #[test]
+    fn seed_does_not_matter_without_jitter() {
+        assert_eq!(scene(BOX, "seed = 5").spawn(), scene(BOX, "seed = 6").spawn());
+    }
+
+    #[test]
+    fn absurd_spacings_are_counted_past_the_limit_quickly() {
+        let sphere = scene("[[fluid.blocks]]\nshape = \"sphere\"\ncenter = [0.5, 0.5, 0.5]\nradius = 0.1", "");
+        let boxed = scene(BOX, "");
+        for base in [sphere, boxed] {
+            for spacing in [1e-6, 1e-12, 1e-300] {
+                let fine = base.with_spacing(spacing);
+                assert!(fine.count_particles_up_to(MAX_PARTICLES) > MAX_PARTICLES, "{spacing}");
+                assert!(fine.check_spawn("t").unwrap_err().message.contains("up to about"), "{spacing}");
+            }
+        }
+    }
+
+    #[test]
+    fn with_particle_count_rejects_zero_and_over_limit() {
+        let s = scene(BOX, "");
+        assert!(s.with_particle_count(0).is_err());
+        assert!(s.with_particle_count(MAX_PARTICLES + 1).is_err());
+        assert_eq!(s.with_particle_count(125).unwrap().particle_count(), 125);
+    }
+}

@@ -1,0 +1,14 @@
+//! The simulation step on the GPU: one `World` owns the particle buffers, the scene-built
+//! pipelines and the step's state, and advances them with no CPU round trip per step.
+
+mod memory;
+pub mod params;
+pub mod plan;
+mod scan;
+pub mod sort;
+pub mod stats;
+mod world;
+
+pub use memory::{MemoryEstimate, SimError};
+pub use stats::FrameStats;
+pub use world::{GpuEvaluation, ParticleSnapshot, World};

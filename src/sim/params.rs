@@ -1,0 +1,216 @@
+//! Host mirrors of the GPU structs in shaders/common.wgsl, and their construction from a scene.
+//! Field order and padding follow WGSL's uniform layout rules (vec3 + scalar share 16 bytes).
+
+use crate::kernel::KernelKind;
+use crate::scene::{ForceField, GridKind, PressureLaw, Scene, StepMode};
+use bytemuck::{Pod, Zeroable};
+use std::f64::consts::PI;
+
+pub const MAX_FORCE_FIELDS: usize = 4;
+const FIELD_UNIFORM: u32 = 0;
+const FIELD_POINT: u32 = 1;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ForceFieldGpu {
+    pub vector: [f32; 4],
+    pub region_min: [f32; 4],
+    pub region_max: [f32; 4],
+    pub kind: u32,
+    pub _pad: [u32; 3],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct SimParams {
+    pub domain_min: [f32; 3],
+    pub h: f32,
+    pub domain_max: [f32; 3],
+    pub mass: f32,
+    pub gravity: [f32; 3],
+    pub rest_density: f32,
+    pub grid_dims: [u32; 3],
+    pub particle_count: u32,
+    pub inv_h: f32,
+    pub pressure_coefficient: f32,
+    pub sound_speed: f32,
+    pub dynamic_viscosity: f32,
+    pub kinematic_viscosity: f32,
+    pub artificial_alpha: f32,
+    pub restitution: f32,
+    pub friction: f32,
+    pub cfl: f32,
+    pub dt_min: f32,
+    pub dt_max: f32,
+    pub dt_fixed: f32,
+    pub target_time: f32,
+    pub hash_mask: u32,
+    pub field_count: u32,
+    pub kernel_w: f32,
+    pub kernel_dw: f32,
+    pub kernel_laplacian: f32,
+    pub _pad: [u32; 2],
+    pub fields: [ForceFieldGpu; MAX_FORCE_FIELDS],
+}
+
+/// The step's GPU-side state (shaders/common.wgsl `StepState`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct StepState {
+    pub dt: f32,
+    pub time: f32,
+    pub time_compensation: f32,
+    pub steps: u32,
+    pub max_speed_bits: u32,
+    pub max_acceleration_bits: u32,
+    pub wall_corrections: u32,
+    pub steps_below_dt_min: u32,
+    pub last_max_speed: f32,
+    pub last_max_acceleration: f32,
+    pub last_dt_bound: f32,
+    pub last_step_dt: f32,
+}
+
+impl StepState {
+    /// Simulated time including the compensation term of the Kahan sum.
+    pub fn time(&self) -> f64 {
+        self.time as f64 - self.time_compensation as f64
+    }
+}
+
+/// Normalisations of W, dW/dr and the viscosity weight in terms of q = r/h (shaders/kernels.wgsl).
+pub fn kernel_normalisation(kind: KernelKind, h: f64) -> [f64; 3] {
+    match kind {
+        KernelKind::Muller => [315.0 / (64.0 * PI * h.powi(3)), -45.0 / (PI * h.powi(4)), 45.0 / (PI * h.powi(5))],
+        KernelKind::CubicSpline => [8.0 / (PI * h.powi(3)), 8.0 / (PI * h.powi(4)), 0.0],
+        KernelKind::WendlandC2 => [21.0 / (2.0 * PI * h.powi(3)), 21.0 / (2.0 * PI * h.powi(4)), 0.0],
+    }
+}
+
+/// Size of the spatial-hash table for `n` particles: a power of two with room for every particle's
+/// cell, so that collisions stay rare.
+pub fn hash_table_size(n: u32) -> u32 {
+    (2 * n.max(1)).next_power_of_two().max(1024)
+}
+
+/// Number of distinct cell keys the grid produces (the counting sort's key range).
+pub fn key_count(scene: &Scene, n: u32) -> u32 {
+    match scene.domain.grid {
+        GridKind::Dense => scene.dense_grid_dims().iter().product(),
+        GridKind::Hash => hash_table_size(n),
+    }
+}
+
+fn vec3(v: glam::DVec3) -> [f32; 3] {
+    v.as_vec3().to_array()
+}
+
+fn field_gpu(field: &ForceField) -> ForceFieldGpu {
+    match field {
+        ForceField::Uniform { acceleration, region } => {
+            let (min, max, has_region) = match region {
+                Some((min, max)) => (vec3(*min), vec3(*max), 1.0),
+                None => ([0.0; 3], [0.0; 3], 0.0),
+            };
+            ForceFieldGpu {
+                vector: [acceleration.x as f32, acceleration.y as f32, acceleration.z as f32, 0.0],
+                region_min: [min[0], min[1], min[2], 0.0],
+                region_max: [max[0], max[1], max[2], has_region],
+                kind: FIELD_UNIFORM,
+                _pad: [0; 3],
+            }
+        }
+        ForceField::Point { center, strength, radius } => ForceFieldGpu {
+            vector: [center.x as f32, center.y as f32, center.z as f32, *strength as f32],
+            region_min: [0.0, 0.0, 0.0, *radius as f32],
+            region_max: [0.0; 4],
+            kind: FIELD_POINT,
+            _pad: [0; 3],
+        },
+    }
+}
+
+impl SimParams {
+    pub fn new(scene: &Scene, particle_count: u32) -> Self {
+        let h = scene.smoothing_length();
+        let rho0 = scene.fluid.rest_density;
+        let pressure_coefficient = match scene.solver.pressure {
+            PressureLaw::Sesph { stiffness } => stiffness,
+            PressureLaw::Wcsph { sound_speed } => rho0 * sound_speed * sound_speed / 7.0,
+        };
+        let [kernel_w, kernel_dw, kernel_laplacian] = kernel_normalisation(scene.solver.kernel, h);
+        let mut fields = [ForceFieldGpu::default(); MAX_FORCE_FIELDS];
+        for (slot, field) in fields.iter_mut().zip(&scene.forces.fields) {
+            *slot = field_gpu(field);
+        }
+        let dims = match scene.domain.grid {
+            GridKind::Dense => scene.dense_grid_dims(),
+            GridKind::Hash => [0; 3],
+        };
+        Self {
+            domain_min: vec3(scene.domain.min),
+            h: h as f32,
+            domain_max: vec3(scene.domain.max),
+            mass: scene.particle_mass() as f32,
+            gravity: vec3(scene.forces.gravity),
+            rest_density: rho0 as f32,
+            grid_dims: dims,
+            particle_count,
+            inv_h: (1.0 / h) as f32,
+            pressure_coefficient: pressure_coefficient as f32,
+            sound_speed: scene.sound_speed() as f32,
+            dynamic_viscosity: (scene.viscosity.kinematic * rho0) as f32,
+            kinematic_viscosity: scene.viscosity.kinematic as f32,
+            artificial_alpha: scene.viscosity.artificial as f32,
+            restitution: scene.domain.restitution as f32,
+            friction: scene.domain.friction as f32,
+            cfl: scene.time.cfl as f32,
+            dt_min: scene.time.dt_min as f32,
+            dt_max: scene.time.dt_max as f32,
+            dt_fixed: match scene.time.mode {
+                StepMode::Fixed { dt } => dt as f32,
+                StepMode::Adaptive => 0.0,
+            },
+            target_time: f32::MAX,
+            hash_mask: hash_table_size(particle_count) - 1,
+            field_count: scene.forces.fields.len().min(MAX_FORCE_FIELDS) as u32,
+            kernel_w: kernel_w as f32,
+            kernel_dw: kernel_dw as f32,
+            kernel_laplacian: kernel_laplacian as f32,
+            _pad: [0; 2],
+            fields,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layouts_match_the_wgsl_structs() {
+        assert_eq!(std::mem::size_of::<ForceFieldGpu>(), 64);
+        assert_eq!(std::mem::size_of::<SimParams>(), 400);
+        assert_eq!(std::mem::size_of::<StepState>(), 48);
+    }
+
+    #[test]
+    fn normalisations_reproduce_the_cpu_kernels() {
+        let h = 0.037;
+        for kind in KernelKind::ALL {
+            let cpu = kind.with_support(h);
+            let [w, dw, lap] = kernel_normalisation(kind, h);
+            let q: f64 = 0.3;
+            let (w_q, dw_q) = match kind {
+                KernelKind::Muller => (w * (1.0 - q * q).powi(3), dw * (1.0 - q).powi(2)),
+                KernelKind::CubicSpline => (w * (6.0 * (q.powi(3) - q * q) + 1.0), dw * 6.0 * (3.0 * q * q - 2.0 * q)),
+                KernelKind::WendlandC2 => (w * (1.0 - q).powi(4) * (1.0 + 4.0 * q), dw * -20.0 * q * (1.0 - q).powi(3)),
+            };
+            assert!((w_q / cpu.w(q * h) - 1.0).abs() < 1e-12, "{kind:?} W");
+            assert!((dw_q / cpu.dw(q * h) - 1.0).abs() < 1e-12, "{kind:?} dW");
+            if kind == KernelKind::Muller {
+                assert!((lap * (1.0 - q) / cpu.laplacian(q * h) - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+}

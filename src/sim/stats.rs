@@ -1,0 +1,106 @@
+//! Per-frame statistics of a run: what `tamshy run --stats` writes, one row per frame.
+
+use super::params::StepState;
+
+/// Partial sums the statistics pass writes per workgroup (shaders/statistics.wgsl).
+pub const PARTIAL_STRIDE: usize = 8;
+const KINETIC: usize = 0;
+const POTENTIAL: usize = 1;
+const DENSITY_ERROR_SUM: usize = 2;
+const DENSITY_ERROR_MAX: usize = 3;
+const MAX_SPEED: usize = 4;
+const NONFINITE: usize = 5;
+const OUTSIDE: usize = 6;
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameStats {
+    /// Simulated time (s).
+    pub time: f64,
+    /// dt of the last step that advanced time (s).
+    pub dt: f64,
+    /// Steps taken since the previous row.
+    pub substeps: u64,
+    /// Steps taken since the start.
+    pub steps: u64,
+    pub max_speed: f64,
+    /// Mean of ρ/ρ0 − 1 over all particles (negative at free surfaces, where neighbours are missing).
+    pub density_error_mean: f64,
+    /// Max of ρ/ρ0 − 1 (the compression).
+    pub density_error_max: f64,
+    pub kinetic_energy: f64,
+    /// Σ m (−g)·(x − domain min).
+    pub potential_energy: f64,
+    /// Particles put back on a wall since the previous row.
+    pub wall_corrections: u64,
+    /// Particles put back on a wall since the start.
+    pub wall_corrections_total: u64,
+    /// Particles with a NaN or infinite position, velocity or density.
+    pub nonfinite: u64,
+    /// Particles outside the domain box (always 0 unless something is broken).
+    pub outside: u64,
+    /// The last step's stability bound before clamping to [dt_min, dt_max].
+    pub dt_bound: f64,
+    /// Steps whose stability bound was below dt_min (they ran at dt_min) since the start.
+    pub steps_below_dt_min: u64,
+}
+
+impl FrameStats {
+    pub const CSV_HEADER: &'static str = "time,dt,substeps,steps,max_speed,density_error_mean,density_error_max,\
+kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,steps_below_dt_min";
+
+    /// Combines the GPU step state, the previous row's counters and the per-workgroup partials.
+    pub fn from_gpu(state: &StepState, previous: Option<&FrameStats>, partials: &[f32], particle_count: u32) -> Self {
+        let mut sums = [0.0f64; 7];
+        sums[DENSITY_ERROR_MAX] = f64::NEG_INFINITY;
+        for chunk in partials.chunks_exact(PARTIAL_STRIDE) {
+            for k in [KINETIC, POTENTIAL, DENSITY_ERROR_SUM, NONFINITE, OUTSIDE] {
+                sums[k] += chunk[k] as f64;
+            }
+            for k in [DENSITY_ERROR_MAX, MAX_SPEED] {
+                sums[k] = sums[k].max(chunk[k] as f64);
+            }
+        }
+        let steps = state.steps as u64;
+        let corrections = state.wall_corrections as u64;
+        let (previous_steps, previous_corrections) =
+            previous.map_or((0, 0), |p| (p.steps, p.wall_corrections_total));
+        let finite_count = (particle_count as f64 - sums[NONFINITE]).max(1.0);
+        Self {
+            time: state.time(),
+            dt: state.last_step_dt as f64,
+            substeps: steps - previous_steps,
+            steps,
+            max_speed: sums[MAX_SPEED],
+            density_error_mean: sums[DENSITY_ERROR_SUM] / finite_count,
+            density_error_max: if particle_count == 0 { 0.0 } else { sums[DENSITY_ERROR_MAX] },
+            kinetic_energy: sums[KINETIC],
+            potential_energy: sums[POTENTIAL],
+            wall_corrections: corrections - previous_corrections,
+            wall_corrections_total: corrections,
+            nonfinite: sums[NONFINITE] as u64,
+            outside: sums[OUTSIDE] as u64,
+            dt_bound: state.last_dt_bound as f64,
+            steps_below_dt_min: state.steps_below_dt_min as u64,
+        }
+    }
+
+    pub fn csv_row(&self) -> String {
+        format!(
+            "{:.6},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{}",
+            self.time,
+            self.dt,
+            self.substeps,
+            self.steps,
+            self.max_speed,
+            self.density_error_mean,
+            self.density_error_max,
+            self.kinetic_energy,
+            self.potential_energy,
+            self.wall_corrections,
+            self.nonfinite,
+            self.outside,
+            self.dt_bound,
+            self.steps_below_dt_min
+        )
+    }
+}

@@ -1,0 +1,90 @@
+//! The GPU counting sort and prefix scan against CPU results, on ordinary and adversarial inputs.
+
+mod common;
+
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use tamshy::sim::sort::{scan_on_gpu, sort_on_gpu};
+
+/// The CPU truth: a stable sort of indices by key.
+fn cpu_stable_sort(keys: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let mut order: Vec<u32> = (0..keys.len() as u32).collect();
+    order.sort_by_key(|&i| keys[i as usize]);
+    (order.iter().map(|&i| keys[i as usize]).collect(), order)
+}
+
+fn check(keys: &[u32], key_count: u32) {
+    let (gpu_keys, gpu_order) = sort_on_gpu(common::gpu(), keys, key_count);
+    let (cpu_keys, cpu_order) = cpu_stable_sort(keys);
+    assert_eq!(gpu_keys.len(), keys.len());
+    if let Some(p) = (0..keys.len()).find(|&p| gpu_keys[p] != cpu_keys[p] || gpu_order[p] != cpu_order[p]) {
+        panic!(
+            "n={} key_count={key_count}: first difference at {p}: gpu (key {}, index {}) vs cpu (key {}, index {})",
+            keys.len(),
+            gpu_keys[p],
+            gpu_order[p],
+            cpu_keys[p],
+            cpu_order[p]
+        );
+    }
+}
+
+fn random_keys(n: usize, key_count: u32, seed: u64) -> Vec<u32> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    (0..n).map(|_| rng.random_range(0..key_count)).collect()
+}
+
+#[test]
+fn random_keys_match_a_stable_cpu_sort() {
+    for (n, key_count) in [(1000, 50), (4096, 4096), (10_007, 1 << 18), (65_536, 1 << 24), (30_001, u32::MAX)] {
+        check(&random_keys(n, key_count, n as u64), key_count);
+    }
+}
+
+#[test]
+fn sorted_and_reversed_inputs() {
+    let sorted: Vec<u32> = (0..20_000).map(|i| i / 3).collect();
+    check(&sorted, 20_000);
+    let reversed: Vec<u32> = sorted.iter().rev().copied().collect();
+    check(&reversed, 20_000);
+}
+
+#[test]
+fn all_particles_in_one_cell() {
+    check(&vec![777; 50_000], 1 << 20);
+    check(&vec![0; 3000], 1);
+}
+
+#[test]
+fn mostly_empty_cells() {
+    // Two occupied cells out of 2^24, far apart: every other cell is empty.
+    let keys: Vec<u32> = (0..9999).map(|i| if i % 2 == 0 { 5 } else { (1 << 24) - 1 }).collect();
+    check(&keys, 1 << 24);
+}
+
+#[test]
+fn tiny_and_ragged_sizes() {
+    check(&[], 100);
+    check(&[42], 100);
+    for n in [2, 255, 256, 257, 511, 513, 1023] {
+        check(&random_keys(n, 300, 7 + n as u64), 300);
+    }
+}
+
+#[test]
+fn more_than_a_million_particles() {
+    check(&random_keys(1_100_003, 1 << 20, 99), 1 << 20);
+}
+
+#[test]
+fn prefix_scan_is_exact_at_every_level() {
+    for n in [0usize, 1, 511, 512, 513, 262_144, 262_145, (1 << 24) + 3] {
+        let data: Vec<u32> = (0..n as u32).map(|i| i.wrapping_mul(2_654_435_761) >> 29).collect();
+        let gpu = scan_on_gpu(common::gpu(), &data);
+        let mut running = 0u32;
+        for (i, (&value, &scanned)) in data.iter().zip(&gpu).enumerate() {
+            assert_eq!(scanned, running, "n={n}: exclusive sum wrong at {i}");
+            running = running.wrapping_add(value);
+        }
+    }
+}

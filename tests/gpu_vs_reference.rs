@@ -1,0 +1,182 @@
+//! Every GPU pass of the step against the f64 CPU reference (src/reference) on a jittered block
+//! of more than 10 000 particles: density and pressure for each kernel and pressure law, the
+//! accelerations with every force term on, momentum conservation of the internal forces, and one
+//! integration step with the walls.
+//!
+//! Errors are measured per particle and normalised by the largest reference magnitude of the
+//! quantity (a per-particle ratio is meaningless where forces cancel to ~0).
+
+mod common;
+
+use glam::DVec3;
+use tamshy::kernel::KernelKind;
+use tamshy::reference::{evaluate, ReferenceParams, ReferenceState};
+use tamshy::scene::Scene;
+use tamshy::sim::{GpuEvaluation, World};
+
+const TOLERANCE: f64 = 1e-4;
+
+fn block_scene(kernel: KernelKind, law: &str, extra: &str) -> Scene {
+    common::scene_from(&format!(
+        r#"
+        end_time = 1.0
+        [domain]
+        min = [0.0, 0.0, 0.0]
+        max = [0.6, 0.6, 0.6]
+        [fluid]
+        spacing = 0.022
+        jitter = 0.15
+        seed = 3
+        [[fluid.blocks]]
+        shape = "box"
+        min = [0.05, 0.0, 0.05]
+        max = [0.55, 0.5, 0.55]
+        velocity = [0.3, 0.0, -0.2]
+        [solver]
+        {law}
+        kernel = "{}"
+        support = 2.1
+        clamp_negative_pressure = false
+        {extra}
+        "#,
+        kernel.name()
+    ))
+}
+
+const SESPH: &str = "method = \"sesph\"\nstiffness = 800.0";
+const WCSPH: &str = "method = \"wcsph\"\nsound_speed = 30.0";
+const ALL_FORCES: &str = r#"
+        [viscosity]
+        kinematic = 2e-3
+        artificial = 0.1
+        [forces]
+        gravity = [0.0, -9.81, 0.0]
+        [[forces.fields]]
+        kind = "uniform"
+        acceleration = [1.5, 0.0, 0.0]
+        region_min = [0.0, 0.2, 0.0]
+        region_max = [0.6, 0.6, 0.3]
+        [[forces.fields]]
+        kind = "point"
+        center = [0.3, 0.25, 0.3]
+        strength = -4.0
+        radius = 0.15
+        "#;
+
+fn to_dvec3(v: &[[f32; 4]]) -> Vec<DVec3> {
+    v.iter().map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect()
+}
+
+fn reference_for(scene: &Scene) -> ReferenceParams {
+    ReferenceParams::from_scene(scene, scene.smoothing_length(), scene.particle_mass())
+}
+
+/// max_i |gpu_i − cpu_i| / max_i |cpu_i|
+fn normalised_error(gpu: impl Iterator<Item = f64>, cpu: &[f64]) -> f64 {
+    let scale = cpu.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+    gpu.zip(cpu).map(|(g, c)| (g - c).abs()).fold(0.0, f64::max) / scale
+}
+
+fn vector_error(gpu: &[DVec3], cpu: &[DVec3]) -> f64 {
+    let scale = cpu.iter().fold(0.0f64, |m, v| m.max(v.length())).max(f64::MIN_POSITIVE);
+    gpu.iter().zip(cpu).map(|(g, c)| (*g - *c).length()).fold(0.0, f64::max) / scale
+}
+
+/// Runs a few steps so velocities vary (viscosity has something to act on), then evaluates.
+fn gpu_evaluation(scene: &Scene, warmup_steps: u32) -> (World, GpuEvaluation) {
+    let mut world = World::new(common::gpu(), scene).unwrap_or_else(|e| panic!("{e}"));
+    assert!(world.particle_count() >= 10_000, "the block must have ≥ 10k particles");
+    world.step(warmup_steps);
+    let evaluation = world.evaluate();
+    (world, evaluation)
+}
+
+fn check_against_reference(kernel: KernelKind, law: &str, extra: &str) {
+    let scene = block_scene(kernel, law, extra);
+    let (_world, gpu) = gpu_evaluation(&scene, 3);
+    let params = reference_for(&scene);
+    let cpu = evaluate(&params, &to_dvec3(&gpu.position), &to_dvec3(&gpu.velocity));
+    let label = format!("{} / {}", kernel.name(), law.lines().next().unwrap_or(law));
+    let density_error = gpu
+        .density
+        .iter()
+        .zip(&cpu.density)
+        .map(|(&g, &c)| (g as f64 - c).abs() / c)
+        .fold(0.0, f64::max);
+    assert!(density_error <= TOLERANCE, "{label}: density relative error {density_error:e}");
+    let pressure_error = normalised_error(gpu.pressure.iter().map(|&p| p as f64), &cpu.pressure);
+    assert!(pressure_error <= TOLERANCE, "{label}: pressure error {pressure_error:e}");
+    let acceleration_error = vector_error(&to_dvec3(&gpu.acceleration), &cpu.acceleration);
+    assert!(acceleration_error <= TOLERANCE, "{label}: acceleration error {acceleration_error:e}");
+    eprintln!("{label}: density {density_error:.2e}, pressure {pressure_error:.2e}, acceleration {acceleration_error:.2e}");
+}
+
+#[test]
+fn muller_kernels_match_the_reference_for_both_pressure_laws() {
+    check_against_reference(KernelKind::Muller, SESPH, ALL_FORCES);
+    check_against_reference(KernelKind::Muller, WCSPH, ALL_FORCES);
+}
+
+#[test]
+fn cubic_spline_matches_the_reference_for_both_pressure_laws() {
+    check_against_reference(KernelKind::CubicSpline, SESPH, ALL_FORCES);
+    check_against_reference(KernelKind::CubicSpline, WCSPH, ALL_FORCES);
+}
+
+#[test]
+fn wendland_c2_matches_the_reference_for_both_pressure_laws() {
+    check_against_reference(KernelKind::WendlandC2, SESPH, ALL_FORCES);
+    check_against_reference(KernelKind::WendlandC2, WCSPH, ALL_FORCES);
+}
+
+#[test]
+fn clamped_pressure_and_the_hashed_grid_match_the_reference() {
+    let extra = format!("{ALL_FORCES}\n");
+    let text_scene = block_scene(KernelKind::Muller, WCSPH, &extra);
+    let mut scene = text_scene.clone();
+    scene.solver.clamp_negative_pressure = true;
+    scene.domain.grid = tamshy::scene::GridKind::Hash;
+    let (_world, gpu) = gpu_evaluation(&scene, 3);
+    let cpu = evaluate(&reference_for(&scene), &to_dvec3(&gpu.position), &to_dvec3(&gpu.velocity));
+    assert!(gpu.pressure.iter().all(|&p| p >= 0.0), "clamping leaves no negative pressure");
+    let error = vector_error(&to_dvec3(&gpu.acceleration), &cpu.acceleration);
+    assert!(error <= TOLERANCE, "hashed grid acceleration error {error:e}");
+}
+
+#[test]
+fn internal_forces_conserve_momentum() {
+    let no_external = "[viscosity]\nkinematic = 2e-3\nartificial = 0.1\n[forces]\ngravity = [0.0, 0.0, 0.0]";
+    for kernel in KernelKind::ALL {
+        let scene = block_scene(kernel, WCSPH, no_external);
+        let (world, gpu) = gpu_evaluation(&scene, 0);
+        let mass = world.params().mass as f64;
+        let forces: Vec<DVec3> = to_dvec3(&gpu.acceleration).into_iter().map(|a| a * mass).collect();
+        let net = forces.iter().copied().sum::<DVec3>().length();
+        let total: f64 = forces.iter().map(|f| f.length()).sum();
+        assert!(total > 0.0);
+        assert!(net / total < 1e-5, "{}: |Σ F| / Σ |F| = {:e}", kernel.name(), net / total);
+    }
+}
+
+#[test]
+fn one_step_integrates_like_the_reference() {
+    let scene = block_scene(KernelKind::Muller, WCSPH, ALL_FORCES);
+    let (mut world, gpu) = gpu_evaluation(&scene, 3);
+    world.step(1);
+    let dt = world.read_state().last_step_dt as f64;
+    let after = world.read_particles();
+    let mut reference = ReferenceState::new(to_dvec3(&gpu.position), to_dvec3(&gpu.velocity));
+    let report = reference.advance(&reference_for(&scene), &to_dvec3(&gpu.acceleration), dt);
+    // The step re-sorted the particles: match them by id.
+    let mut by_id = vec![usize::MAX; gpu.id.len()];
+    for (i, &id) in after.id.iter().enumerate() {
+        by_id[id as usize] = i;
+    }
+    let extent = 0.6;
+    for (k, &id) in gpu.id.iter().enumerate() {
+        let i = by_id[id as usize];
+        let x = DVec3::new(after.position[i][0] as f64, after.position[i][1] as f64, after.position[i][2] as f64);
+        assert!((x - reference.positions[k]).length() <= 1e-5 * extent, "particle {id} position");
+    }
+    assert!(report.dt == dt);
+}

@@ -1,0 +1,347 @@
+//! Scene files: one test per class of error (each checks that the message names the file, the key
+//! and the allowed range), and the spawn's counts, ordering, determinism and calibration.
+
+use glam::DVec3;
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use tamshy::scene::{Scene, SceneError, Shape};
+
+const FILE: &str = "base.toml";
+
+/// A small valid scene; each error test edits one line of it.
+const BASE: &str = r#"
+end_time = 1.0
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.5, 0.5]
+restitution = 0.0
+[fluid]
+spacing = 0.02
+[[fluid.blocks]]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.2, 0.2]
+[solver]
+method = "wcsph"
+sound_speed = 30.0
+support = 2.0
+"#;
+
+/// BASE with `from` replaced by `to` (which must occur, so a typo here cannot pass silently).
+fn edited(from: &str, to: &str) -> String {
+    assert!(BASE.contains(from), "BASE has no {from:?}");
+    BASE.replacen(from, to, 1)
+}
+
+fn error_of(text: &str) -> SceneError {
+    match Scene::from_toml_str(text, FILE) {
+        Ok(_) => panic!("expected an error for:\n{text}"),
+        Err(e) => e,
+    }
+}
+
+/// Asserts the error is for `key` and its Display names the file, the key and every `needle`.
+fn assert_error(e: &SceneError, key: &str, needles: &[&str]) {
+    let shown = e.to_string();
+    assert_eq!(e.file, FILE, "{shown}");
+    assert_eq!(e.key.as_deref(), Some(key), "{shown}");
+    assert!(shown.starts_with(&format!("{FILE}: {key}: ")), "{shown}");
+    for needle in needles {
+        assert!(shown.contains(needle), "{shown:?} does not mention {needle:?}");
+    }
+}
+
+fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes")
+}
+
+fn dam_break() -> Scene {
+    Scene::load(&scenes_dir().join("dam_break.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn base_scene_is_valid() {
+    Scene::from_toml_str(BASE, FILE).unwrap_or_else(|e| panic!("{e}"));
+}
+
+// ---- errors ---------------------------------------------------------------------------------
+
+#[test]
+fn unknown_top_level_key() {
+    let e = error_of(&format!("colour = \"blue\"\n{BASE}"));
+    assert_error(&e, "colour", &["unknown field `colour`", "line 1"]);
+}
+
+#[test]
+fn unknown_nested_key() {
+    let e = error_of(&edited("sound_speed = 30.0", "sound_speed = 30.0\nsound_sped = 3.0"));
+    assert_error(&e, "solver.sound_sped", &["unknown field `sound_sped`", "sound_speed"]);
+}
+
+#[test]
+fn unknown_key_in_a_block() {
+    let e = error_of(&edited("shape = \"box\"", "shape = \"box\"\ncolor = 1"));
+    assert_error(&e, "fluid.blocks[0].color", &["unknown field `color`"]);
+}
+
+#[test]
+fn wrong_type() {
+    let e = error_of(&edited("spacing = 0.02", "spacing = \"fine\""));
+    assert_error(&e, "fluid.spacing", &["invalid type: string \"fine\"", "f64"]);
+}
+
+#[test]
+fn unknown_enum_value_lists_the_choices() {
+    let e = error_of(&edited("method = \"wcsph\"", "method = \"pcisph\""));
+    assert_error(&e, "solver.method", &["pcisph", "sesph", "wcsph"]);
+}
+
+#[test]
+fn negative_spacing() {
+    let e = error_of(&edited("spacing = 0.02", "spacing = -0.01"));
+    assert_error(&e, "fluid.spacing", &["fluid.spacing = -0.01 is out of range: must be > 0 (metres)"]);
+}
+
+#[test]
+fn support_not_above_one() {
+    for support in ["1.0", "0.5", "0", "-2"] {
+        let e = error_of(&edited("support = 2.0", &format!("support = {support}")));
+        assert_error(
+            &e,
+            "solver.support",
+            &["out of range", "(1, 4]", "h = support * spacing", "must be > fluid.spacing"],
+        );
+    }
+    let e = error_of(&edited("support = 2.0", "support = 4.5"));
+    assert_error(&e, "solver.support", &["solver.support = 4.5 is out of range: must be in (1, 4]"]);
+}
+
+#[test]
+fn sound_speed_missing_for_wcsph() {
+    let e = error_of(&edited("sound_speed = 30.0", ""));
+    assert_error(&e, "solver.sound_speed", &["required", "wcsph", "> 0", "m/s"]);
+}
+
+#[test]
+fn stiffness_given_for_wcsph() {
+    let e = error_of(&edited("sound_speed = 30.0", "sound_speed = 30.0\nstiffness = 1000.0"));
+    assert_error(&e, "solver.stiffness", &["not allowed", "wcsph", "sesph"]);
+}
+
+#[test]
+fn stiffness_missing_for_sesph() {
+    let e = error_of(&edited("method = \"wcsph\"\nsound_speed = 30.0", "method = \"sesph\""));
+    assert_error(&e, "solver.stiffness", &["required", "sesph", "> 0", "m^2/s^2"]);
+}
+
+#[test]
+fn fluid_block_outside_the_domain() {
+    let e = error_of(&edited("max = [0.2, 0.2, 0.2]", "max = [0.2, 0.7, 0.2]"));
+    assert_error(&e, "fluid.blocks[0]", &["y-max face", "y = 0.7", "y range is [0, 0.5]"]);
+    let sphere = "shape = \"sphere\"\ncenter = [0.05, 0.2, 0.2]\nradius = 0.1";
+    let e = error_of(&edited("shape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.2]", sphere));
+    assert_error(&e, "fluid.blocks[0]", &["sphere", "x-min face", "x range is [0, 1]"]);
+}
+
+#[test]
+fn zero_particles() {
+    let e = error_of(&edited("spacing = 0.02", "spacing = 0.3"));
+    assert_error(&e, "fluid.spacing", &["spawns zero particles", "spacing 0.3 is larger than every fluid block"]);
+}
+
+#[test]
+fn too_many_particles() {
+    // 0.2³ / (2.5e-4)³ = 5.1e8 > 2^28; the hash grid keeps the dense-grid check out of the way.
+    let text = edited("spacing = 0.02", "spacing = 2.5e-4").replacen("restitution = 0.0", "grid = \"hash\"", 1);
+    let e = error_of(&text);
+    assert_error(&e, "fluid.spacing", &["512000000 particles", "2^28 = 268435456"]);
+}
+
+#[test]
+fn dense_grid_too_large() {
+    // h = 0.002 m over the 1 x 0.5 x 0.5 m box: 500 x 250 x 250 = 3.1e7 cells.
+    let e = error_of(&edited("spacing = 0.02", "spacing = 0.001"));
+    assert_error(&e, "domain.grid", &["500 x 250 x 250", "2^24 = 16777216", "grid = \"hash\"", "larger fluid.spacing"]);
+    let hashed = edited("spacing = 0.02", "spacing = 0.001").replacen("restitution = 0.0", "grid = \"hash\"", 1);
+    Scene::from_toml_str(&hashed, FILE).unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn non_finite_values() {
+    let e = error_of(&edited("end_time = 1.0", "end_time = nan"));
+    assert_error(&e, "end_time", &["end_time = NaN is not a finite number", "(0, 1000000]"]);
+    let e = error_of(&edited("max = [1.0, 0.5, 0.5]", "max = [1.0, inf, 0.5]"));
+    assert_error(&e, "domain.max", &["domain.max.y = inf is not a finite number"]);
+    let e = error_of(&edited("sound_speed = 30.0", "sound_speed = -inf"));
+    assert_error(&e, "solver.sound_speed", &["not a finite number", "must be > 0"]);
+}
+
+#[test]
+fn restitution_out_of_range() {
+    let e = error_of(&edited("restitution = 0.0", "restitution = 1.5"));
+    assert_error(&e, "domain.restitution", &["domain.restitution = 1.5 is out of range: must be in [0, 1]"]);
+}
+
+#[test]
+fn domain_max_not_above_min() {
+    let e = error_of(&edited("max = [1.0, 0.5, 0.5]", "max = [1.0, 0.0, 0.5]"));
+    assert_error(&e, "domain.max", &["domain.max.y = 0 is out of range: must be > domain.min.y = 0"]);
+}
+
+#[test]
+fn no_blocks() {
+    let text = edited("[[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.2]", "");
+    assert_error(&error_of(&text), "fluid.blocks", &["at least one"]);
+}
+
+#[test]
+fn missing_file() {
+    let path = scenes_dir().join("no_such_scene.toml");
+    let e = Scene::load(&path).unwrap_err();
+    let file = path.display().to_string();
+    assert_eq!((e.file.as_str(), e.key.as_deref()), (file.as_str(), None));
+    assert!(e.to_string().starts_with(&format!("{file}: cannot read {file}: ")), "{e}");
+}
+
+// ---- spawn ----------------------------------------------------------------------------------
+
+fn with_blocks(blocks: &str, fluid_extra: &str) -> Scene {
+    let text = edited(
+        "[[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.2]",
+        &format!("{fluid_extra}\n{blocks}"),
+    );
+    Scene::from_toml_str(&text, FILE).unwrap_or_else(|e| panic!("{e}"))
+}
+
+const SMALL_BOX: &str = "[[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.1, 0.1, 0.1]\n";
+const SPHERE: &str = "[[fluid.blocks]]\nshape = \"sphere\"\ncenter = [0.25, 0.25, 0.25]\nradius = 0.07\n";
+
+#[test]
+fn box_spawn_count_and_wall_distance() {
+    let scene = with_blocks(SMALL_BOX, "");
+    let particles = scene.spawn();
+    assert_eq!(scene.particle_count(), 125);
+    assert_eq!(particles.positions.len(), 125);
+    assert_eq!(particles.velocities, vec![DVec3::ZERO; 125]);
+    let (lo, hi) =
+        particles.positions.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    assert!((lo - DVec3::splat(0.01)).abs().max_element() < 1e-12, "{lo}");
+    assert!((hi - DVec3::splat(0.09)).abs().max_element() < 1e-12, "{hi}");
+}
+
+#[test]
+fn sphere_spawn_is_symmetric() {
+    let scene = with_blocks(SPHERE, "");
+    let positions = scene.spawn().positions;
+    assert_eq!(positions.len(), scene.particle_count());
+    let center = DVec3::splat(0.25);
+    let keys: HashSet<[i64; 3]> = positions.iter().map(|p| lattice_key(*p - center)).collect();
+    assert_eq!(keys.len(), positions.len());
+    for k in &keys {
+        for mirrored in [[-k[0], k[1], k[2]], [k[0], -k[1], k[2]], [k[0], k[1], -k[2]], [k[1], k[2], k[0]]] {
+            assert!(keys.contains(&mirrored), "{k:?} has no mirror {mirrored:?}");
+        }
+    }
+    // Radius 3.5 spacings: every integer offset with |offset| <= 3.5.
+    let brute = (-3i64..=3)
+        .flat_map(|i| (-3i64..=3).flat_map(move |j| (-3i64..=3).map(move |k| i * i + j * j + k * k)))
+        .filter(|&d| d as f64 <= 12.25)
+        .count();
+    assert_eq!(positions.len(), brute);
+}
+
+/// A position in units of 1e-9 m, for exact set comparisons.
+fn lattice_key(p: DVec3) -> [i64; 3] {
+    (p * 1e9).round().to_array().map(|c| c as i64)
+}
+
+#[test]
+fn overlapping_blocks_spawn_no_duplicates() {
+    // A sphere on the same lattice as the box (centre at a box lattice point), overlapping it,
+    // then a box that repeats the first: only the part outside earlier blocks is added.
+    let blocks = format!(
+        "{SMALL_BOX}[[fluid.blocks]]\nshape = \"sphere\"\ncenter = [0.09, 0.09, 0.09]\nradius = 0.06\n{SMALL_BOX}"
+    );
+    let scene = with_blocks(&blocks, "");
+    let positions = scene.spawn().positions;
+    assert_eq!(positions.len(), scene.particle_count());
+    let unique: HashSet<[i64; 3]> = positions.iter().map(|p| lattice_key(*p)).collect();
+    assert_eq!(unique.len(), positions.len(), "duplicate positions");
+    let sphere_alone =
+        with_blocks("[[fluid.blocks]]\nshape = \"sphere\"\ncenter = [0.09, 0.09, 0.09]\nradius = 0.06\n", "");
+    // The union is smaller than the sum, larger than either part.
+    assert!(positions.len() < 125 + sphere_alone.particle_count());
+    assert!(positions.len() > 125.max(sphere_alone.particle_count()));
+    // No point of a later block lies inside an earlier one.
+    let Shape::Box { min, max } = scene.fluid.blocks[0].shape else { unreachable!() };
+    let inside_first = positions.iter().filter(|p| p.cmpge(min).all() && p.cmple(max).all()).count();
+    assert_eq!(inside_first, 125);
+}
+
+#[test]
+fn jitter_is_deterministic_and_bounded() {
+    let jittered = |seed: u64| with_blocks(SMALL_BOX, &format!("jitter = 0.3\nseed = {seed}")).spawn().positions;
+    let lattice = with_blocks(SMALL_BOX, "").spawn().positions;
+    let (a, b, c) = (jittered(7), jittered(7), jittered(8));
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+    let bound = 0.3 * 0.02 + 1e-12;
+    let mut moved = 0;
+    for (p, q) in a.iter().zip(&lattice) {
+        assert!((*p - *q).abs().max_element() <= bound, "{p} vs {q}");
+        assert!(p.cmpge(DVec3::ZERO).all(), "{p} left the domain");
+        moved += usize::from(p != q);
+    }
+    assert_eq!(moved, a.len());
+}
+
+#[test]
+fn with_particle_count_lands_near_the_request() {
+    let scene = dam_break();
+    for n in [20_000usize, 100_000] {
+        let resized = scene.with_particle_count(n).unwrap_or_else(|e| panic!("{e}"));
+        let count = resized.particle_count();
+        assert!(count.abs_diff(n) as f64 <= 0.1 * n as f64, "asked {n}, got {count}");
+        assert_eq!(resized.spawn().positions.len(), count);
+        assert!((resized.smoothing_length() / resized.fluid.spacing - scene.solver.support).abs() < 1e-12);
+    }
+    assert!(scene.with_particle_count(0).is_err());
+}
+
+#[test]
+fn particle_mass_gives_rest_density_on_the_lattice() {
+    let base = dam_break();
+    for kernel in tamshy::kernel::KernelKind::ALL {
+        for support in [1.5, 2.0, 3.0] {
+            let mut scene = base.clone();
+            scene.solver.kernel = kernel;
+            scene.solver.support = support;
+            let (m, h, s) = (scene.particle_mass(), scene.smoothing_length(), scene.fluid.spacing);
+            let w = kernel.with_support(h);
+            // Density at the centre of a 9³ lattice (reach 4 > support), summed independently.
+            let mut density = 0.0;
+            for i in -4..=4 {
+                for j in -4..=4 {
+                    for k in -4..=4 {
+                        density += m * w.w(DVec3::new(i as f64, j as f64, k as f64).length() * s);
+                    }
+                }
+            }
+            let rel = (density - scene.fluid.rest_density).abs() / scene.fluid.rest_density;
+            assert!(rel < 1e-12, "{kernel:?} support {support}: density {density}");
+        }
+    }
+}
+
+#[test]
+fn bundled_scenes_have_the_documented_setup() {
+    let dam = dam_break();
+    assert_eq!(dam.particle_count(), 15 * 30 * 15);
+    assert_eq!(dam.sound_speed(), 35.0);
+    assert_eq!(dam.dense_grid_dims(), [30, 18, 8]);
+    let drop = Scene::load(&scenes_dir().join("drop.toml")).unwrap();
+    assert_eq!(drop.fluid.blocks.len(), 2);
+    let tank = Scene::load(&scenes_dir().join("hydrostatic.toml")).unwrap();
+    assert!((tank.sound_speed() - 1000f64.sqrt()).abs() < 1e-12);
+    assert_eq!(tank.particle_count(), 12 * 16 * 12);
+}
