@@ -1,7 +1,7 @@
 //! The `tamshy` command line.
 
 use crate::dump::DumpFormat;
-use crate::gpu::context::{describe_adapter, list_adapters};
+use crate::gpu::context::{backend_names, describe_adapter, list_adapters};
 use crate::gpu::{AdapterChoice, BackendChoice, GpuContext};
 use crate::runner::{self, Duration, RunOptions};
 use crate::scene::Scene;
@@ -149,9 +149,10 @@ fn run(gpu: &GpuArgs, args: &RunArgs) -> Result<()> {
 }
 
 fn adapters(gpu: &GpuArgs) -> Result<()> {
-    let (_instance, adapters) = list_adapters(&AdapterChoice { backend: gpu.backend, index: None });
+    let choice = AdapterChoice { backend: gpu.backend, index: None };
+    let (_instance, adapters) = list_adapters(&choice);
     if adapters.is_empty() {
-        bail!(crate::gpu::GpuError::NoAdapter { backends: format!("{:?}", gpu.backend) });
+        bail!(crate::gpu::GpuError::NoAdapter { backends: backend_names(&choice) });
     }
     for (index, adapter) in adapters.iter().enumerate() {
         let limits = adapter.limits();

@@ -101,8 +101,7 @@ impl Output {
     }
 }
 
-const TABLE_HEADER: &str =
-    "   time_s         dt substp max_speed  rho_err_mean rho_err_max   kinetic_J  walls   nan";
+const TABLE_HEADER: &str = "   time_s         dt substp max_speed  rho_err_mean rho_err_max   kinetic_J  walls   nan";
 
 pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
     let mut world = World::new(ctx, scene)?;

@@ -97,18 +97,16 @@ fn check_against_reference(kernel: KernelKind, law: &str, extra: &str) {
     let params = reference_for(&scene);
     let cpu = evaluate(&params, &to_dvec3(&gpu.position), &to_dvec3(&gpu.velocity));
     let label = format!("{} / {}", kernel.name(), law.lines().next().unwrap_or(law));
-    let density_error = gpu
-        .density
-        .iter()
-        .zip(&cpu.density)
-        .map(|(&g, &c)| (g as f64 - c).abs() / c)
-        .fold(0.0, f64::max);
+    let density_error =
+        gpu.density.iter().zip(&cpu.density).map(|(&g, &c)| (g as f64 - c).abs() / c).fold(0.0, f64::max);
     assert!(density_error <= TOLERANCE, "{label}: density relative error {density_error:e}");
     let pressure_error = normalised_error(gpu.pressure.iter().map(|&p| p as f64), &cpu.pressure);
     assert!(pressure_error <= TOLERANCE, "{label}: pressure error {pressure_error:e}");
     let acceleration_error = vector_error(&to_dvec3(&gpu.acceleration), &cpu.acceleration);
     assert!(acceleration_error <= TOLERANCE, "{label}: acceleration error {acceleration_error:e}");
-    eprintln!("{label}: density {density_error:.2e}, pressure {pressure_error:.2e}, acceleration {acceleration_error:.2e}");
+    eprintln!(
+        "{label}: density {density_error:.2e}, pressure {pressure_error:.2e}, acceleration {acceleration_error:.2e}"
+    );
 }
 
 #[test]
@@ -136,11 +134,27 @@ fn clamped_pressure_and_the_hashed_grid_match_the_reference() {
     let mut scene = text_scene.clone();
     scene.solver.clamp_negative_pressure = true;
     scene.domain.grid = tamshy::scene::GridKind::Hash;
-    let (_world, gpu) = gpu_evaluation(&scene, 3);
+    let (world, gpu) = gpu_evaluation(&scene, 3);
+    let collisions = hash_collisions(&gpu.position, world.params().inv_h, world.params().hash_mask);
+    assert!(collisions > 0, "the block must exercise cells that share a hash bucket");
     let cpu = evaluate(&reference_for(&scene), &to_dvec3(&gpu.position), &to_dvec3(&gpu.velocity));
     assert!(gpu.pressure.iter().all(|&p| p >= 0.0), "clamping leaves no negative pressure");
     let error = vector_error(&to_dvec3(&gpu.acceleration), &cpu.acceleration);
     assert!(error <= TOLERANCE, "hashed grid acceleration error {error:e}");
+}
+
+/// Occupied cells whose hash bucket (shaders/grid.wgsl) also holds another occupied cell.
+fn hash_collisions(positions: &[[f32; 4]], inv_h: f32, mask: u32) -> usize {
+    use std::collections::{HashMap, HashSet};
+    let cells: HashSet<[i32; 3]> = positions.iter().map(|p| [0, 1, 2].map(|k| (p[k] * inv_h).floor() as i32)).collect();
+    let mut buckets: HashMap<u32, usize> = HashMap::new();
+    for c in &cells {
+        let u = c.map(|v| v as u32);
+        let key =
+            (u[0].wrapping_mul(73_856_093) ^ u[1].wrapping_mul(19_349_663) ^ u[2].wrapping_mul(83_492_791)) & mask;
+        *buckets.entry(key).or_default() += 1;
+    }
+    buckets.values().filter(|&&count| count > 1).sum()
 }
 
 #[test]

@@ -48,10 +48,9 @@ impl fmt::Display for GpuError {
                  DX12 or OpenGL driver. On Linux without a GPU, install Mesa's software Vulkan \
                  driver: `apt-get install mesa-vulkan-drivers libvulkan1`"
             ),
-            GpuError::BadIndex { index, available } => write!(
-                f,
-                "--adapter {index} does not exist: {available} adapter(s) found (see `tamshy adapters`)"
-            ),
+            GpuError::BadIndex { index, available } => {
+                write!(f, "--adapter {index} does not exist: {available} adapter(s) found (see `tamshy adapters`)")
+            }
             GpuError::Device(message) => write!(f, "could not create a GPU device: {message}"),
         }
     }
@@ -68,6 +67,14 @@ pub struct GpuContext {
     pub info: wgpu::AdapterInfo,
     pub limits: wgpu::Limits,
     pub features: wgpu::Features,
+}
+
+/// The backends a choice covers, named for messages.
+pub fn backend_names(choice: &AdapterChoice) -> String {
+    match choice.backend {
+        Some(backend) => format!("{backend:?}").to_lowercase(),
+        None => "all available".to_string(),
+    }
 }
 
 fn backends_for(choice: &AdapterChoice) -> wgpu::Backends {
@@ -115,9 +122,9 @@ impl GpuContext {
         let available = adapters.len();
         let adapter = match choice.index {
             Some(index) => adapters.into_iter().nth(index).ok_or(GpuError::BadIndex { index, available })?,
-            None => adapters.into_iter().next().ok_or_else(|| GpuError::NoAdapter {
-                backends: format!("{:?}", backends_for(choice)),
-            })?,
+            None => {
+                adapters.into_iter().next().ok_or_else(|| GpuError::NoAdapter { backends: backend_names(choice) })?
+            }
         };
         Self::from_adapter(instance, adapter)
     }

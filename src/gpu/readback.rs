@@ -4,7 +4,13 @@
 use std::sync::{Arc, Mutex};
 
 /// Reads `size` bytes of `source` from `offset`, waiting for the GPU.
-pub fn read_buffer(device: &wgpu::Device, queue: &wgpu::Queue, source: &wgpu::Buffer, offset: u64, size: u64) -> Vec<u8> {
+pub fn read_buffer(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    source: &wgpu::Buffer,
+    offset: u64,
+    size: u64,
+) -> Vec<u8> {
     if size == 0 {
         return Vec::new();
     }
@@ -15,7 +21,12 @@ pub fn read_buffer(device: &wgpu::Device, queue: &wgpu::Queue, source: &wgpu::Bu
     map_blocking(device, &staging)
 }
 
-pub fn read_pod<T: bytemuck::Pod>(device: &wgpu::Device, queue: &wgpu::Queue, source: &wgpu::Buffer, count: usize) -> Vec<T> {
+pub fn read_pod<T: bytemuck::Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    source: &wgpu::Buffer,
+    count: usize,
+) -> Vec<T> {
     let bytes = read_buffer(device, queue, source, 0, (count * std::mem::size_of::<T>()) as u64);
     bytemuck::pod_collect_to_vec(&bytes)
 }
@@ -58,7 +69,13 @@ impl AsyncReadback {
 
     /// Records a copy of `size` bytes of `source` to `staging_offset`; call `start` after submitting
     /// the encoder. Must not be called while a read is in flight.
-    pub fn record_copy(&self, encoder: &mut wgpu::CommandEncoder, source: &wgpu::Buffer, size: u64, staging_offset: u64) {
+    pub fn record_copy(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        source: &wgpu::Buffer,
+        size: u64,
+        staging_offset: u64,
+    ) {
         assert!(!self.in_flight && staging_offset + size <= self.size, "readback copy out of range or in flight");
         encoder.copy_buffer_to_buffer(source, 0, &self.staging, staging_offset, size);
     }

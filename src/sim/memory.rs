@@ -25,7 +25,8 @@ impl MemoryEstimate {
         let n = particles as u64;
         let grid_bytes = key_count(scene, particles) as u64 * 4;
         let vec4_bytes = n * 16;
-        let largest_binding = if grid_bytes > vec4_bytes { ("cell_start", grid_bytes) } else { ("position", vec4_bytes) };
+        let largest_binding =
+            if grid_bytes > vec4_bytes { ("cell_start", grid_bytes) } else { ("position", vec4_bytes) };
         Self {
             particles,
             total_bytes: n * BYTES_PER_PARTICLE + grid_bytes,
@@ -40,7 +41,12 @@ impl MemoryEstimate {
         let (name, bytes) = self.largest_binding;
         let binding_limit = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
         if bytes > binding_limit {
-            return Err(SimError::TooLarge { estimate: self.clone(), buffer: name, buffer_bytes: bytes, limit: binding_limit });
+            return Err(SimError::TooLarge {
+                estimate: self.clone(),
+                buffer: name,
+                buffer_bytes: bytes,
+                limit: binding_limit,
+            });
         }
         Ok(())
     }

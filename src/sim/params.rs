@@ -6,7 +6,7 @@ use crate::scene::{ForceField, GridKind, PressureLaw, Scene, StepMode};
 use bytemuck::{Pod, Zeroable};
 use std::f64::consts::PI;
 
-pub const MAX_FORCE_FIELDS: usize = 4;
+pub use crate::scene::MAX_FORCE_FIELDS;
 const FIELD_UNIFORM: u32 = 0;
 const FIELD_POINT: u32 = 1;
 

@@ -55,8 +55,12 @@ impl CountingSort {
         let values = [0, 1].map(|_| storage_buffer(device, "sort values", n as u64 * 4));
         let histogram_len = blocks * (1 << DIGIT_BITS);
         let digit_histogram = storage_buffer(device, "digit histogram", histogram_len as u64 * 4);
-        let histogram_kernel =
-            ComputeKernel::new(device, "radix histogram", &compose(&["common", "radix_histogram"], &Flags::new()), "main");
+        let histogram_kernel = ComputeKernel::new(
+            device,
+            "radix histogram",
+            &compose(&["common", "radix_histogram"], &Flags::new()),
+            "main",
+        );
         let scatter_kernel =
             ComputeKernel::new(device, "radix scatter", &compose(&["common", "radix_scatter"], &Flags::new()), "main");
         let scan = PrefixScan::new(device, &digit_histogram, histogram_len);
@@ -70,10 +74,8 @@ impl CountingSort {
                     &SortConfig { n, shift: p * DIGIT_BITS, num_blocks: blocks, _pad: 0 },
                 );
                 let histogram_group = histogram_kernel.bind(device, &[&config, &keys[src], &digit_histogram]);
-                let scatter_group = scatter_kernel.bind(
-                    device,
-                    &[&config, &keys[src], &values[src], &digit_histogram, &keys[dst], &values[dst]],
-                );
+                let scatter_group = scatter_kernel
+                    .bind(device, &[&config, &keys[src], &values[src], &digit_histogram, &keys[dst], &values[dst]]);
                 DigitPass { histogram_group, scatter_group, _config: config }
             })
             .collect();

@@ -62,8 +62,7 @@ kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,step
         }
         let steps = state.steps as u64;
         let corrections = state.wall_corrections as u64;
-        let (previous_steps, previous_corrections) =
-            previous.map_or((0, 0), |p| (p.steps, p.wall_corrections_total));
+        let (previous_steps, previous_corrections) = previous.map_or((0, 0), |p| (p.steps, p.wall_corrections_total));
         let finite_count = (particle_count as f64 - sums[NONFINITE]).max(1.0);
         Self {
             time: state.time(),

@@ -101,10 +101,10 @@ impl World {
     /// Builds the step for `scene`: spawns its particles, checks the memory they need against the
     /// adapter, allocates the buffers and compiles only the passes and terms the scene uses.
     pub fn new(ctx: &GpuContext, scene: &Scene) -> Result<Self, SimError> {
-        let initial = scene.spawn();
-        let particle_count = initial.positions.len() as u32;
+        let particle_count = scene.particle_count() as u32;
         let memory = MemoryEstimate::new(scene, particle_count);
         memory.check(&ctx.limits)?;
+        let initial = scene.spawn();
         let device = ctx.device.clone();
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let params = SimParams::new(scene, particle_count);
@@ -115,10 +115,8 @@ impl World {
         let ids: Vec<u32> = (0..particle_count).collect();
         upload(&buffers.particle_id, bytemuck::cast_slice(&ids));
         let sort = CountingSort::new(&device, particle_count, key_count(scene, particle_count));
-        let statistics_readback = AsyncReadback::new(
-            &device,
-            std::mem::size_of::<StepState>() as u64 + buffers.statistics_partials.size(),
-        );
+        let statistics_readback =
+            AsyncReadback::new(&device, std::mem::size_of::<StepState>() as u64 + buffers.statistics_partials.size());
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(SimError::OutOfMemory { estimate: memory, message: error.to_string() });
         }
@@ -131,7 +129,8 @@ impl World {
             let group = kernel.bind(&device, bindings);
             BoundPass { kernel, group, size }
         };
-        let cell_key = pass("cell_key", &[&b.params, &b.position, sort.input_keys(), sort.input_values()], per_particle);
+        let cell_key =
+            pass("cell_key", &[&b.params, &b.position, sort.input_keys(), sort.input_values()], per_particle);
         let reorder = pass(
             "reorder",
             &[
@@ -299,7 +298,8 @@ impl World {
         if self.particle_count == 0 || steps == 0 {
             return;
         }
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("sph steps"), timestamp_writes: None });
+        let mut pass = encoder
+            .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("sph steps"), timestamp_writes: None });
         for _ in 0..steps {
             self.encode_neighbour_passes(&mut pass);
             self.timestep.encode(&mut pass);
@@ -425,7 +425,9 @@ impl World {
             self.encode_neighbour_passes(&mut pass);
         }
         let b = &self.buffers;
-        for (sorted, current) in [(&b.sorted_position, &b.position), (&b.sorted_velocity, &b.velocity), (&b.sorted_id, &b.particle_id)] {
+        for (sorted, current) in
+            [(&b.sorted_position, &b.position), (&b.sorted_velocity, &b.velocity), (&b.sorted_id, &b.particle_id)]
+        {
             encoder.copy_buffer_to_buffer(sorted, 0, current, 0, None);
         }
         self.queue.submit([encoder.finish()]);

@@ -1,0 +1,106 @@
+//! The `tamshy` binary as a user runs it: headless runs write statistics and dumps, and bad input
+//! (no adapter, a bad scene) ends with a clear message and a non-zero exit, never a panic.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn tamshy(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tamshy")).args(args).output().expect("the tamshy binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tamshy-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn assert_clean_failure(output: &Output, expected: &[&str]) {
+    let err = stderr(output);
+    assert!(!output.status.success(), "expected a failure, got success; stderr: {err}");
+    assert!(!err.contains("panicked"), "a panic instead of a message: {err}");
+    for text in expected {
+        assert!(err.contains(text), "message lacks `{text}`: {err}");
+    }
+}
+
+#[test]
+fn run_writes_statistics_and_dumps() {
+    let dir = temp_dir("run");
+    let stats = dir.join("stats.csv");
+    let dumps = dir.join("dumps");
+    let output = tamshy(&[
+        "run",
+        "hydrostatic",
+        "--particles",
+        "800",
+        "--steps",
+        "30",
+        "--stats",
+        stats.to_str().unwrap(),
+        "--dump",
+        dumps.to_str().unwrap(),
+        "--every",
+        "2",
+        "--format",
+        "bin",
+    ]);
+    assert!(output.status.success(), "run failed: {}", stderr(&output));
+    let csv = std::fs::read_to_string(&stats).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap(), tamshy::sim::FrameStats::CSV_HEADER);
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 4, "initial row + one per 10 steps");
+    assert!(rows.last().unwrap().split(',').nth(3) == Some("30"), "30 steps recorded: {}", rows.last().unwrap());
+    let frames: Vec<_> = std::fs::read_dir(&dumps).unwrap().map(|e| e.unwrap().path()).collect();
+    assert_eq!(frames.len(), 2, "frames 0 and 2 dumped: {frames:?}");
+    let bytes = std::fs::read(dumps.join("frame_000002.bin")).unwrap();
+    assert_eq!(&bytes[..8], tamshy::dump::MAGIC);
+    let count = u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize;
+    assert_eq!(bytes.len(), 32 + 32 * count);
+    let first_id = u32::from_le_bytes(bytes[32..36].try_into().unwrap());
+    assert_eq!(first_id, 0, "records are in id order");
+}
+
+#[test]
+fn csv_dump_has_a_header_and_a_row_per_particle() {
+    let dir = temp_dir("csv");
+    let output = tamshy(&["run", "drop", "--particles", "600", "--steps", "10", "--dump", dir.to_str().unwrap()]);
+    assert!(output.status.success(), "run failed: {}", stderr(&output));
+    let text = std::fs::read_to_string(dir.join("frame_000001.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("id,x,y,z,vx,vy,vz,density"));
+    let rows = lines.count();
+    assert!(rows > 400, "{rows} particles dumped");
+}
+
+#[test]
+fn a_missing_adapter_says_what_to_install() {
+    // No Metal adapter exists on Linux (nor DX12): the same path as a machine with no driver.
+    let backend = if cfg!(target_os = "macos") { "dx12" } else { "metal" };
+    let output = tamshy(&["--backend", backend, "run", "hydrostatic", "--steps", "1"]);
+    assert_clean_failure(&output, &["no GPU adapter found", "mesa-vulkan-drivers"]);
+    let output = tamshy(&["--backend", backend, "adapters"]);
+    assert_clean_failure(&output, &["no GPU adapter found"]);
+}
+
+#[test]
+fn a_bad_scene_names_file_and_key() {
+    let dir = temp_dir("bad");
+    let path = dir.join("broken.toml");
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/hydrostatic.toml"))
+        .unwrap()
+        .replacen("spacing = 0.025", "spacing = -0.025", 1);
+    assert!(text.contains("spacing = -0.025"));
+    std::fs::write(&path, text).unwrap();
+    let output = tamshy(&["run", path.to_str().unwrap()]);
+    assert_clean_failure(&output, &["broken.toml", "fluid.spacing", "> 0"]);
+    let output = tamshy(&["run", "no_such_scene"]);
+    assert_clean_failure(&output, &["no_such_scene", "cannot read"]);
+    let output = tamshy(&["run", "hydrostatic", "--time=-1"]);
+    assert_clean_failure(&output, &["--time"]);
+}

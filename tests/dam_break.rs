@@ -1,0 +1,60 @@
+//! The default dam break, scaled down for CI: one second of simulated time stays finite, keeps
+//! every particle in the box, never steps past the stability bounds, and is bit-reproducible.
+
+mod common;
+
+use tamshy::scene::Scene;
+use tamshy::sim::{ParticleSnapshot, World};
+
+const FRAME: f64 = 0.05;
+
+fn scene() -> Scene {
+    common::load_scene("dam_break.toml").with_particle_count(2000).unwrap()
+}
+
+/// Runs one simulated second frame by frame, checking each frame, and returns the final state.
+fn run_one_second(scene: &Scene) -> ParticleSnapshot {
+    let mut world = World::new(common::gpu(), scene).unwrap();
+    let h = scene.smoothing_length();
+    let c0 = scene.sound_speed();
+    let frames = (1.0 / FRAME).round() as u32;
+    for frame in 1..=frames {
+        let state = world.advance_to(frame as f64 * FRAME);
+        let dt = state.last_step_dt as f64;
+        let v_max = state.last_max_speed as f64;
+        let a_max = state.last_max_acceleration as f64;
+        let mut bound = scene.time.cfl * h / (c0 + v_max);
+        if a_max > 0.0 {
+            bound = bound.min(0.25 * (h / a_max).sqrt());
+        }
+        // The frame's last step may be shortened to land on the frame time, never lengthened.
+        assert!(dt > 0.0 && dt <= bound * (1.0 + 1e-5), "frame {frame}: dt {dt:e} exceeds the bound {bound:e}");
+        assert!(dt <= scene.time.dt_max as f64 * (1.0 + 1e-6));
+        assert_eq!(state.steps_below_dt_min, 0, "the bound never fell below dt_min");
+        let stats = world.statistics();
+        assert_eq!(stats.nonfinite, 0, "frame {frame}: non-finite particles");
+        assert_eq!(stats.outside, 0, "frame {frame}: particles outside the box");
+    }
+    let snapshot = world.read_particles();
+    assert!((snapshot.time - 1.0).abs() < 1e-5, "ran to t = {}", snapshot.time);
+    snapshot
+}
+
+#[test]
+fn one_second_of_dam_break_is_stable_bounded_and_reproducible() {
+    let scene = scene();
+    let first = run_one_second(&scene);
+    let (min, max) = (scene.domain.min.as_vec3(), scene.domain.max.as_vec3());
+    for p in &first.position {
+        for k in 0..3 {
+            assert!(p[k].is_finite() && p[k] >= min[k] && p[k] <= max[k], "particle outside the box: {p:?}");
+        }
+    }
+    // The column has collapsed: the front has run well past the initial column width.
+    let front = first.position.iter().map(|p| p[0]).fold(0.0f32, f32::max);
+    assert!(front > 2.0 * 0.3, "front at {front} m after 1 s");
+    let second = run_one_second(&scene);
+    assert_eq!(first.id, second.id, "particle order differs between runs");
+    let bits = |s: &ParticleSnapshot| s.position.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert!(bits(&first) == bits(&second), "positions are not bit-identical between runs");
+}
