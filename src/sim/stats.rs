@@ -23,6 +23,8 @@ pub struct FrameStats {
     /// Steps taken since the start.
     pub steps: u64,
     pub max_speed: f64,
+    /// Largest acceleration magnitude of the last step (m/s²), which drives its force dt bound.
+    pub max_acceleration: f64,
     /// Mean of ρ/ρ0 − 1 over all particles (negative at free surfaces, where neighbours are missing).
     pub density_error_mean: f64,
     /// Max of ρ/ρ0 − 1 (the compression).
@@ -45,7 +47,7 @@ pub struct FrameStats {
 }
 
 impl FrameStats {
-    pub const CSV_HEADER: &'static str = "time,dt,substeps,steps,max_speed,density_error_mean,density_error_max,\
+    pub const CSV_HEADER: &'static str = "time,dt,substeps,steps,max_speed,max_acceleration,density_error_mean,density_error_max,\
 kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,steps_below_dt_min";
 
     /// Combines the GPU step state, the previous row's counters and the per-workgroup partials.
@@ -70,6 +72,7 @@ kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,step
             substeps: steps - previous_steps,
             steps,
             max_speed: sums[MAX_SPEED],
+            max_acceleration: state.last_max_acceleration as f64,
             density_error_mean: sums[DENSITY_ERROR_SUM] / finite_count,
             density_error_max: if particle_count == 0 { 0.0 } else { sums[DENSITY_ERROR_MAX] },
             kinetic_energy: sums[KINETIC],
@@ -85,12 +88,13 @@ kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,step
 
     pub fn csv_row(&self) -> String {
         format!(
-            "{:.6},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{}",
+            "{:.6},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{}",
             self.time,
             self.dt,
             self.substeps,
             self.steps,
             self.max_speed,
+            self.max_acceleration,
             self.density_error_mean,
             self.density_error_max,
             self.kinetic_energy,
