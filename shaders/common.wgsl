@@ -71,7 +71,8 @@ struct StepState {
     last_max_acceleration: f32,
     // the stability bound before clamping to [dt_min, dt_max]
     last_dt_bound: f32,
-    // dt of the last step that advanced time (dt is 0 once a target time is reached)
+    // dt the controller chose for the last step that advanced time, before that step was
+    // shortened to land on the target time (dt is 0 once the target is reached)
     last_step_dt: f32,
 }
 

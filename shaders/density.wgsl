@@ -1,9 +1,10 @@
 // Density and pressure (fused: pressure needs only the particle's own density).
-// rho_i = sum_j m W_ij over all j within h, i included (seed eq. 2), then the equation of state:
+// rho_i = sum_j m W_ij over all j within h, i included (seed eq. 2), plus rho0 times the kernel
+// fraction beyond the box walls (walls.wgsl), then the equation of state:
 //   EOS_TAIT:  p = B ((rho / rho0)^7 - 1)   (WCSPH)
 //   otherwise: p = k (rho - rho0)           (the seed's SESPH law)
 //   CLAMP_NEGATIVE_PRESSURE: p = max(p, 0)  (no tensile attraction at the free surface)
-// in:  params, sorted_position, sorted_key, cell_start
+// in:  params, sorted_position, sorted_key, cell_start, wall_table
 // out: density, pressure (sorted order)
 
 @group(0) @binding(0) var<uniform> params: SimParams;
@@ -12,6 +13,7 @@
 @group(0) @binding(3) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(4) var<storage, read_write> density: array<f32>;
 @group(0) @binding(5) var<storage, read_write> pressure: array<f32>;
+@group(0) @binding(6) var<storage, read> wall_table: array<vec2<f32>>;
 
 var<private> kernel_sum: f32;
 
@@ -42,8 +44,9 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         return;
     }
     kernel_sum = 0.0;
-    visit_neighbours(i, sorted_position[i].xyz);
-    let rho = params.mass * kernel_sum;
+    let x_i = sorted_position[i].xyz;
+    visit_neighbours(i, x_i);
+    let rho = params.mass * kernel_sum + params.rest_density * wall_density_fraction(x_i);
     density[i] = rho;
     pressure[i] = equation_of_state(rho);
 }

@@ -2,9 +2,11 @@
 //   pressure (seed eq. 4 / rho_i):  a_i -= (1/rho_i) sum_j m (p_i + p_j) / (2 rho_j) grad W_ij
 //   VISCOSITY_LAPLACIAN (eq. 6):    a_i += (mu/rho_i) sum_j m (v_j - v_i) / rho_j L(r_ij)
 //   VISCOSITY_ARTIFICIAL (Monaghan): a_i -= sum_j m Pi_ij grad W_ij, Pi_ij for approaching pairs
+//   walls (walls.wgsl):             a_i += (p_i / rho_i) sum_walls Gamma(d) n
 //   gravity, and FORCE_FIELDS: the scene's uniform and point fields
 // Pairs closer than 1e-6 h are skipped (their direction is undefined); they still count in density.
-// in:  params, sorted_position, sorted_velocity, sorted_key, cell_start, density, pressure
+// in:  params, sorted_position, sorted_velocity, sorted_key, cell_start, density, pressure,
+//      wall_table
 // out: acceleration (sorted order); state.max_speed_bits, state.max_acceleration_bits (atomicMax
 //      of non-negative f32 bit patterns, which order like the floats)
 
@@ -17,6 +19,7 @@
 @group(0) @binding(6) var<storage, read> pressure: array<f32>;
 @group(0) @binding(7) var<storage, read_write> acceleration: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read_write> state: StepState;
+@group(0) @binding(9) var<storage, read> wall_table: array<vec2<f32>>;
 
 var<private> v_i: vec3<f32>;
 var<private> rho_i: f32;
@@ -92,7 +95,7 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
     artificial_sum = vec3<f32>(0.0);
 #endif
     visit_neighbours(i, x_i);
-    var a = -pressure_sum / rho_i + params.gravity;
+    var a = (p_i * wall_push(x_i) - pressure_sum) / rho_i + params.gravity;
 #if VISCOSITY_LAPLACIAN
     a += params.dynamic_viscosity / rho_i * viscosity_sum;
 #endif

@@ -28,6 +28,7 @@ fn main() {
     if (params.dt_fixed > 0.0) {
         dt = params.dt_fixed;
     }
+    let controller_dt = dt;
     let remaining = params.target_time - state.time;
     if (remaining <= 1e-7 * max(1.0, abs(params.target_time))) {
         dt = 0.0;
@@ -44,6 +45,6 @@ fn main() {
         state.time_compensation = (t - state.time) - y;
         state.time = t;
         state.steps += 1u;
-        state.last_step_dt = dt;
+        state.last_step_dt = controller_dt;
     }
 }

@@ -161,7 +161,10 @@ fn hash_collisions(positions: &[[f32; 4]], inv_h: f32, mask: u32) -> usize {
 fn internal_forces_conserve_momentum() {
     let no_external = "[viscosity]\nkinematic = 2e-3\nartificial = 0.1\n[forces]\ngravity = [0.0, 0.0, 0.0]";
     for kernel in KernelKind::ALL {
-        let scene = block_scene(kernel, WCSPH, no_external);
+        let mut scene = block_scene(kernel, WCSPH, no_external);
+        // Far from every wall: the walls' push is an external force.
+        scene.domain.min = glam::DVec3::splat(-0.5);
+        scene.domain.max = glam::DVec3::splat(1.1);
         let (world, gpu) = gpu_evaluation(&scene, 0);
         let mass = world.params().mass as f64;
         let forces: Vec<DVec3> = to_dvec3(&gpu.acceleration).into_iter().map(|a| a * mass).collect();

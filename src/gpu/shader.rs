@@ -12,6 +12,7 @@ pub fn module_source(name: &str) -> &'static str {
         "kernels" => include_str!("../../shaders/kernels.wgsl"),
         "grid" => include_str!("../../shaders/grid.wgsl"),
         "neighbours" => include_str!("../../shaders/neighbours.wgsl"),
+        "walls" => include_str!("../../shaders/walls.wgsl"),
         "cell_key" => include_str!("../../shaders/cell_key.wgsl"),
         "prefix_scan" => include_str!("../../shaders/prefix_scan.wgsl"),
         "radix_histogram" => include_str!("../../shaders/radix_histogram.wgsl"),

@@ -12,6 +12,7 @@
 //! - Laplacian viscosity (seed eq. 6), μ = ν ρ0  a_i += (μ m / ρ_i) Σ_j (v_j − v_i) / ρ_j L(r);
 //! - Monaghan artificial viscosity for approaching pairs (v_ij · x_ij < 0):
 //!   μ_ij = h v_ij·x_ij / (r² + 0.01 h²), Π_ij = −α c0 μ_ij / ρ̄_ij, a_i −= m Σ_j Π_ij ∇W;
+//! - box walls (src/boundary): ρ_i += ρ0 Σ_walls Φ(d), a_i += (p_i / ρ_i) Σ_walls Γ(d) n̂;
 //! - gravity and force fields, then symplectic Euler and wall reflection.
 //!
 //! Pairs closer than 1e-6 h are left out of every force term (x_ij / r is undefined for them) but
@@ -23,6 +24,7 @@ mod tests;
 
 pub use neighbours::{NeighbourList, BRUTE_FORCE_BELOW};
 
+use crate::boundary::WallTable;
 use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};
 use crate::scene::{ForceField, PressureLaw, Scene, StepMode, TimeControl, Viscosity};
 use glam::DVec3;
@@ -53,6 +55,8 @@ pub struct ReferenceParams {
     /// Fraction of the tangential velocity removed at a wall.
     pub friction: f64,
     pub time: TimeControl,
+    /// The walls' kernel integrals, the same table the GPU interpolates.
+    pub walls: WallTable,
 }
 
 impl ReferenceParams {
@@ -74,6 +78,7 @@ impl ReferenceParams {
             restitution: scene.domain.restitution,
             friction: scene.domain.friction,
             time: scene.time,
+            walls: WallTable::new(scene.solver.kernel, h, scene.fluid.spacing),
         }
     }
 
@@ -196,8 +201,12 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         let internal: Vec<DVec3> = (0..positions.len())
             .map(|i| self.internal_acceleration(i, neighbours.of(i), positions, velocities, &density, &pressure))
             .collect();
-        let acceleration =
-            internal.iter().zip(positions).map(|(&a, &x)| a + self.params.external_acceleration(x)).collect();
+        let acceleration = (0..positions.len())
+            .map(|i| {
+                let x = positions[i];
+                internal[i] + self.wall_push(x) * (pressure[i] / density[i]) + self.params.external_acceleration(x)
+            })
+            .collect();
         let internal_force = internal.iter().map(|&a| m * a).collect();
         Evaluation { density, pressure, acceleration, internal_force }
     }
@@ -210,9 +219,18 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                 let xi = positions[i];
                 let sum: f64 =
                     neighbours.of(i).iter().map(|&j| self.kernel.w(xi.distance(positions[j as usize]))).sum();
-                m * (self_weight + sum)
+                m * (self_weight + sum) + self.params.rest_density * self.wall_terms(xi).0
             })
             .collect()
+    }
+
+    fn wall_terms(&self, x: DVec3) -> (f64, DVec3) {
+        let p = self.params;
+        p.walls.box_terms(x, p.domain_min, p.domain_max, p.h)
+    }
+
+    fn wall_push(&self, x: DVec3) -> DVec3 {
+        self.wall_terms(x).1
     }
 
     /// Pressure plus viscosity acceleration of particle `i`.

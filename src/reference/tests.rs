@@ -23,6 +23,7 @@ fn params(kernel: KernelKind) -> ReferenceParams {
         restitution: 0.5,
         friction: 0.2,
         time: TimeControl { mode: StepMode::Adaptive, cfl: 0.4, dt_min: 1e-6, dt_max: 1.0, frame_interval: 0.01 },
+        walls: crate::boundary::WallTable::new(kernel, 2.0 * SPACING, SPACING),
     }
 }
 
@@ -210,6 +211,8 @@ fn particle_outside_a_wall_is_put_back_with_restitution() {
     // Through a full step: a lone particle driven through the floor.
     let mut lone = ReferenceState::new(vec![DVec3::new(0.5, 0.5, 1e-6)], vec![DVec3::new(0.0, 0.0, -1.0)]);
     p.time.mode = StepMode::Fixed { dt: 1e-3 };
+    // A lone particle is far below rest density; clamping keeps the wall from pulling it in.
+    p.clamp_negative_pressure = true;
     let report = lone.step(&p);
     assert_eq!(report.corrected, 1);
     assert_eq!(lone.positions[0].z, 0.0);

@@ -27,8 +27,8 @@ pub fn step_flags(scene: &Scene) -> Flags {
 pub const STEP_PASSES: [(&str, &[&str]); 6] = [
     ("cell_key", &["common", "grid", "cell_key"]),
     ("reorder", &["common", "reorder"]),
-    ("density", &["common", "kernels", "grid", "neighbours", "density"]),
-    ("forces", &["common", "kernels", "grid", "neighbours", "forces"]),
+    ("density", &["common", "kernels", "grid", "neighbours", "walls", "density"]),
+    ("forces", &["common", "kernels", "grid", "neighbours", "walls", "forces"]),
     ("timestep", &["common", "timestep"]),
     ("integrate", &["common", "integrate"]),
 ];

@@ -16,7 +16,8 @@ const OUTSIDE: usize = 6;
 pub struct FrameStats {
     /// Simulated time (s).
     pub time: f64,
-    /// dt of the last step that advanced time (s).
+    /// dt the controller chose for the last step that advanced time (s); the frame's final step
+    /// may have been shortened to land on the frame time.
     pub dt: f64,
     /// Steps taken since the previous row.
     pub substeps: u64,
@@ -47,7 +48,8 @@ pub struct FrameStats {
 }
 
 impl FrameStats {
-    pub const CSV_HEADER: &'static str = "time,dt,substeps,steps,max_speed,max_acceleration,density_error_mean,density_error_max,\
+    pub const CSV_HEADER: &'static str =
+        "time,dt,substeps,steps,max_speed,max_acceleration,density_error_mean,density_error_max,\
 kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,steps_below_dt_min";
 
     /// Combines the GPU step state, the previous row's counters and the per-workgroup partials.

@@ -10,11 +10,13 @@ use super::params::{key_count, SimParams, StepState};
 use super::plan::{step_sources, STATISTICS_MODULES};
 use super::sort::CountingSort;
 use super::stats::{FrameStats, PARTIAL_STRIDE};
+use crate::boundary::WallTable;
 use crate::gpu::compute::{storage_buffer, uniform_buffer};
 use crate::gpu::readback::{read_pod, AsyncReadback};
 use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, GpuContext, Workgroups};
 use crate::scene::Scene;
+use wgpu::util::DeviceExt;
 
 const WORKGROUP_SIZE: u32 = 256;
 /// Most steps recorded into one submission by `advance_to`.
@@ -46,6 +48,7 @@ struct ParticleBuffers {
     pressure: wgpu::Buffer,
     acceleration: wgpu::Buffer,
     cell_start: wgpu::Buffer,
+    wall_table: wgpu::Buffer,
     statistics_partials: wgpu::Buffer,
 }
 
@@ -149,7 +152,7 @@ impl World {
         );
         let density = pass(
             "density",
-            &[&b.params, &b.sorted_position, sort.sorted_keys(), &b.cell_start, &b.density, &b.pressure],
+            &[&b.params, &b.sorted_position, sort.sorted_keys(), &b.cell_start, &b.density, &b.pressure, &b.wall_table],
             per_particle,
         );
         let forces = pass(
@@ -164,6 +167,7 @@ impl World {
                 &b.pressure,
                 &b.acceleration,
                 &b.state,
+                &b.wall_table,
             ],
             per_particle,
         );
@@ -233,6 +237,13 @@ impl World {
             pressure: per_particle("pressure", 4),
             acceleration: per_particle("acceleration", 16),
             cell_start: storage_buffer(device, "cell start", key_count(scene, n as u32) as u64 * 4),
+            wall_table: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("wall table"),
+                contents: bytemuck::cast_slice(
+                    &WallTable::new(scene.solver.kernel, scene.smoothing_length(), scene.fluid.spacing).samples,
+                ),
+                usage: wgpu::BufferUsages::STORAGE,
+            }),
             statistics_partials: storage_buffer(device, "statistics partials", partial_bytes),
         }
     }

@@ -1,0 +1,156 @@
+//! Box walls as a continuation of the fluid lattice. For a plane wall at distance d from a
+//! particle, the particles missing beyond the wall are replaced by a virtual lattice of the
+//! scene's spacing continuing past the wall (layers at d + (k + ½)·spacing beyond the particle,
+//! mirroring the cell-centred spawn lattice), summed once per scene into a table over q = d/h:
+//! - density:   ρ_i += ρ0 Φ(d),  Φ(d) = Σ_virtual W / Σ_full lattice W (the calibrated mass
+//!   m = ρ0 / Σ_full lattice W makes each virtual particle worth m / ρ0 of volume);
+//! - pressure:  a_i += (p_i / ρ_i) Γ(d) n̂, the symmetric pressure term of seed eq. (4) with the
+//!   virtual particles at the particle's own pressure and rest density: Γ(d) = |Σ_virtual ∇W| / Σ_full W,
+//!   n̂ pointing into the fluid.
+//! So a lattice at rest next to a wall has exactly rest density and feels no net pressure force.
+//! Where walls meet, the regions beyond them overlap; treating the axes as independent, the
+//! missing fraction is 1 − Π_axes (1 − Φ_axis) and each axis' push is scaled by the other axes'
+//! (1 − Φ). The table is interpolated linearly, on the GPU (shaders/walls.wgsl) and in the CPU
+//! reference alike.
+
+use crate::kernel::KernelKind;
+use glam::DVec3;
+
+/// Samples of q = d/h over [0, 1], endpoints included.
+pub const WALL_TABLE_SIZE: usize = 256;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallTable {
+    /// Per sample: [Φ(q), h Γ(q)] (both dimensionless).
+    pub samples: Vec<[f32; 2]>,
+}
+
+impl WallTable {
+    /// The table for a kernel of support `h` and a particle lattice of `spacing`.
+    pub fn new(kind: KernelKind, h: f64, spacing: f64) -> Self {
+        let kernel = kind.with_support(h);
+        let reach = (h / spacing).ceil() as i32 + 1;
+        let lateral = || (-reach..=reach).flat_map(|i| (-reach..=reach).map(move |j| (i, j)));
+        let full: f64 = lateral()
+            .flat_map(|(i, j)| (-reach..=reach).map(move |k| (i, j, k)))
+            .map(|(i, j, k)| kernel.w(spacing * ((i * i + j * j + k * k) as f64).sqrt()))
+            .sum();
+        let samples = (0..WALL_TABLE_SIZE)
+            .map(|sample| {
+                let d = h * sample as f64 / (WALL_TABLE_SIZE - 1) as f64;
+                let (mut phi, mut gamma) = (0.0, 0.0);
+                for (i, j) in lateral() {
+                    for k in 0..=reach {
+                        let depth = d + (k as f64 + 0.5) * spacing;
+                        let r = (spacing * spacing * (i * i + j * j) as f64 + depth * depth).sqrt();
+                        if r < h {
+                            phi += kernel.w(r);
+                            gamma += -kernel.dw(r) * depth / r;
+                        }
+                    }
+                }
+                [(phi / full) as f32, (gamma * h / full) as f32]
+            })
+            .collect();
+        Self { samples }
+    }
+
+    /// [Φ, h Γ] at distance `d` from a wall, interpolated as the GPU does.
+    pub fn sample(&self, d: f64, h: f64) -> [f64; 2] {
+        let q = d / h;
+        if q >= 1.0 {
+            return [0.0, 0.0];
+        }
+        let last = (WALL_TABLE_SIZE - 1) as f64;
+        let t = q.max(0.0) * last;
+        let k = (t.floor() as usize).min(WALL_TABLE_SIZE - 2);
+        let f = t - k as f64;
+        let (a, b) = (self.samples[k], self.samples[k + 1]);
+        [0, 1].map(|c| a[c] as f64 + (b[c] as f64 - a[c] as f64) * f)
+    }
+
+    /// The missing density fraction and the push Σ Γ n̂ (1/m) of the six walls of the box at `x`.
+    pub fn box_terms(&self, x: DVec3, min: DVec3, max: DVec3, h: f64) -> (f64, DVec3) {
+        let mut fraction = [0.0; 3];
+        let mut push = [0.0; 3];
+        for axis in 0..3 {
+            let [low_phi, low_gamma] = self.sample(x[axis] - min[axis], h);
+            let [high_phi, high_gamma] = self.sample(max[axis] - x[axis], h);
+            fraction[axis] = low_phi + high_phi;
+            push[axis] = (low_gamma - high_gamma) / h;
+        }
+        let inside = |axis: usize| 1.0 - fraction[axis];
+        let missing = 1.0 - inside(0) * inside(1) * inside(2);
+        let push = DVec3::new(
+            push[0] * inside(1) * inside(2),
+            push[1] * inside(0) * inside(2),
+            push[2] * inside(0) * inside(1),
+        );
+        (missing, push)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn about_half_the_kernel_lies_beyond_a_wall_touching_the_particle() {
+        for kind in KernelKind::ALL {
+            let table = WallTable::new(kind, 0.1, 0.05);
+            assert!((table.samples[0][0] - 0.5).abs() < 0.05, "{kind:?}: Φ(0) = {}", table.samples[0][0]);
+            assert_eq!(table.samples[WALL_TABLE_SIZE - 1], [0.0, 0.0]);
+            assert!(table.samples.windows(2).all(|w| w[1][0] <= w[0][0] && w[1][1] <= w[0][1]), "{kind:?} monotone");
+        }
+    }
+
+    #[test]
+    fn a_lattice_next_to_a_wall_has_rest_density_and_no_net_pressure_force() {
+        // The first fluid layer sits spacing/2 from the wall: fluid half + virtual half = full.
+        for kind in KernelKind::ALL {
+            let (h, spacing) = (0.1, 0.05);
+            let kernel = kind.with_support(h);
+            let table = WallTable::new(kind, h, spacing);
+            let (mut fluid_w, mut fluid_grad, mut full_w) = (0.0, 0.0, 0.0);
+            for i in -3i32..=3 {
+                for j in -3i32..=3 {
+                    for k in -3i32..=3 {
+                        let offset = DVec3::new(i as f64, k as f64, j as f64) * spacing;
+                        let r = offset.length();
+                        full_w += kernel.w(r);
+                        if k >= 0 {
+                            fluid_w += kernel.w(r);
+                            if r > 0.0 {
+                                fluid_grad += kernel.dw(r) * -offset.y / r;
+                            }
+                        }
+                    }
+                }
+            }
+            let x = DVec3::new(0.5, 0.5 * spacing, 0.5);
+            let (missing, push) = table.box_terms(x, DVec3::ZERO, DVec3::ONE, h);
+            assert!(
+                (fluid_w / full_w + missing - 1.0).abs() < 1e-5,
+                "{kind:?}: density {}",
+                fluid_w / full_w + missing
+            );
+            // The fluid's pressure term −(p/ρ) Σ_fluid V ∇W and the wall's (p/ρ) push cancel.
+            assert!(
+                (fluid_grad / full_w - push.y).abs() < 1e-4 * push.y,
+                "{kind:?}: {} vs {}",
+                fluid_grad / full_w,
+                push.y
+            );
+        }
+    }
+
+    #[test]
+    fn the_wall_pushes_into_the_box() {
+        let table = WallTable::new(KernelKind::WendlandC2, 0.1, 0.05);
+        let (fraction, push) = table.box_terms(DVec3::new(0.5, 0.02, 0.5), DVec3::ZERO, DVec3::ONE, 0.1);
+        assert!(fraction > 0.0 && fraction < 0.5);
+        assert!(push.y > 0.0 && push.x == 0.0 && push.z == 0.0);
+        let (fraction, push) = table.box_terms(DVec3::splat(0.5), DVec3::ZERO, DVec3::ONE, 0.1);
+        assert_eq!((fraction, push), (0.0, DVec3::ZERO));
+    }
+}
