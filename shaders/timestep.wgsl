@@ -22,9 +22,7 @@ fn main() {
         bound = min(bound, 0.25 * sqrt(h / a_max));
     }
     var dt = clamp(bound, params.dt_min, params.dt_max);
-    if (bound < params.dt_min) {
-        state.steps_below_dt_min += 1u;
-    }
+    let below_dt_min = bound < params.dt_min;
     if (params.dt_fixed > 0.0) {
         dt = params.dt_fixed;
     }
@@ -36,15 +34,18 @@ fn main() {
         dt = min(dt, remaining);
     }
     state.dt = dt;
-    state.last_max_speed = v_max;
-    state.last_max_acceleration = a_max;
-    state.last_dt_bound = bound;
+    // The diagnostics describe the last step that advanced time, so they stay consistent with
+    // last_step_dt when the steps after a reached target change nothing.
     if (dt > 0.0) {
+        state.last_max_speed = v_max;
+        state.last_max_acceleration = a_max;
+        state.last_dt_bound = bound;
         let y = dt - state.time_compensation;
         let t = state.time + y;
         state.time_compensation = (t - state.time) - y;
         state.time = t;
         state.steps += 1u;
         state.last_step_dt = controller_dt;
+        state.steps_below_dt_min += u32(below_dt_min);
     }
 }
