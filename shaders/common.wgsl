@@ -51,8 +51,15 @@ struct SimParams {
     kernel_w: f32,
     kernel_dw: f32,
     kernel_laplacian: f32,
+    // [limits]: above either, dt is halved for the next steps (timestep.wgsl)
+    max_density_error: f32,
+    // max_mach c0
+    speed_bound: f32,
+    // > 0: speeds are clamped to this (integrate.wgsl)
+    velocity_cap: f32,
     _pad0: u32,
     _pad1: u32,
+    _pad2: u32,
     fields: array<ForceField, 4>,
 }
 
@@ -65,8 +72,8 @@ struct StepState {
     max_speed_bits: atomic<u32>,
     max_acceleration_bits: atomic<u32>,
     wall_corrections: atomic<u32>,
-    // steps whose stability bound fell below dt_min (the step used dt_min anyway)
-    steps_below_dt_min: u32,
+    // steps after which the density error or speed bound was exceeded, so dt was halved
+    dt_cuts: u32,
     last_max_speed: f32,
     last_max_acceleration: f32,
     // the stability bound before clamping to [dt_min, dt_max]
@@ -74,6 +81,48 @@ struct StepState {
     // dt the controller chose for the last step that advanced time, before that step was
     // shortened to land on the target time (dt is 0 once the target is reached)
     last_step_dt: f32,
+    max_density_error_bits: atomic<u32>,
+    // factor the stability bound is multiplied by: halved on every cut, recovering by 10% a step
+    dt_scale: f32,
+    // the first fault: (sorted particle index << 4) | FAULT_* code, NO_FAULT when none; for
+    // FAULT_DT_BELOW_MIN the index field holds the LIMIT_* condition instead
+    fault: atomic<u32>,
+    // the step the fault happened in, NO_FAULT when none
+    fault_step: atomic<u32>,
+    // LIMIT_* condition that set the last dt
+    dt_limit: u32,
+    last_max_density_error: f32,
+    // particles whose speed was clamped to params.velocity_cap
+    speed_clamps: atomic<u32>,
+    // LIMIT_DENSITY_CUT or LIMIT_SPEED_CUT: what caused the latest cut
+    last_cut: u32,
+}
+
+const NO_FAULT: u32 = 0xffffffffu;
+const FAULT_POSITION: u32 = 1u;
+const FAULT_VELOCITY: u32 = 2u;
+const FAULT_DENSITY: u32 = 3u;
+const FAULT_PRESSURE: u32 = 4u;
+const FAULT_ACCELERATION: u32 = 5u;
+const FAULT_DT_BELOW_MIN: u32 = 6u;
+
+const LIMIT_CFL: u32 = 0u;
+const LIMIT_VISCOUS: u32 = 1u;
+const LIMIT_FORCE: u32 = 2u;
+const LIMIT_DT_MAX: u32 = 3u;
+const LIMIT_FIXED: u32 = 4u;
+// the bound was scaled down after the density error (or the speed) exceeded its limit
+const LIMIT_DENSITY_CUT: u32 = 5u;
+const LIMIT_SPEED_CUT: u32 = 6u;
+
+// NaN and infinities have every exponent bit set; reading the bits keeps the test from being
+// folded away by fast-math assumptions.
+fn is_finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
+}
+
+fn is_finite3(v: vec3<f32>) -> bool {
+    return is_finite(v.x) && is_finite(v.y) && is_finite(v.z);
 }
 
 // One digit pass of the counting sort (radix_histogram, radix_scatter).

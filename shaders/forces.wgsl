@@ -8,7 +8,8 @@
 // in:  params, sorted_position, sorted_velocity, sorted_key, cell_start, density, pressure,
 //      wall_table
 // out: acceleration (sorted order); state.max_speed_bits, state.max_acceleration_bits (atomicMax
-//      of non-negative f32 bit patterns, which order like the floats)
+//      of non-negative f32 bit patterns, which order like the floats); state.fault for a
+//      non-finite velocity or acceleration (guards.wgsl)
 
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> sorted_position: array<vec4<f32>>;
@@ -115,8 +116,14 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     if (i < params.particle_count) {
         let a = particle_acceleration(i);
         acceleration[i] = vec4<f32>(a, 0.0);
-        atomicMax(&workgroup_max_speed, bitcast<u32>(length(v_i)));
-        atomicMax(&workgroup_max_acceleration, bitcast<u32>(length(a)));
+        if (!is_finite3(v_i)) {
+            record_fault(i, FAULT_VELOCITY, state.steps + 1u);
+        } else if (!is_finite3(a)) {
+            record_fault(i, FAULT_ACCELERATION, state.steps + 1u);
+        } else {
+            atomicMax(&workgroup_max_speed, bitcast<u32>(length(v_i)));
+            atomicMax(&workgroup_max_acceleration, bitcast<u32>(length(a)));
+        }
     }
     workgroupBarrier();
     if (lid == 0u) {

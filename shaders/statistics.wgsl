@@ -16,11 +16,6 @@ const LARGEST: f32 = 3.0e38;
 
 var<workgroup> sums: array<array<f32, 7>, 256>;
 
-fn is_finite(x: f32) -> bool {
-    // NaN fails every comparison; infinities fail the bound.
-    return abs(x) <= LARGEST;
-}
-
 fn particle_statistics(i: u32) -> array<f32, 7> {
     var s = array<f32, 7>(0.0, 0.0, 0.0, -LARGEST, 0.0, 0.0, 0.0);
     let x = position[i].xyz;

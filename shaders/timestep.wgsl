@@ -1,51 +1,91 @@
 // The adaptive time step, on one thread, from this step's maxima:
-//   dt = min(cfl h / (c0 + v_max), 0.125 h^2 / nu, 0.25 sqrt(h / a_max)), clamped to [dt_min, dt_max]
-// (or the scene's fixed dt), shortened so the step ends exactly at params.target_time; once the
-// target is reached dt is 0 and the remaining steps of a batch change nothing.
-// in/out: state (reads and resets the maxima; advances dt, time, steps)
+//   bound = min(cfl h / (c0 + v_max), 0.125 h^2 / nu, 0.25 sqrt(h / a_max)) * dt_scale
+//   dt = clamp(bound, dt_min, dt_max)   (or the scene's fixed dt times dt_scale)
+// dt_scale is halved whenever the step's density error or speed exceeded the scene's [limits]
+// and recovers by 10% per step that stays within them. A bound below dt_min, or any fault,
+// stops the run: dt is 0 from then on, so the state stays the last good one. dt is shortened so
+// the step ends exactly at params.target_time; once the target is reached dt is 0 and the
+// remaining steps of a batch change nothing.
+// in/out: state (reads and resets the maxima; advances dt, time, steps; may record a fault)
 
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read_write> state: StepState;
+
+// The smallest of the stability conditions, and which one it was.
+fn stability_bound(v_max: f32, a_max: f32) -> vec2<f32> {
+    let h = params.h;
+    var bound = params.cfl * h / (params.sound_speed + v_max);
+    var limit = LIMIT_CFL;
+    if (params.kinematic_viscosity > 0.0 && 0.125 * h * h / params.kinematic_viscosity < bound) {
+        bound = 0.125 * h * h / params.kinematic_viscosity;
+        limit = LIMIT_VISCOUS;
+    }
+    if (a_max > 0.0 && 0.25 * sqrt(h / a_max) < bound) {
+        bound = 0.25 * sqrt(h / a_max);
+        limit = LIMIT_FORCE;
+    }
+    return vec2<f32>(bound, f32(limit));
+}
 
 @compute @workgroup_size(1)
 fn main() {
     let v_max = bitcast<f32>(atomicLoad(&state.max_speed_bits));
     let a_max = bitcast<f32>(atomicLoad(&state.max_acceleration_bits));
+    let density_error = bitcast<f32>(atomicLoad(&state.max_density_error_bits));
     atomicStore(&state.max_speed_bits, 0u);
     atomicStore(&state.max_acceleration_bits, 0u);
-    let h = params.h;
-    var bound = params.cfl * h / (params.sound_speed + v_max);
-    if (params.kinematic_viscosity > 0.0) {
-        bound = min(bound, 0.125 * h * h / params.kinematic_viscosity);
-    }
-    if (a_max > 0.0) {
-        bound = min(bound, 0.25 * sqrt(h / a_max));
-    }
-    var dt = clamp(bound, params.dt_min, params.dt_max);
-    let below_dt_min = bound < params.dt_min;
-    if (params.dt_fixed > 0.0) {
-        dt = params.dt_fixed;
-    }
-    let controller_dt = dt;
+    atomicStore(&state.max_density_error_bits, 0u);
     let remaining = params.target_time - state.time;
-    if (remaining <= 1e-7 * max(1.0, abs(params.target_time))) {
-        dt = 0.0;
-    } else {
-        dt = min(dt, remaining);
+    let target_reached = remaining <= 1e-7 * max(1.0, abs(params.target_time));
+    if (has_fault() || target_reached) {
+        state.dt = 0.0;
+        return;
     }
-    state.dt = dt;
+    // The cut responds to the step just evaluated, once per step that advances time.
+    let density_exceeded = density_error > params.max_density_error;
+    let speed_exceeded = v_max > params.speed_bound;
+    if (density_exceeded || speed_exceeded) {
+        state.dt_scale *= 0.5;
+        state.dt_cuts += 1u;
+        state.last_cut = select(LIMIT_SPEED_CUT, LIMIT_DENSITY_CUT, density_exceeded);
+    } else {
+        state.dt_scale = min(1.0, state.dt_scale * 1.1);
+    }
+    let stability = stability_bound(v_max, a_max);
+    var limit = u32(stability.y);
+    if (state.dt_scale < 1.0) {
+        limit = state.last_cut;
+    }
+    var bound = stability.x * state.dt_scale;
+    var dt = bound;
+    if (params.dt_fixed > 0.0) {
+        dt = params.dt_fixed * state.dt_scale;
+        bound = dt;
+        if (state.dt_scale >= 1.0) {
+            limit = LIMIT_FIXED;
+        }
+    } else if (dt > params.dt_max) {
+        dt = params.dt_max;
+        limit = LIMIT_DT_MAX;
+    }
+    state.last_max_speed = v_max;
+    state.last_max_acceleration = a_max;
+    state.last_max_density_error = density_error;
+    state.last_dt_bound = bound;
+    state.dt_limit = limit;
+    if (bound < params.dt_min) {
+        record_fault(limit, FAULT_DT_BELOW_MIN, state.steps + 1u);
+        state.dt = 0.0;
+        return;
+    }
     // The diagnostics describe the last step that advanced time, so they stay consistent with
     // last_step_dt when the steps after a reached target change nothing.
-    if (dt > 0.0) {
-        state.last_max_speed = v_max;
-        state.last_max_acceleration = a_max;
-        state.last_dt_bound = bound;
-        let y = dt - state.time_compensation;
-        let t = state.time + y;
-        state.time_compensation = (t - state.time) - y;
-        state.time = t;
-        state.steps += 1u;
-        state.last_step_dt = controller_dt;
-        state.steps_below_dt_min += u32(below_dt_min);
-    }
+    state.last_step_dt = dt;
+    dt = min(dt, remaining);
+    state.dt = dt;
+    let y = dt - state.time_compensation;
+    let t = state.time + y;
+    state.time_compensation = (t - state.time) - y;
+    state.time = t;
+    state.steps += 1u;
 }

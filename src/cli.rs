@@ -1,11 +1,14 @@
 //! The `tamshy` command line.
 
+use crate::app::{self, ViewOptions, DEFAULT_MAX_SUBSTEPS};
 use crate::dump::DumpFormat;
 use crate::gpu::context::{backend_names, describe_adapter, list_adapters};
 use crate::gpu::{AdapterChoice, BackendChoice, GpuContext};
+use crate::interaction::StirScript;
+use crate::render::{ColourMode, FrameSize};
 use crate::runner::{self, Duration, RunOptions};
 use crate::scene::Scene;
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 
@@ -38,10 +41,26 @@ impl GpuArgs {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Open the interactive window on a scene (the default command).
+    View(ViewArgs),
     /// Simulate a scene without a window and print/write per-frame statistics.
     Run(RunArgs),
     /// List the GPU adapters present, with backend, type and the limits that matter.
     Adapters,
+    /// Simulate a scene headless and write one PNG per frame (offscreen rendering).
+    Render(RenderArgs),
+    /// Run the stability suite: stiff and extreme cases, each with its verdict.
+    Stress(StressArgs),
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct StressArgs {
+    /// Write stress.md (the table) and stress.csv into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run only the cases whose name contains this text.
+    #[arg(long)]
+    pub case: Option<String>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -91,6 +110,91 @@ pub struct RunArgs {
     pub verbose: bool,
 }
 
+#[derive(Args, Debug, Clone)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Simulated seconds to render, from t = 0 (default: the scene's end_time).
+    #[arg(long, allow_negative_numbers = true)]
+    pub time: Option<f64>,
+    /// Frames per simulated second.
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    pub fps: f64,
+    /// Frame size in pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "640x360")]
+    pub size: crate::render::FrameSize,
+    /// Directory for frame_00000.png, frame_00001.png, ... (created if missing).
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// What the particle colour shows.
+    #[arg(long, visible_alias = "colour", value_enum, default_value = "water")]
+    pub color: crate::render::ColourMode,
+    /// Camera yaw,pitch,distance in degrees, degrees, metres (default: a view framing the box).
+    #[arg(long, allow_hyphen_values = true)]
+    pub camera: Option<crate::render::CameraOrbit>,
+    /// Point the camera orbits, x,y,z in metres (default: the box centre).
+    #[arg(long, allow_hyphen_values = true)]
+    pub target: Option<crate::render::Point3>,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Window size in pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720")]
+    pub size: FrameSize,
+    /// Initial colour mode (C cycles through them).
+    #[arg(long, visible_alias = "colour", value_enum, default_value = "water")]
+    pub color: ColourMode,
+    /// Most steps per frame; beyond it simulated time slows down rather than the frame rate.
+    #[arg(long, default_value_t = DEFAULT_MAX_SUBSTEPS)]
+    pub max_substeps: u32,
+    /// A scripted cursor (TOML, see README) that stirs instead of the mouse.
+    #[arg(long)]
+    pub stir: Option<PathBuf>,
+    /// Quit after this many frames.
+    #[arg(long)]
+    pub frames: Option<u64>,
+    /// Write the last frame to this PNG file (needs --frames).
+    #[arg(long, requires = "frames")]
+    pub screenshot: Option<PathBuf>,
+}
+
+impl ViewArgs {
+    fn defaults() -> Self {
+        Self {
+            scene: SceneArgs { scene: DEFAULT_SCENE.to_string(), particles: None },
+            size: FrameSize { width: 1280, height: 720 },
+            color: ColourMode::Water,
+            max_substeps: DEFAULT_MAX_SUBSTEPS,
+            stir: None,
+            frames: None,
+            screenshot: None,
+        }
+    }
+}
+
+/// The scenes under assets/scenes, alphabetical: what the number keys open.
+pub fn scene_catalogue() -> Vec<PathBuf> {
+    let Some(directory) = [Path::new("."), Path::new(env!("CARGO_MANIFEST_DIR"))]
+        .iter()
+        .map(|root| root.join("assets/scenes"))
+        .find(|dir| dir.is_dir())
+    else {
+        return vec![];
+    };
+    let mut scenes: Vec<PathBuf> = std::fs::read_dir(directory)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|entry| entry.path())
+        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    scenes.sort();
+    scenes
+}
+
 /// A scene argument is a path if one exists there, else a name under assets/scenes.
 pub fn resolve_scene(arg: &str) -> PathBuf {
     let direct = Path::new(arg);
@@ -111,20 +215,59 @@ pub fn main_with(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Adapters) => adapters(&cli.gpu),
         Some(Command::Run(args)) => run(&cli.gpu, &args),
-        None => run(
-            &cli.gpu,
-            &RunArgs {
-                scene: SceneArgs { scene: DEFAULT_SCENE.to_string(), particles: None },
-                time: None,
-                steps: None,
-                stats: None,
-                dump: None,
-                every: 1,
-                format: DumpFormat::Csv,
-                verbose: false,
-            },
-        ),
+        Some(Command::Render(args)) => render(&cli.gpu, &args),
+        Some(Command::View(args)) => view(&cli.gpu, &args),
+        Some(Command::Stress(args)) => stress(&cli.gpu, &args),
+        None => view(&cli.gpu, &ViewArgs::defaults()),
     }
+}
+
+fn stress(gpu: &GpuArgs, args: &StressArgs) -> Result<()> {
+    use crate::stress::{cases, csv_row, markdown, run_case, CSV_HEADER};
+    let selected: Vec<_> =
+        cases::all().into_iter().filter(|c| args.case.as_deref().is_none_or(|name| c.name.contains(name))).collect();
+    if selected.is_empty() {
+        bail!("no stress case matches `{}`", args.case.as_deref().unwrap_or_default());
+    }
+    let ctx = GpuContext::headless(&gpu.choice())?;
+    println!("stability suite: {} cases on {}", selected.len(), ctx.describe());
+    let mut outcomes = Vec::new();
+    for case in &selected {
+        let outcome = run_case(&ctx, case);
+        let mark = if outcome.passed() { "ok" } else { "UNEXPECTED" };
+        println!("{:<22} {:<26} {:>6.1} s  {mark}", case.name, outcome.verdict.label(), outcome.wall_seconds);
+        outcomes.push(outcome);
+    }
+    let table = markdown(&outcomes, &ctx.describe());
+    println!("\n{table}");
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        std::fs::write(dir.join("stress.md"), &table)?;
+        let rows: Vec<String> = outcomes.iter().map(csv_row).collect();
+        std::fs::write(dir.join("stress.csv"), format!("{CSV_HEADER}\n{}\n", rows.join("\n")))?;
+        println!("wrote {} and {}", dir.join("stress.md").display(), dir.join("stress.csv").display());
+    }
+    let unexpected = outcomes.iter().filter(|o| !o.passed()).count();
+    if unexpected > 0 {
+        bail!("{unexpected} case(s) did not reach their expected verdict");
+    }
+    Ok(())
+}
+
+fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
+    let scene = args.scene.load()?;
+    let script = args.stir.as_deref().map(StirScript::load).transpose()?;
+    let options = ViewOptions {
+        adapter: gpu.choice(),
+        size: (args.size.width, args.size.height),
+        colour: args.color,
+        max_substeps: args.max_substeps.max(1),
+        catalogue: scene_catalogue(),
+        script,
+        frames: args.frames,
+        screenshot: args.screenshot.clone(),
+    };
+    app::run(scene, options)
 }
 
 fn run(gpu: &GpuArgs, args: &RunArgs) -> Result<()> {
@@ -145,6 +288,33 @@ fn run(gpu: &GpuArgs, args: &RunArgs) -> Result<()> {
         verbose: args.verbose,
     };
     runner::run(&ctx, &scene, &options)?;
+    Ok(())
+}
+
+fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
+    use crate::render::{camera_for, render_to_directory, FrameView, NoHook, RenderOptions};
+    let scene = args.scene.load()?;
+    let end_time = args.time.unwrap_or(scene.end_time);
+    // Refuse bad numbers before the (slow) device and World creation.
+    crate::render::frame_times(end_time, args.fps)?;
+    let ctx = GpuContext::headless(&gpu.choice())?;
+    let view = FrameView { camera: camera_for(&scene, args.camera, args.target.map(|p| p.0)), mode: args.color };
+    let options = RenderOptions { out: args.out.clone(), size: args.size, end_time, fps: args.fps, view };
+    let summary = render_to_directory(&ctx, &scene, &options, &mut NoHook)?;
+    println!(
+        "rendered {} frames of {} ({} particles, {} colouring, t = 0..{end_time} s, {}) to {} on {} in {:.2} s \
+         (simulation {:.2} s, drawing + PNG {:.1} ms/frame)",
+        summary.frames,
+        scene.name,
+        summary.particles,
+        args.color.label(),
+        args.size,
+        args.out.display(),
+        ctx.describe(),
+        summary.wall_seconds,
+        summary.timing.simulate_seconds,
+        1e3 * summary.timing.render_seconds / summary.frames as f64
+    );
     Ok(())
 }
 

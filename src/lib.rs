@@ -1,11 +1,15 @@
 //! Tamshy: real-time 3D SPH fluid simulation on the GPU (wgpu + WGSL compute shaders).
 
+pub mod app;
 pub mod boundary;
 pub mod cli;
 pub mod dump;
 pub mod gpu;
+pub mod interaction;
 pub mod kernel;
 pub mod reference;
+pub mod render;
 pub mod runner;
 pub mod scene;
 pub mod sim;
+pub mod stress;

@@ -1,6 +1,7 @@
 //! Headless runs (`tamshy run`): simulate a scene without a window, one statistics row per frame
 //! (the scene's `time.frame_interval`, or every 10 steps with `--steps`), optional particle dumps,
-//! a progress line on a terminal, and a clear stop if the state turns non-finite.
+//! a progress line on a terminal, and a clear stop with a diagnostic when the step records a fault
+//! (a non-finite quantity, or a stable time step below dt_min).
 
 use crate::dump::{write_dump, DumpFormat};
 use crate::gpu::GpuContext;
@@ -154,10 +155,24 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
         let stats = world.statistics();
         out.row(frame, &stats, frame == rows_expected)?;
         out.progress(&stats, &options.duration, started);
+        if out.progress && (stats.fault.is_some() || stats.nonfinite > 0) {
+            eprintln!();
+        }
+        if let Some(fault) = stats.fault {
+            let report = world.fault_report(fault);
+            let dumped = match &options.dump {
+                Some(dir) => {
+                    write_dump(dir, frame as u32, &world.read_particles(), options.dump_format)?;
+                    format!(
+                        "\n  the state the run stopped in (before the faulty step) is frame {frame} in {}",
+                        dir.display()
+                    )
+                }
+                None => String::new(),
+            };
+            bail!("the run stopped: {report}{dumped}");
+        }
         if stats.nonfinite > 0 {
-            if out.progress {
-                eprintln!();
-            }
             bail!(
                 "simulation became unstable at t = {:.6} s (step {}): {} particles have a NaN or infinite \
                  position, velocity or density; max speed before was {:.3} m/s",

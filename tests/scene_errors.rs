@@ -262,7 +262,7 @@ fn overlapping_blocks_spawn_no_duplicates() {
     let blocks = format!(
         "{SMALL_BOX}[[fluid.blocks]]\nshape = \"sphere\"\ncenter = [0.09, 0.09, 0.09]\nradius = 0.06\n{SMALL_BOX}"
     );
-    let scene = with_blocks(&blocks, "");
+    let scene = with_blocks(&blocks, "overlap = \"merge\"");
     let positions = scene.spawn().positions;
     assert_eq!(positions.len(), scene.particle_count());
     let unique: HashSet<[i64; 3]> = positions.iter().map(|p| lattice_key(*p)).collect();
@@ -276,6 +276,25 @@ fn overlapping_blocks_spawn_no_duplicates() {
     let Shape::Box { min, max } = scene.fluid.blocks[0].shape else { unreachable!() };
     let inside_first = positions.iter().filter(|p| p.cmpge(min).all() && p.cmple(max).all()).count();
     assert_eq!(inside_first, 125);
+}
+
+#[test]
+fn overlapping_blocks_are_refused_unless_merged() {
+    let sphere = "[[fluid.blocks]]\nshape = \"sphere\"\ncenter = [0.09, 0.09, 0.09]\nradius = 0.06\n";
+    let text = edited(
+        "[[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.2]",
+        &format!("{SMALL_BOX}{sphere}"),
+    );
+    let error = Scene::from_toml_str(&text, FILE).unwrap_err();
+    assert_eq!(error.key.as_deref(), Some("fluid.blocks[1]"), "{error}");
+    assert!(error.message.contains("overlaps fluid.blocks[0]") && error.message.contains("overlap = \"merge\""));
+    // Blocks that only touch are fine.
+    let touching = "[[fluid.blocks]]\nshape = \"box\"\nmin = [0.1, 0.0, 0.0]\nmax = [0.2, 0.1, 0.1]\n";
+    let text = edited(
+        "[[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.2]",
+        &format!("{SMALL_BOX}{touching}"),
+    );
+    assert!(Scene::from_toml_str(&text, FILE).is_ok());
 }
 
 #[test]

@@ -97,15 +97,27 @@ fn new_instance(backends: wgpu::Backends) -> wgpu::Instance {
     wgpu::Instance::new(descriptor)
 }
 
+/// An instance that can present to windows of `display` (the GL backend needs the display up
+/// front; Vulkan, Metal and DX12 ignore it).
+pub fn windowed_instance(choice: &AdapterChoice, display: Box<dyn wgpu::wgt::WgpuHasDisplayHandle>) -> wgpu::Instance {
+    let mut descriptor = wgpu::InstanceDescriptor::new_with_display_handle(display);
+    descriptor.backends = backends_for(choice);
+    wgpu::Instance::new(descriptor)
+}
+
+fn sort_by_preference(adapters: &mut [wgpu::Adapter]) {
+    adapters.sort_by_key(|a| {
+        let info = a.get_info();
+        (device_type_rank(info.device_type), info.backend == wgpu::Backend::Gl)
+    });
+}
+
 /// Adapters in preference order (best first). The GL backend is listed only when asked for or
 /// when nothing else exists, since it lacks features the Vulkan path has.
 pub fn list_adapters(choice: &AdapterChoice) -> (wgpu::Instance, Vec<wgpu::Adapter>) {
     let instance = new_instance(backends_for(choice));
     let mut adapters = pollster::block_on(instance.enumerate_adapters(backends_for(choice)));
-    adapters.sort_by_key(|a| {
-        let info = a.get_info();
-        (device_type_rank(info.device_type), info.backend == wgpu::Backend::Gl)
-    });
+    sort_by_preference(&mut adapters);
     (instance, adapters)
 }
 
@@ -119,6 +131,22 @@ impl GpuContext {
     /// A device with no window, for headless runs, tests and benchmarks.
     pub fn headless(choice: &AdapterChoice) -> Result<Self, GpuError> {
         let (instance, adapters) = list_adapters(choice);
+        Self::pick(instance, adapters, choice)
+    }
+
+    /// A device that can present to `surface`: the preferred adapter among those that support it.
+    pub fn for_surface(
+        instance: wgpu::Instance,
+        surface: &wgpu::Surface<'_>,
+        choice: &AdapterChoice,
+    ) -> Result<Self, GpuError> {
+        let mut adapters = pollster::block_on(instance.enumerate_adapters(backends_for(choice)));
+        adapters.retain(|a| a.is_surface_supported(surface));
+        sort_by_preference(&mut adapters);
+        Self::pick(instance, adapters, choice)
+    }
+
+    fn pick(instance: wgpu::Instance, adapters: Vec<wgpu::Adapter>, choice: &AdapterChoice) -> Result<Self, GpuError> {
         let available = adapters.len();
         let adapter = match choice.index {
             Some(index) => adapters.into_iter().nth(index).ok_or(GpuError::BadIndex { index, available })?,

@@ -40,9 +40,27 @@ fn staging_buffer(device: &wgpu::Device, size: u64) -> wgpu::Buffer {
     })
 }
 
-fn map_blocking(device: &wgpu::Device, staging: &wgpu::Buffer) -> Vec<u8> {
-    staging.map_async(wgpu::MapMode::Read, .., |result| result.expect("mapping a readback buffer failed"));
-    device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU device lost while waiting for a readback");
+/// Waits until `ready` holds the map callback's result. Polling alone is not enough when other
+/// threads poll the same device: the callback runs on whichever thread's poll finds the work
+/// done, possibly just after this thread's poll returned.
+fn wait_until_set(device: &wgpu::Device, ready: &Mutex<Option<bool>>) -> bool {
+    loop {
+        if let Some(ok) = *ready.lock().unwrap() {
+            return ok;
+        }
+        device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU device lost while waiting for a readback");
+        if ready.lock().unwrap().is_none() {
+            std::thread::yield_now();
+        }
+    }
+}
+
+/// Maps a MAP_READ buffer whose copy has been submitted and returns its bytes.
+pub fn map_blocking(device: &wgpu::Device, staging: &wgpu::Buffer) -> Vec<u8> {
+    let ready = Arc::new(Mutex::new(None));
+    let flag = Arc::clone(&ready);
+    staging.map_async(wgpu::MapMode::Read, .., move |result| *flag.lock().unwrap() = Some(result.is_ok()));
+    assert!(wait_until_set(device, &ready), "mapping a readback buffer failed");
     let bytes = staging.get_mapped_range(..).expect("mapped readback range").to_vec();
     staging.unmap();
     bytes
@@ -109,7 +127,7 @@ impl AsyncReadback {
         if !self.in_flight {
             return None;
         }
-        device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU device lost while waiting for statistics");
+        wait_until_set(device, &self.ready);
         self.try_take(device)
     }
 }

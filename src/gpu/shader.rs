@@ -13,6 +13,7 @@ pub fn module_source(name: &str) -> &'static str {
         "grid" => include_str!("../../shaders/grid.wgsl"),
         "neighbours" => include_str!("../../shaders/neighbours.wgsl"),
         "walls" => include_str!("../../shaders/walls.wgsl"),
+        "guards" => include_str!("../../shaders/guards.wgsl"),
         "cell_key" => include_str!("../../shaders/cell_key.wgsl"),
         "prefix_scan" => include_str!("../../shaders/prefix_scan.wgsl"),
         "radix_histogram" => include_str!("../../shaders/radix_histogram.wgsl"),
@@ -22,7 +23,12 @@ pub fn module_source(name: &str) -> &'static str {
         "forces" => include_str!("../../shaders/forces.wgsl"),
         "timestep" => include_str!("../../shaders/timestep.wgsl"),
         "integrate" => include_str!("../../shaders/integrate.wgsl"),
+        "stir" => include_str!("../../shaders/stir.wgsl"),
         "statistics" => include_str!("../../shaders/statistics.wgsl"),
+        "colour_maps" => include_str!("../../shaders/colour_maps.wgsl"),
+        "render_frame" => include_str!("../../shaders/render_frame.wgsl"),
+        "sprite" => include_str!("../../shaders/sprite.wgsl"),
+        "box_lines" => include_str!("../../shaders/box_lines.wgsl"),
         other => panic!("no WGSL module named {other}"),
     }
 }

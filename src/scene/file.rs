@@ -84,6 +84,7 @@ struct RawScene {
     viscosity: Option<RawViscosity>,
     forces: Option<RawForces>,
     time: Option<RawTime>,
+    limits: Option<RawLimits>,
 }
 
 #[derive(Deserialize)]
@@ -110,6 +111,7 @@ struct RawFluid {
     rest_density: Option<f64>,
     jitter: Option<f64>,
     seed: Option<u64>,
+    overlap: Option<RawOverlap>,
     // Optional in serde so that a scene without blocks gets our own "at least one" message.
     #[serde(default)]
     blocks: Vec<RawBlock>,
@@ -183,6 +185,21 @@ struct RawField {
 enum RawFieldKind {
     Uniform,
     Point,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "snake_case")]
+enum RawOverlap {
+    Error,
+    Merge,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawLimits {
+    max_density_error: Option<f64>,
+    max_mach: Option<f64>,
+    velocity_cap: Option<f64>,
 }
 
 #[derive(Deserialize, Default)]
@@ -435,8 +452,10 @@ impl Checker<'_> {
             viscosity: self.viscosity(&raw.viscosity.unwrap_or_default())?,
             forces: self.forces(&raw.forces.unwrap_or_default())?,
             time: self.time(&raw.time.unwrap_or_default())?,
+            limits: self.limits(&raw.limits.unwrap_or_default())?,
         };
         self.blocks_inside_domain(&scene)?;
+        self.fixed_dt_within_cfl(&scene)?;
         Ok(scene)
     }
 
@@ -462,8 +481,32 @@ impl Checker<'_> {
         if raw.blocks.is_empty() {
             return Err(self.error("fluid.blocks", "at least one [[fluid.blocks]] table is required"));
         }
-        let blocks = raw.blocks.iter().enumerate().map(|(i, b)| self.block(i, b)).collect::<Result<_, _>>()?;
+        let blocks: Vec<FluidBlock> =
+            raw.blocks.iter().enumerate().map(|(i, b)| self.block(i, b)).collect::<Result<_, _>>()?;
+        if raw.overlap.unwrap_or(RawOverlap::Error) == RawOverlap::Error {
+            self.blocks_disjoint(&blocks, spacing)?;
+        }
         Ok(Fluid { spacing, rest_density, jitter, seed: raw.seed.unwrap_or(1), blocks })
+    }
+
+    /// Fluid spawned inside fluid would start at twice the rest density and explode on the first
+    /// step: overlapping blocks are an error unless `fluid.overlap = "merge"` asks for the fix
+    /// (a later block keeps only its points outside the earlier ones).
+    fn blocks_disjoint(&self, blocks: &[FluidBlock], spacing: f64) -> Result<(), SceneError> {
+        for (b, block) in blocks.iter().enumerate() {
+            if let Some(a) = blocks[..b].iter().position(|earlier| earlier.shape.overlaps(&block.shape, 0.25 * spacing))
+            {
+                return Err(self.error(
+                    &format!("fluid.blocks[{b}]"),
+                    format!(
+                        "overlaps fluid.blocks[{a}] (by more than a quarter of fluid.spacing): blocks must be \
+                         disjoint, or set fluid.overlap = \"merge\" to keep only the part of each block \
+                         outside the earlier ones"
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn block(&self, index: usize, raw: &RawBlock) -> Result<FluidBlock, SceneError> {
@@ -599,6 +642,28 @@ impl Checker<'_> {
         }
     }
 
+    fn limits(&self, raw: &RawLimits) -> Result<Limits, SceneError> {
+        let defaults = Limits::default();
+        let cap = self.optional("limits.velocity_cap", raw.velocity_cap, 0.0, Range::Closed(0.0, 1e6), "m/s")?;
+        Ok(Limits {
+            max_density_error: self.optional(
+                "limits.max_density_error",
+                raw.max_density_error,
+                defaults.max_density_error,
+                Range::AboveUpTo(0.0, 10.0),
+                "",
+            )?,
+            max_mach: self.optional(
+                "limits.max_mach",
+                raw.max_mach,
+                defaults.max_mach,
+                Range::AboveUpTo(0.0, 100.0),
+                "",
+            )?,
+            velocity_cap: (cap > 0.0).then_some(cap),
+        })
+    }
+
     fn time(&self, raw: &RawTime) -> Result<TimeControl, SceneError> {
         let mode = match raw.mode.unwrap_or(RawMode::Adaptive) {
             RawMode::Adaptive => {
@@ -636,6 +701,26 @@ impl Checker<'_> {
                 "s",
             )?,
         })
+    }
+
+    /// A fixed dt above the CFL bound of fluid at rest, λ h / c0, cannot be stable: refuse it
+    /// rather than let the run explode.
+    fn fixed_dt_within_cfl(&self, scene: &Scene) -> Result<(), SceneError> {
+        let StepMode::Fixed { dt } = scene.time.mode else { return Ok(()) };
+        let bound = scene.time.cfl * scene.smoothing_length() / scene.sound_speed();
+        if dt > bound {
+            return Err(self.error(
+                "time.dt",
+                format!(
+                    "time.dt = {dt} s is above the CFL bound time.cfl h / c0 = {} x {:.4} / {:.4} = {bound:.3e} s \
+                     of this scene at rest: it must be <= {bound:.3e} s (or use mode = \"adaptive\")",
+                    scene.time.cfl,
+                    scene.smoothing_length(),
+                    scene.sound_speed()
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Every block's bounding box must lie in the domain box: particles outside it would be

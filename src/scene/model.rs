@@ -16,6 +16,7 @@ pub struct Scene {
     pub viscosity: Viscosity,
     pub forces: Forces,
     pub time: TimeControl,
+    pub limits: Limits,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,6 +42,24 @@ pub struct Domain {
 pub enum Shape {
     Box { min: DVec3, max: DVec3 },
     Sphere { center: DVec3, radius: f64 },
+}
+
+impl Shape {
+    /// Whether the two shapes share a region deeper than `tolerance` (touching faces do not).
+    pub fn overlaps(&self, other: &Shape, tolerance: f64) -> bool {
+        match (self, other) {
+            (Shape::Box { min: a0, max: a1 }, Shape::Box { min: b0, max: b1 }) => {
+                (a1.min(*b1) - a0.max(*b0)).min_element() > tolerance
+            }
+            (Shape::Sphere { center: c, radius: r }, Shape::Sphere { center: d, radius: s }) => {
+                c.distance(*d) < r + s - tolerance
+            }
+            (Shape::Box { min, max }, Shape::Sphere { center, radius })
+            | (Shape::Sphere { center, radius }, Shape::Box { min, max }) => {
+                center.clamp(*min, *max).distance(*center) < radius - tolerance
+            }
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -117,4 +136,22 @@ pub struct TimeControl {
     pub dt_max: f64,
     /// Interval between statistics rows / frames (s).
     pub frame_interval: f64,
+}
+
+/// What the step treats as going wrong, and the optional speed cap (`[limits]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// Largest ρ/ρ0 − 1 a step may reach; above it dt is halved for the next steps.
+    pub max_density_error: f64,
+    /// Largest speed as a multiple of the sound speed; above it dt is halved for the next steps.
+    pub max_mach: f64,
+    /// Speeds are clamped to this (m/s); `None` leaves them alone (the default for physics runs;
+    /// `tamshy view` sets 0.5 c0 where a scene has none).
+    pub velocity_cap: Option<f64>,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self { max_density_error: 0.2, max_mach: 1.0, velocity_cap: None }
+    }
 }

@@ -49,7 +49,10 @@ pub struct SimParams {
     pub kernel_w: f32,
     pub kernel_dw: f32,
     pub kernel_laplacian: f32,
-    pub _pad: [u32; 2],
+    pub max_density_error: f32,
+    pub speed_bound: f32,
+    pub velocity_cap: f32,
+    pub _pad: [u32; 3],
     pub fields: [ForceFieldGpu; MAX_FORCE_FIELDS],
 }
 
@@ -64,14 +67,30 @@ pub struct StepState {
     pub max_speed_bits: u32,
     pub max_acceleration_bits: u32,
     pub wall_corrections: u32,
-    pub steps_below_dt_min: u32,
+    pub dt_cuts: u32,
     pub last_max_speed: f32,
     pub last_max_acceleration: f32,
     pub last_dt_bound: f32,
     pub last_step_dt: f32,
+    pub max_density_error_bits: u32,
+    pub dt_scale: f32,
+    pub fault: u32,
+    pub fault_step: u32,
+    pub dt_limit: u32,
+    pub last_max_density_error: f32,
+    pub speed_clamps: u32,
+    pub last_cut: u32,
 }
 
+/// `StepState::fault` and `fault_step` before anything went wrong.
+pub const NO_FAULT: u32 = u32::MAX;
+
 impl StepState {
+    /// The state a run starts from: no fault, no cut.
+    pub fn initial() -> Self {
+        Self { dt_scale: 1.0, fault: NO_FAULT, fault_step: NO_FAULT, ..Self::default() }
+    }
+
     /// Simulated time including the compensation term of the Kahan sum.
     pub fn time(&self) -> f64 {
         self.time as f64 - self.time_compensation as f64
@@ -177,7 +196,10 @@ impl SimParams {
             kernel_w: kernel_w as f32,
             kernel_dw: kernel_dw as f32,
             kernel_laplacian: kernel_laplacian as f32,
-            _pad: [0; 2],
+            max_density_error: scene.limits.max_density_error as f32,
+            speed_bound: (scene.limits.max_mach * scene.sound_speed()) as f32,
+            velocity_cap: scene.limits.velocity_cap.unwrap_or(0.0) as f32,
+            _pad: [0; 3],
             fields,
         }
     }
@@ -190,8 +212,8 @@ mod tests {
     #[test]
     fn layouts_match_the_wgsl_structs() {
         assert_eq!(std::mem::size_of::<ForceFieldGpu>(), 64);
-        assert_eq!(std::mem::size_of::<SimParams>(), 400);
-        assert_eq!(std::mem::size_of::<StepState>(), 48);
+        assert_eq!(std::mem::size_of::<SimParams>(), 416);
+        assert_eq!(std::mem::size_of::<StepState>(), 80);
     }
 
     #[test]

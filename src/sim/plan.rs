@@ -27,10 +27,10 @@ pub fn step_flags(scene: &Scene) -> Flags {
 pub const STEP_PASSES: [(&str, &[&str]); 6] = [
     ("cell_key", &["common", "grid", "cell_key"]),
     ("reorder", &["common", "reorder"]),
-    ("density", &["common", "kernels", "grid", "neighbours", "walls", "density"]),
-    ("forces", &["common", "kernels", "grid", "neighbours", "walls", "forces"]),
-    ("timestep", &["common", "timestep"]),
-    ("integrate", &["common", "integrate"]),
+    ("density", &["common", "guards", "kernels", "grid", "neighbours", "walls", "density"]),
+    ("forces", &["common", "guards", "kernels", "grid", "neighbours", "walls", "forces"]),
+    ("timestep", &["common", "guards", "timestep"]),
+    ("integrate", &["common", "guards", "integrate"]),
 ];
 
 pub const STATISTICS_MODULES: &[&str] = &["common", "statistics"];

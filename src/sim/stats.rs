@@ -1,5 +1,6 @@
 //! Per-frame statistics of a run: what `tamshy run --stats` writes, one row per frame.
 
+use super::fault::{DtLimit, Fault};
 use super::params::StepState;
 
 /// Partial sums the statistics pass writes per workgroup (shaders/statistics.wgsl).
@@ -43,14 +44,28 @@ pub struct FrameStats {
     pub outside: u64,
     /// The last step's stability bound before clamping to [dt_min, dt_max].
     pub dt_bound: f64,
-    /// Steps whose stability bound was below dt_min (they ran at dt_min) since the start.
-    pub steps_below_dt_min: u64,
+    /// What set the last dt.
+    pub dt_limit: DtLimit,
+    /// Steps after which dt was halved (density error or speed over the scene's [limits]).
+    pub dt_cuts: u64,
+    /// Largest compression ρ/ρ0 − 1 the last step saw (what the density cut tests).
+    pub step_density_error: f64,
+    /// Speeds clamped to limits.velocity_cap since the start.
+    pub speed_clamps: u64,
+    /// The run's first fault, once there is one: the run has stopped in the state before it.
+    pub fault: Option<Fault>,
+}
+
+impl Default for DtLimit {
+    fn default() -> Self {
+        DtLimit::Cfl
+    }
 }
 
 impl FrameStats {
     pub const CSV_HEADER: &'static str =
         "time,dt,substeps,steps,max_speed,max_acceleration,density_error_mean,density_error_max,\
-kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,steps_below_dt_min";
+kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,dt_limit,dt_cuts,speed_clamps";
 
     /// Combines the GPU step state, the previous row's counters and the per-workgroup partials.
     pub fn from_gpu(state: &StepState, previous: Option<&FrameStats>, partials: &[f32], particle_count: u32) -> Self {
@@ -84,13 +99,17 @@ kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,step
             nonfinite: sums[NONFINITE] as u64,
             outside: sums[OUTSIDE] as u64,
             dt_bound: state.last_dt_bound as f64,
-            steps_below_dt_min: state.steps_below_dt_min as u64,
+            dt_limit: DtLimit::from_code(state.dt_limit),
+            dt_cuts: state.dt_cuts as u64,
+            step_density_error: state.last_max_density_error as f64,
+            speed_clamps: state.speed_clamps as u64,
+            fault: Fault::decode(state),
         }
     }
 
     pub fn csv_row(&self) -> String {
         format!(
-            "{:.6},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{}",
+            "{:.6},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{},{},{}",
             self.time,
             self.dt,
             self.substeps,
@@ -105,7 +124,9 @@ kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,step
             self.nonfinite,
             self.outside,
             self.dt_bound,
-            self.steps_below_dt_min
+            self.dt_limit.label(),
+            self.dt_cuts,
+            self.speed_clamps
         )
     }
 }

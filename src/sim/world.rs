@@ -5,17 +5,20 @@
 //! Many steps are recorded into one compute pass; the host reads the small step state or the
 //! statistics only when it asks.
 
+use super::fault::{Fault, FaultReport, ParticleReport};
 use super::memory::{MemoryEstimate, SimError};
 use super::params::{key_count, SimParams, StepState};
 use super::plan::{step_sources, STATISTICS_MODULES};
 use super::sort::CountingSort;
 use super::stats::{FrameStats, PARTIAL_STRIDE};
+use super::stir::{StirParams, StirPass};
 use crate::boundary::WallTable;
 use crate::gpu::compute::{storage_buffer, uniform_buffer};
 use crate::gpu::readback::{read_pod, AsyncReadback};
 use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, GpuContext, Workgroups};
-use crate::scene::Scene;
+use crate::interaction::Stir;
+use crate::scene::{InitialParticles, Scene};
 use wgpu::util::DeviceExt;
 
 const WORKGROUP_SIZE: u32 = 256;
@@ -91,6 +94,9 @@ pub struct World {
     timestep: BoundPass,
     integrate: BoundPass,
     statistics: BoundPass,
+    /// Built on the first active stir; recorded only while `stir_active`.
+    stir: Option<StirPass>,
+    stir_active: bool,
     sources: Vec<(&'static str, String)>,
     statistics_readback: AsyncReadback,
     last_stats: Option<FrameStats>,
@@ -104,10 +110,18 @@ impl World {
     /// Builds the step for `scene`: spawns its particles, checks the memory they need against the
     /// adapter, allocates the buffers and compiles only the passes and terms the scene uses.
     pub fn new(ctx: &GpuContext, scene: &Scene) -> Result<Self, SimError> {
-        let particle_count = scene.particle_count() as u32;
+        let memory = MemoryEstimate::new(scene, scene.particle_count() as u32);
+        memory.check(&ctx.limits)?;
+        Self::with_particles(ctx, scene, &scene.spawn())
+    }
+
+    /// Like `new`, with the initial particles given instead of spawned from the scene's blocks
+    /// (for adversarial packings: coincident particles, all in one cell). The particle mass is
+    /// still the scene's.
+    pub fn with_particles(ctx: &GpuContext, scene: &Scene, initial: &InitialParticles) -> Result<Self, SimError> {
+        let particle_count = u32::try_from(initial.positions.len()).unwrap_or(u32::MAX);
         let memory = MemoryEstimate::new(scene, particle_count);
         memory.check(&ctx.limits)?;
-        let initial = scene.spawn();
         let device = ctx.device.clone();
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let params = SimParams::new(scene, particle_count);
@@ -152,7 +166,16 @@ impl World {
         );
         let density = pass(
             "density",
-            &[&b.params, &b.sorted_position, sort.sorted_keys(), &b.cell_start, &b.density, &b.pressure, &b.wall_table],
+            &[
+                &b.params,
+                &b.sorted_position,
+                sort.sorted_keys(),
+                &b.cell_start,
+                &b.density,
+                &b.pressure,
+                &b.wall_table,
+                &b.state,
+            ],
             per_particle,
         );
         let forces = pass(
@@ -208,6 +231,8 @@ impl World {
             timestep,
             integrate,
             statistics,
+            stir: None,
+            stir_active: false,
             sources,
             statistics_readback,
             last_stats: None,
@@ -226,7 +251,11 @@ impl World {
         let partial_bytes = (size.x as u64 * size.y as u64) * PARTIAL_STRIDE as u64 * 4;
         ParticleBuffers {
             params: uniform_buffer(device, "sim params", params),
-            state: storage_buffer(device, "step state", std::mem::size_of::<StepState>() as u64),
+            state: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("step state"),
+                contents: bytemuck::bytes_of(&StepState::initial()),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            }),
             position: per_particle("position", 16),
             velocity: per_particle("velocity", 16),
             particle_id: per_particle("particle id", 4),
@@ -273,7 +302,13 @@ impl World {
     pub fn step_dispatches(&self) -> Vec<String> {
         let mut labels = vec![self.cell_key.kernel.label.clone()];
         labels.extend((0..self.sort.dispatch_count()).map(|_| "counting sort".to_string()));
-        for pass in [&self.reorder, &self.density, &self.forces, &self.timestep, &self.integrate] {
+        for pass in [&self.reorder, &self.density, &self.forces] {
+            labels.push(pass.kernel.label.clone());
+        }
+        if let Some(stir) = self.active_stir() {
+            labels.push(stir.label().to_string());
+        }
+        for pass in [&self.timestep, &self.integrate] {
             labels.push(pass.kernel.label.clone());
         }
         labels
@@ -311,11 +346,38 @@ impl World {
         }
         let mut pass = encoder
             .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("sph steps"), timestamp_writes: None });
+        let stir = self.active_stir();
         for _ in 0..steps {
             self.encode_neighbour_passes(&mut pass);
+            if let Some(stir) = stir {
+                stir.encode(&mut pass);
+            }
             self.timestep.encode(&mut pass);
             self.integrate.encode(&mut pass);
         }
+    }
+
+    fn active_stir(&self) -> Option<&StirPass> {
+        self.stir.as_ref().filter(|_| self.stir_active)
+    }
+
+    /// Starts, moves or (with `None`) stops the stir the following steps feel. The stir pass is
+    /// built on first use and is recorded only while a stir is active.
+    pub fn set_stir(&mut self, stir: Option<&Stir>) {
+        self.stir_active = stir.is_some();
+        let Some(stir) = stir else { return };
+        if self.stir.is_none() {
+            let b = &self.buffers;
+            let bindings = [&b.params, &b.sorted_position, &b.sorted_velocity, &b.acceleration, &b.state];
+            let size = Workgroups::for_items(self.particle_count, WORKGROUP_SIZE);
+            self.stir = Some(StirPass::new(&self.device, bindings, size));
+        }
+        let uniform = &self.stir.as_ref().expect("built above").uniform;
+        self.queue.write_buffer(uniform, 0, bytemuck::bytes_of(&StirParams::from(stir)));
+    }
+
+    pub fn is_stirring(&self) -> bool {
+        self.stir_active
     }
 
     /// Submits `steps` steps without waiting for them.
@@ -424,6 +486,46 @@ impl World {
             position: read_pod(&self.device, &self.queue, &b.position, n),
             velocity: read_pod(&self.device, &self.queue, &b.velocity, n),
             density: read_pod(&self.device, &self.queue, &b.density, n),
+        }
+    }
+
+    /// The diagnostic for `fault`: when and what, and the state of the particle it happened to
+    /// with a summary of its neighbourhood (from the state the run stopped in).
+    pub fn fault_report(&self, fault: Fault) -> FaultReport {
+        let state = self.read_state();
+        let particle = fault.sorted_index.filter(|&i| i < self.particle_count).map(|index| {
+            let snapshot = self.read_particles();
+            let pressure: Vec<f32> = read_pod(&self.device, &self.queue, &self.buffers.pressure, snapshot.id.len());
+            let i = index as usize;
+            let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+            let x_i = glam::Vec3::from_slice(&snapshot.position[i][..3]);
+            let h = self.params.h;
+            let (mut neighbours, mut nearest, mut range) = (0, f32::INFINITY, (f32::INFINITY, f32::NEG_INFINITY));
+            for (j, p) in snapshot.position.iter().enumerate().filter(|(j, _)| *j != i) {
+                let r = (glam::Vec3::from_slice(&p[..3]) - x_i).length();
+                nearest = nearest.min(r);
+                if r < h {
+                    neighbours += 1;
+                    range = (range.0.min(snapshot.density[j]), range.1.max(snapshot.density[j]));
+                }
+            }
+            ParticleReport {
+                id: snapshot.id[i],
+                position: xyz(snapshot.position[i]),
+                velocity: xyz(snapshot.velocity[i]),
+                density: snapshot.density[i],
+                pressure: pressure[i],
+                neighbours,
+                nearest,
+                neighbour_density: range,
+            }
+        });
+        FaultReport {
+            fault,
+            time: state.time(),
+            dt_min: self.params.dt_min as f64,
+            dt_bound: state.last_dt_bound as f64,
+            particle,
         }
     }
 

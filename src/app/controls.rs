@@ -1,0 +1,97 @@
+//! What each key and mouse button does in the window. The table is printed by H and copied into
+//! the README, so the two cannot drift apart silently (a unit test checks every key is listed).
+
+use winit::keyboard::{Key, NamedKey};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    TogglePause,
+    SingleStep,
+    ResetScene,
+    ResetView,
+    NextColourMode,
+    NextStirMode,
+    StirStronger,
+    StirWeaker,
+    StirWider,
+    StirNarrower,
+    /// Index into the scene catalogue (key 1 → 0).
+    PickScene(usize),
+    Help,
+    Quit,
+}
+
+/// Input → effect, for the help text and the README.
+pub const CONTROLS: &[(&str, &str)] = &[
+    ("left drag", "stir the fluid along the ray under the cursor"),
+    ("right drag", "orbit the camera"),
+    ("middle drag, shift + right drag", "pan"),
+    ("wheel", "zoom"),
+    ("M", "stir mode: swirl → push → pull"),
+    ("+ / -", "stir speed × 1.25 / ÷ 1.25 (capped at 0.3 × sound speed)"),
+    ("] / [", "stir radius × 1.25 / ÷ 1.25 (between h and the box diagonal)"),
+    ("space", "pause / resume"),
+    ("N", "advance one step (pauses)"),
+    ("R", "reset the scene"),
+    ("V", "reset the view"),
+    ("C", "colour mode: water → speed → density error → pressure"),
+    ("1-9", "open the n-th scene of assets/scenes (alphabetical)"),
+    ("H", "print this help"),
+    ("Esc", "quit"),
+];
+
+pub fn action_for_key(key: &Key) -> Option<Action> {
+    match key {
+        Key::Named(NamedKey::Space) => Some(Action::TogglePause),
+        Key::Named(NamedKey::Escape) => Some(Action::Quit),
+        Key::Character(text) => action_for_character(text.as_str()),
+        _ => None,
+    }
+}
+
+fn action_for_character(text: &str) -> Option<Action> {
+    let action = match text.to_lowercase().as_str() {
+        "n" => Action::SingleStep,
+        "r" => Action::ResetScene,
+        "v" => Action::ResetView,
+        "c" => Action::NextColourMode,
+        "m" => Action::NextStirMode,
+        "+" | "=" => Action::StirStronger,
+        "-" | "_" => Action::StirWeaker,
+        "]" => Action::StirWider,
+        "[" => Action::StirNarrower,
+        "h" => Action::Help,
+        digit @ ("1" | "2" | "3" | "4" | "5" | "6" | "7" | "8" | "9") => {
+            Action::PickScene(digit.parse::<usize>().expect("a digit") - 1)
+        }
+        _ => return None,
+    };
+    Some(action)
+}
+
+/// The help text H prints.
+pub fn help_text() -> String {
+    let width = CONTROLS.iter().map(|(input, _)| input.chars().count()).max().unwrap_or(0);
+    let mut text = String::from("tamshy controls:\n");
+    for (input, effect) in CONTROLS {
+        text += &format!("  {input:<width$}  {effect}\n");
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_key_in_the_table_does_something() {
+        for key in ["M", "+", "-", "]", "[", "N", "R", "V", "C", "H", "1", "9"] {
+            assert!(action_for_character(key).is_some(), "{key}");
+            let listed = CONTROLS.iter().any(|(input, _)| input.split(|c| c == ' ' || c == '/').any(|k| k == key));
+            assert!(listed || key.parse::<u8>().is_ok(), "{key} missing from CONTROLS");
+        }
+        assert_eq!(action_for_character("3"), Some(Action::PickScene(2)));
+        assert_eq!(action_for_key(&Key::Named(NamedKey::Escape)), Some(Action::Quit));
+        assert!(action_for_character("q").is_none());
+    }
+}

@@ -1,0 +1,362 @@
+//! The window's state and its per-frame work: pace the simulation to wall time, apply the stir
+//! under the cursor, draw, and keep the title's figures up to date. Set-up (window, surface,
+//! device) happens once in `Viewer::new`; everything else is per frame or per input.
+
+use super::controls::{help_text, Action};
+use super::pacing::Pacing;
+use super::ViewOptions;
+use crate::gpu::GpuContext;
+use crate::interaction::StirSettings;
+use crate::render::{
+    read_texture_rgba8, render_frame, write_png, ColourMode, DepthTarget, OffscreenTarget, OrbitCamera,
+    ParticleRenderer,
+};
+use crate::scene::Scene;
+use crate::sim::{FrameStats, World};
+use anyhow::{Context, Result};
+use glam::Vec2;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use winit::window::Window;
+
+const TITLE_REFRESH: Duration = Duration::from_millis(250);
+
+/// The buttons and cursor the window has seen.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Pointer {
+    pub cursor: Option<Vec2>,
+    pub stirring: bool,
+    pub orbiting: bool,
+    pub panning: bool,
+    pub shift: bool,
+}
+
+/// The simulation on display and what is built from it.
+struct Simulation {
+    scene: Scene,
+    world: World,
+    renderer: ParticleRenderer,
+    stir: StirSettings,
+}
+
+impl Simulation {
+    fn new(ctx: &GpuContext, format: wgpu::TextureFormat, scene: Scene) -> Result<Self> {
+        let world = World::new(ctx, &interactive(scene.clone()))?;
+        let renderer = ParticleRenderer::new(&ctx.device, format, &world);
+        let stir = StirSettings::for_scene(&scene);
+        Ok(Self { scene, world, renderer, stir })
+    }
+
+    fn camera(&self) -> OrbitCamera {
+        let domain = &self.scene.domain;
+        OrbitCamera::framing(domain.min.as_vec3(), domain.max.as_vec3())
+    }
+}
+
+/// The demo caps speeds at half the sound speed where the scene sets no cap, so that no amount
+/// of stirring takes a weakly compressible scene out of its range (physics runs leave it off).
+pub fn interactive(mut scene: Scene) -> Scene {
+    let cap = DEMO_VELOCITY_CAP_MACH * scene.sound_speed();
+    scene.limits.velocity_cap.get_or_insert(cap);
+    scene
+}
+
+pub const DEMO_VELOCITY_CAP_MACH: f64 = 0.5;
+
+/// Frames per second over the last title refresh.
+struct FrameCounter {
+    since: Instant,
+    frames: u32,
+    fps: f64,
+}
+
+pub struct Viewer {
+    pub window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    ctx: GpuContext,
+    depth: DepthTarget,
+    sim: Simulation,
+    camera: OrbitCamera,
+    colour: ColourMode,
+    pointer: Pointer,
+    pacing: Pacing,
+    paused: bool,
+    last_frame: Instant,
+    stats: Option<FrameStats>,
+    substeps: u32,
+    speed: f64,
+    counter: FrameCounter,
+    frames_drawn: u64,
+    options: ViewOptions,
+}
+
+impl Viewer {
+    pub fn new(window: Arc<Window>, instance: wgpu::Instance, scene: Scene, options: ViewOptions) -> Result<Self> {
+        let surface = instance.create_surface(window.clone()).context("creating the window surface")?;
+        let ctx = GpuContext::for_surface(instance, &surface, &options.adapter)?;
+        let capabilities = surface.get_capabilities(&ctx.adapter);
+        let format = capabilities
+            .formats
+            .iter()
+            .copied()
+            .find(wgpu::TextureFormat::is_srgb)
+            .or_else(|| capabilities.formats.first().copied())
+            .context("the surface supports no texture format")?;
+        // Screenshots copy the frame itself where the surface allows it, else they re-render it.
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | (capabilities.usages & wgpu::TextureUsages::COPY_SRC);
+        let size = window.inner_size();
+        let config = wgpu::SurfaceConfiguration {
+            usage,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: wgpu::PresentMode::AutoVsync,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: capabilities.alpha_modes[0],
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        surface.configure(&ctx.device, &config);
+        let depth = DepthTarget::new(&ctx.device, config.width, config.height);
+        let sim = Simulation::new(&ctx, format, scene)?;
+        let camera = sim.camera();
+        println!("tamshy view: {} particles of {} on {}", sim.world.particle_count(), sim.scene.name, ctx.describe());
+        println!("press H for the controls");
+        let pacing = Pacing::new(0.0, options.max_substeps);
+        Ok(Self {
+            window,
+            surface,
+            config,
+            ctx,
+            depth,
+            sim,
+            camera,
+            colour: options.colour,
+            pointer: Pointer::default(),
+            pacing,
+            paused: false,
+            last_frame: Instant::now(),
+            stats: None,
+            substeps: 0,
+            speed: 1.0,
+            counter: FrameCounter { since: Instant::now(), frames: 0, fps: 0.0 },
+            frames_drawn: 0,
+            options,
+        })
+    }
+
+    fn viewport(&self) -> Vec2 {
+        Vec2::new(self.config.width as f32, self.config.height as f32)
+    }
+
+    pub fn resize(&mut self, width: u32, height: u32) {
+        // A minimised window reports 0 × 0: keep the old surface until it comes back.
+        if width == 0 || height == 0 {
+            return;
+        }
+        self.config.width = width;
+        self.config.height = height;
+        self.surface.configure(&self.ctx.device, &self.config);
+        self.depth = DepthTarget::new(&self.ctx.device, width, height);
+    }
+
+    pub fn pointer(&mut self) -> &mut Pointer {
+        &mut self.pointer
+    }
+
+    /// Moves the camera for a cursor move to `position`.
+    pub fn cursor_moved(&mut self, position: Vec2) {
+        if let Some(previous) = self.pointer.cursor {
+            let delta = position - previous;
+            let pan = self.pointer.panning || (self.pointer.orbiting && self.pointer.shift);
+            if pan {
+                self.camera.pan(delta, self.viewport().y);
+            } else if self.pointer.orbiting {
+                self.camera.orbit(delta);
+            }
+        }
+        self.pointer.cursor = Some(position);
+    }
+
+    pub fn zoom(&mut self, notches: f32) {
+        self.camera.zoom(notches);
+    }
+
+    /// Carries out a key's action; returns false when the app should quit.
+    pub fn act(&mut self, action: Action) -> Result<bool> {
+        match action {
+            Action::Quit => return Ok(false),
+            Action::TogglePause => {
+                self.paused = !self.paused;
+                self.pacing.restart(self.simulated_time());
+            }
+            Action::SingleStep => {
+                self.paused = true;
+                self.sim.world.clear_target_time();
+                self.sim.world.step(1);
+                let time = self.sim.world.read_state().time();
+                self.pacing.restart(time);
+                self.sim.world.set_target_time(time);
+            }
+            Action::ResetScene => self.load(self.sim.scene.clone())?,
+            Action::ResetView => self.camera = self.sim.camera(),
+            Action::NextColourMode => self.colour = self.colour.next(),
+            Action::NextStirMode => {
+                self.sim.stir.mode = self.sim.stir.mode.next();
+                println!("stir mode: {}", self.sim.stir.mode.label());
+            }
+            Action::StirStronger | Action::StirWeaker => {
+                let factor = if action == Action::StirStronger { 1.25 } else { 0.8 };
+                println!("stir speed: {:.3} m/s", self.sim.stir.scale_speed(factor));
+            }
+            Action::StirWider | Action::StirNarrower => {
+                let factor = if action == Action::StirWider { 1.25 } else { 0.8 };
+                println!("stir radius: {:.3} m", self.sim.stir.scale_radius(factor));
+            }
+            Action::PickScene(index) => match self.options.catalogue.get(index).cloned() {
+                Some(path) => self.open(&path),
+                None => println!("no scene number {} (assets/scenes has {})", index + 1, self.options.catalogue.len()),
+            },
+            Action::Help => print!("{}", help_text()),
+        }
+        Ok(true)
+    }
+
+    /// Opens a scene file; a bad file is reported and the current scene stays.
+    fn open(&mut self, path: &PathBuf) {
+        let loaded = Scene::load(path).map_err(anyhow::Error::from).and_then(|scene| self.load(scene));
+        match loaded {
+            Ok(()) => println!("opened {} ({} particles)", self.sim.scene.name, self.sim.world.particle_count()),
+            Err(error) => eprintln!("tamshy: could not open {}: {error:#}", path.display()),
+        }
+    }
+
+    fn load(&mut self, scene: Scene) -> Result<()> {
+        let new_scene = scene.name != self.sim.scene.name;
+        self.sim = Simulation::new(&self.ctx, self.config.format, scene)?;
+        if new_scene {
+            self.camera = self.sim.camera();
+        }
+        self.pacing.restart(0.0);
+        self.stats = None;
+        Ok(())
+    }
+
+    fn simulated_time(&self) -> f64 {
+        self.stats.as_ref().map_or(self.pacing.target(), |s| s.time)
+    }
+
+    /// The stir this frame: the script's while it runs, else the left button's.
+    fn apply_stir(&mut self) {
+        let viewport = self.viewport();
+        let stir = match &self.options.script {
+            Some(script) => script.stir_at(self.pacing.target(), &self.camera, viewport, &mut self.sim.stir),
+            None => match (self.pointer.stirring, self.pointer.cursor) {
+                (true, Some(cursor)) => Some(self.sim.stir.along(self.camera.ray_through_pixel(cursor, viewport))),
+                _ => None,
+            },
+        };
+        self.sim.world.set_stir(stir.as_ref());
+    }
+
+    fn advance(&mut self) {
+        let now = Instant::now();
+        let wall_dt = (now - self.last_frame).as_secs_f64();
+        self.last_frame = now;
+        self.pacing.measure(wall_dt, self.substeps);
+        if let Some(stats) = self.sim.world.poll_statistics() {
+            self.pacing.observe(stats.time);
+            self.stats = Some(stats);
+        }
+        if self.paused {
+            self.substeps = 0;
+            return;
+        }
+        self.apply_stir();
+        let dt_estimate =
+            self.stats.as_ref().map_or(self.sim.scene.time.dt_max, |s| s.dt).max(self.sim.scene.time.dt_min);
+        let plan = self.pacing.plan(wall_dt, dt_estimate);
+        self.sim.world.set_target_time(plan.target);
+        self.sim.world.step(plan.steps);
+        self.substeps = plan.steps;
+        self.speed = plan.speed;
+        self.sim.world.request_statistics();
+    }
+
+    /// One frame: step, draw, present. Returns false once the requested frame count is done.
+    pub fn frame(&mut self) -> Result<bool> {
+        self.advance();
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                self.surface.configure(&self.ctx.device, &self.config);
+                return Ok(true);
+            }
+            // Nothing to draw into this time (minimised, occluded, a slow compositor).
+            _ => return Ok(true),
+        };
+        let view = frame.texture.create_view(&Default::default());
+        self.sim.renderer.update(&self.ctx.queue, &self.camera, (self.config.width, self.config.height), self.colour);
+        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+        self.sim.renderer.draw(&mut encoder, &view, &self.depth.view);
+        self.ctx.queue.submit([encoder.finish()]);
+        self.frames_drawn += 1;
+        let last = self.options.frames.is_some_and(|n| self.frames_drawn >= n);
+        if last {
+            if let Some(path) = self.options.screenshot.clone() {
+                self.screenshot(&frame.texture, &path)?;
+            }
+        }
+        self.window.pre_present_notify();
+        self.ctx.queue.present(frame);
+        self.refresh_title();
+        Ok(!last)
+    }
+
+    fn screenshot(&mut self, texture: &wgpu::Texture, path: &PathBuf) -> Result<()> {
+        let (width, height) = (self.config.width, self.config.height);
+        let rgba = if self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
+            read_texture_rgba8(&self.ctx.device, &self.ctx.queue, texture)
+        } else {
+            let target = OffscreenTarget::new(&self.ctx.device, width, height);
+            let mut renderer = ParticleRenderer::new(&self.ctx.device, OffscreenTarget::FORMAT, &self.sim.world);
+            let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+            render_frame(device, queue, &self.sim.world, &mut renderer, &target, &self.camera, self.colour)
+        };
+        write_png(path, width, height, &rgba)?;
+        println!("screenshot: {}", path.display());
+        Ok(())
+    }
+
+    fn refresh_title(&mut self) {
+        self.counter.frames += 1;
+        let elapsed = self.counter.since.elapsed();
+        if elapsed < TITLE_REFRESH {
+            return;
+        }
+        self.counter.fps = self.counter.frames as f64 / elapsed.as_secs_f64();
+        self.counter = FrameCounter { since: Instant::now(), frames: 0, fps: self.counter.fps };
+        self.window.set_title(&self.title());
+    }
+
+    fn title(&self) -> String {
+        let (time, dt, density_error) =
+            self.stats.as_ref().map_or((0.0, 0.0, 0.0), |s| (s.time, s.dt, s.density_error_max));
+        let state = if self.paused { "paused" } else { "" };
+        format!(
+            "Tamshy: {} | {:.0} fps | {} particles | {} substeps | dt {:.2e} s | t {:.3} s ({:.2}x) | ρ err {:+.2}% | {} | stir {} {state}",
+            self.sim.scene.name,
+            self.counter.fps,
+            self.sim.world.particle_count(),
+            self.substeps,
+            dt,
+            time,
+            self.speed,
+            100.0 * density_error,
+            self.colour.label(),
+            self.sim.stir.mode.label(),
+        )
+    }
+}

@@ -1,0 +1,196 @@
+//! Scripted cursor paths: what a user's mouse would do, as keys at simulated times, so headless
+//! renders and tests stir the fluid through the same ray code as the window.
+//!
+//! ```toml
+//! viewport = [640, 360]     # pixel frame the cursor positions refer to (scaled to the real size)
+//! [[key]]
+//! time = 0.2                # simulated time (s), >= 0, increasing from key to key
+//! cursor = [320.0, 200.0]   # pixel position, x right, y down, inside the viewport
+//! pressed = true            # left button held from this key to the next
+//! mode = "swirl"            # optional: "push" | "pull" | "swirl" (default: keep the previous)
+//! speed = 2.0               # optional: stir speed (m/s), > 0 (capped at 0.3 c0)
+//! radius = 0.1              # optional: stir radius (m), > 0 (kept within [h, domain diagonal])
+//! ```
+//! The cursor moves linearly between keys; button, mode, speed and radius hold until the next key.
+
+use super::stir::{Stir, StirMode, StirSettings};
+use crate::render::OrbitCamera;
+use glam::Vec2;
+use serde::Deserialize;
+use std::path::Path;
+
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {key}: {message}")]
+pub struct ScriptError {
+    pub file: String,
+    pub key: String,
+    pub message: String,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StirKey {
+    pub time: f64,
+    pub cursor: [f32; 2],
+    pub pressed: bool,
+    pub mode: Option<StirMode>,
+    pub speed: Option<f64>,
+    pub radius: Option<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StirScript {
+    pub viewport: [f32; 2],
+    #[serde(rename = "key")]
+    pub keys: Vec<StirKey>,
+}
+
+/// Where the scripted cursor is at one time, in the script's viewport.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CursorState {
+    pub cursor: Vec2,
+    pub pressed: bool,
+}
+
+impl StirScript {
+    pub fn load(path: &Path) -> Result<Self, ScriptError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScriptError {
+            file: file.clone(),
+            key: "(file)".into(),
+            message: e.to_string(),
+        })?;
+        Self::parse(&text, &file)
+    }
+
+    pub fn parse(text: &str, file: &str) -> Result<Self, ScriptError> {
+        let error = |key: String, message: String| ScriptError { file: file.to_string(), key, message };
+        let script: StirScript = toml::from_str(text).map_err(|e| error("(syntax)".into(), e.message().to_string()))?;
+        let [width, height] = script.viewport;
+        if !(width >= 1.0 && height >= 1.0 && width.is_finite() && height.is_finite()) {
+            return Err(error("viewport".into(), format!("must be two sizes >= 1 pixel, got {:?}", script.viewport)));
+        }
+        if script.keys.is_empty() {
+            return Err(error("key".into(), "at least one [[key]] is required".into()));
+        }
+        let mut previous_time = 0.0;
+        for (index, key) in script.keys.iter().enumerate() {
+            let name = |field: &str| format!("key[{index}].{field}");
+            if !(key.time.is_finite() && key.time >= previous_time) {
+                return Err(error(
+                    name("time"),
+                    format!("must be >= {previous_time} (keys in time order), got {}", key.time),
+                ));
+            }
+            previous_time = key.time;
+            let [x, y] = key.cursor;
+            if !(0.0..=width).contains(&x) || !(0.0..=height).contains(&y) {
+                return Err(error(
+                    name("cursor"),
+                    format!("must lie in [0, {width}] x [0, {height}], got {:?}", key.cursor),
+                ));
+            }
+            for (field, value) in [("speed", key.speed), ("radius", key.radius)] {
+                if let Some(v) = value {
+                    if !(v.is_finite() && v > 0.0) {
+                        return Err(error(name(field), format!("must be > 0, got {v}")));
+                    }
+                }
+            }
+        }
+        Ok(script)
+    }
+
+    /// The cursor at `time`, scaled to a `viewport` pixel frame.
+    pub fn cursor_at(&self, time: f64, viewport: Vec2) -> CursorState {
+        let scale = viewport / Vec2::from(self.viewport);
+        let after = self.keys.partition_point(|k| k.time <= time);
+        let state = |cursor: Vec2, pressed| CursorState { cursor: cursor * scale, pressed };
+        if after == 0 {
+            return state(self.keys[0].cursor.into(), false);
+        }
+        let key = &self.keys[after - 1];
+        let Some(next) = self.keys.get(after) else {
+            return state(key.cursor.into(), key.pressed);
+        };
+        let span = next.time - key.time;
+        let s = if span > 0.0 { ((time - key.time) / span) as f32 } else { 0.0 };
+        state(Vec2::from(key.cursor).lerp(next.cursor.into(), s), key.pressed)
+    }
+
+    /// Applies the settings of every key at or before `time` to `settings`.
+    pub fn settings_at(&self, time: f64, settings: &mut StirSettings) {
+        for key in self.keys.iter().take_while(|k| k.time <= time) {
+            if let Some(mode) = key.mode {
+                settings.mode = mode;
+            }
+            if let Some(speed) = key.speed {
+                settings.set_speed(speed);
+            }
+            if let Some(radius) = key.radius {
+                settings.set_radius(radius);
+            }
+        }
+    }
+
+    /// The stir at `time` seen through `camera` in a `viewport` pixel frame: `None` while the
+    /// scripted button is up.
+    pub fn stir_at(
+        &self,
+        time: f64,
+        camera: &OrbitCamera,
+        viewport: Vec2,
+        settings: &mut StirSettings,
+    ) -> Option<Stir> {
+        self.settings_at(time, settings);
+        let state = self.cursor_at(time, viewport);
+        state.pressed.then(|| settings.along(camera.ray_through_pixel(state.cursor, viewport)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SCRIPT: &str = r#"
+viewport = [200, 100]
+[[key]]
+time = 0.1
+cursor = [0, 0]
+pressed = true
+mode = "push"
+[[key]]
+time = 0.3
+cursor = [200, 100]
+pressed = false
+"#;
+
+    #[test]
+    fn the_cursor_moves_linearly_and_the_button_holds() {
+        let script = StirScript::parse(SCRIPT, "s.toml").unwrap();
+        let size = Vec2::new(400.0, 200.0);
+        assert_eq!(script.cursor_at(0.0, size), CursorState { cursor: Vec2::ZERO, pressed: false });
+        let mid = script.cursor_at(0.2, size);
+        assert!((mid.cursor - Vec2::new(200.0, 100.0)).length() < 1e-3);
+        assert!(mid.pressed);
+        assert_eq!(script.cursor_at(5.0, size), CursorState { cursor: size, pressed: false });
+    }
+
+    #[test]
+    fn bad_scripts_name_the_key() {
+        let cases = [
+            ("viewport = [0, 10]\n[[key]]\ntime=0\ncursor=[0,0]\npressed=true", "viewport"),
+            ("viewport = [10, 10]\nkey = []", "key"),
+            ("viewport = [10, 10]\n[[key]]\ntime=1\ncursor=[0,0]\npressed=true\n[[key]]\ntime=0.5\ncursor=[0,0]\npressed=true", "key[1].time"),
+            ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[11,0]\npressed=true", "key[0].cursor"),
+            ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nspeed=-1", "key[0].speed"),
+            ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nmode=\"spin\"", "(syntax)"),
+        ];
+        for (text, key) in cases {
+            let error = StirScript::parse(text, "s.toml").unwrap_err();
+            assert_eq!(error.key, key, "{error}");
+            assert!(error.to_string().starts_with("s.toml: "));
+        }
+    }
+}

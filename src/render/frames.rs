@@ -1,0 +1,321 @@
+//! Offscreen frames: `render_frame` draws one frame of a World and reads it back;
+//! `render_sequence` is the frame loop (hook, advance to the frame time, draw, hand the pixels on);
+//! `render_to_directory` is `tamshy render`: one PNG per frame time.
+
+use super::camera::OrbitCamera;
+use super::colour::ColourMode;
+use super::renderer::ParticleRenderer;
+use super::target::{write_png, OffscreenTarget};
+use crate::gpu::GpuContext;
+use crate::scene::Scene;
+use crate::sim::World;
+use anyhow::{bail, Context, Result};
+use glam::Vec3;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use std::time::Instant;
+
+/// Most frames one render may produce (guards against a typo such as `--fps 30000`).
+pub const MAX_FRAMES: usize = 1_000_000;
+
+/// Draws `world`'s current state as `camera` sees it into `target` and returns the frame as
+/// tightly packed RGBA8 rows (sRGB), top row first. `renderer` must have been built for `world`
+/// and for `OffscreenTarget::FORMAT`.
+pub fn render_frame(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    world: &World,
+    renderer: &mut ParticleRenderer,
+    target: &OffscreenTarget,
+    camera: &OrbitCamera,
+    mode: ColourMode,
+) -> Vec<u8> {
+    assert!(renderer.renders(world), "the renderer was built for another World: rebuild it after recreating the World");
+    renderer.update(queue, camera, target.size(), mode);
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+    renderer.draw(&mut encoder, &target.colour_view, &target.depth.view);
+    queue.submit([encoder.finish()]);
+    target.read_rgba(device, queue)
+}
+
+/// Simulated times of the frames from 0 to `end_time` inclusive, `1 / fps` apart: frame k is at
+/// k / fps (computed per frame, so no rounding error accumulates).
+pub fn frame_times(end_time: f64, fps: f64) -> Result<Vec<f64>> {
+    if !(fps.is_finite() && fps > 0.0) {
+        bail!("--fps must be a positive number of frames per simulated second, got {fps}");
+    }
+    if !(end_time.is_finite() && end_time >= 0.0) {
+        bail!("--time must be a non-negative number of seconds, got {end_time}");
+    }
+    // The small allowance keeps a last frame that lands on end_time up to rounding (0.3 × 30).
+    let intervals = (end_time * fps * (1.0 + 1e-12) + 1e-9).floor();
+    if intervals >= MAX_FRAMES as f64 {
+        bail!("--time {end_time} at --fps {fps} would be {} frames; at most {MAX_FRAMES} are allowed", intervals + 1.0);
+    }
+    Ok((0..=intervals as usize).map(|k| k as f64 / fps).collect())
+}
+
+/// Name of frame `index` in an output directory: frame_00000.png, frame_00001.png, …
+pub fn frame_path(dir: &Path, index: usize) -> PathBuf {
+    dir.join(format!("frame_{index:05}.png"))
+}
+
+/// How frames are looked at: the camera and the colour mode. A hook may change them per frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameView {
+    pub camera: OrbitCamera,
+    pub mode: ColourMode,
+}
+
+/// Which frame of a sequence, and its simulated time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameTime {
+    pub index: usize,
+    pub time: f64,
+}
+
+/// Per-frame control of a sequence, called before the World is brought to each frame's time.
+pub trait FrameHook {
+    /// May change the World (forces, stirring) or the view, and may step the World itself as far
+    /// as `frame.time`; the loop then advances it the rest of the way with `World::advance_to`.
+    fn before_frame(&mut self, _world: &mut World, _view: &mut FrameView, _frame: FrameTime) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// A hook that changes nothing.
+pub struct NoHook;
+
+impl FrameHook for NoHook {}
+
+/// Wall time of a sequence, split between stepping the World and drawing + handing on frames.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SequenceTiming {
+    pub simulate_seconds: f64,
+    pub render_seconds: f64,
+}
+
+/// The frame loop: for each time in `times` (ascending), runs the hook, advances `world` to the
+/// time, renders it and passes the RGBA8 rows to `output`.
+#[allow(clippy::too_many_arguments)]
+pub fn render_sequence(
+    ctx: &GpuContext,
+    world: &mut World,
+    renderer: &mut ParticleRenderer,
+    target: &OffscreenTarget,
+    view: &mut FrameView,
+    times: &[f64],
+    hook: &mut dyn FrameHook,
+    output: &mut dyn FnMut(FrameTime, &[u8]) -> Result<()>,
+) -> Result<SequenceTiming> {
+    let mut timing = SequenceTiming::default();
+    for (index, &time) in times.iter().enumerate() {
+        let frame = FrameTime { index, time };
+        let started = Instant::now();
+        hook.before_frame(world, view, frame)?;
+        // advance_to returns after reading the step state, so the steps have finished here.
+        world.advance_to(time);
+        let simulated = Instant::now();
+        let rgba = render_frame(&ctx.device, &ctx.queue, world, renderer, target, &view.camera, view.mode);
+        output(frame, &rgba)?;
+        timing.simulate_seconds += (simulated - started).as_secs_f64();
+        timing.render_seconds += simulated.elapsed().as_secs_f64();
+    }
+    Ok(timing)
+}
+
+/// A frame size `WIDTHxHEIGHT` in pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameSize {
+    pub width: u32,
+    pub height: u32,
+}
+
+impl FromStr for FrameSize {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("expected WIDTHxHEIGHT in pixels, e.g. 640x360, got `{s}`");
+        let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+        let (width, height) =
+            (w.trim().parse::<u32>().map_err(|_| bad())?, h.trim().parse::<u32>().map_err(|_| bad())?);
+        if width == 0 || height == 0 {
+            return Err(format!("a frame needs at least 1x1 pixels, got `{s}`"));
+        }
+        Ok(Self { width, height })
+    }
+}
+
+impl std::fmt::Display for FrameSize {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}x{}", self.width, self.height)
+    }
+}
+
+/// Three comma-separated finite numbers.
+fn parse_three(s: &str, what: &str) -> Result<[f32; 3], String> {
+    let bad = || format!("expected {what}, three comma-separated numbers, got `{s}`");
+    let values: Vec<f32> =
+        s.split(',').map(|v| v.trim().parse::<f32>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+    match values[..] {
+        [a, b, c] if values.iter().all(|v| v.is_finite()) => Ok([a, b, c]),
+        _ => Err(bad()),
+    }
+}
+
+/// `--camera yaw,pitch,distance`: degrees, degrees, metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraOrbit {
+    pub yaw_degrees: f32,
+    pub pitch_degrees: f32,
+    pub distance: f32,
+}
+
+impl FromStr for CameraOrbit {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let [yaw_degrees, pitch_degrees, distance] = parse_three(s, "yaw,pitch,distance (degrees, degrees, metres)")?;
+        if pitch_degrees.abs() >= 89.0 {
+            return Err(format!("camera pitch must lie within ±89°, got {pitch_degrees}"));
+        }
+        if distance <= 0.0 {
+            return Err(format!("camera distance must be > 0 m, got {distance}"));
+        }
+        Ok(Self { yaw_degrees, pitch_degrees, distance })
+    }
+}
+
+/// `--target x,y,z`: the point the camera orbits, in metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point3(pub Vec3);
+
+impl FromStr for Point3 {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        parse_three(s, "x,y,z in metres").map(|p| Point3(Vec3::from_array(p)))
+    }
+}
+
+/// The default framing of `scene`'s domain with the given parts replaced.
+pub fn camera_for(scene: &Scene, orbit: Option<CameraOrbit>, target: Option<Vec3>) -> OrbitCamera {
+    let mut camera = OrbitCamera::framing(scene.domain.min.as_vec3(), scene.domain.max.as_vec3());
+    if let Some(orbit) = orbit {
+        camera.yaw = orbit.yaw_degrees.to_radians();
+        camera.pitch = orbit.pitch_degrees.to_radians();
+        camera.distance = orbit.distance;
+    }
+    if let Some(target) = target {
+        camera.target = target;
+    }
+    camera
+}
+
+/// What `tamshy render` was asked for.
+#[derive(Clone, Debug)]
+pub struct RenderOptions {
+    pub out: PathBuf,
+    pub size: FrameSize,
+    pub end_time: f64,
+    pub fps: f64,
+    pub view: FrameView,
+}
+
+#[derive(Clone, Debug)]
+pub struct RenderSummary {
+    pub frames: usize,
+    pub particles: u32,
+    /// Everything, from building the World to writing the last frame.
+    pub wall_seconds: f64,
+    pub timing: SequenceTiming,
+}
+
+/// Renders `scene` from t = 0 to `options.end_time` into `options.out`, one PNG per frame.
+pub fn render_to_directory(
+    ctx: &GpuContext,
+    scene: &Scene,
+    options: &RenderOptions,
+    hook: &mut dyn FrameHook,
+) -> Result<RenderSummary> {
+    let times = frame_times(options.end_time, options.fps)?;
+    let FrameSize { width, height } = options.size;
+    let largest = ctx.limits.max_texture_dimension_2d;
+    if width > largest || height > largest {
+        bail!("--size {} exceeds the adapter's largest texture, {largest}x{largest}", options.size);
+    }
+    std::fs::create_dir_all(&options.out).with_context(|| format!("cannot create {}", options.out.display()))?;
+    let started = Instant::now();
+    let mut world = World::new(ctx, scene)?;
+    let mut renderer = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let target = OffscreenTarget::new(&ctx.device, width, height);
+    let progress = std::io::stderr().is_terminal();
+    let mut write_frame = |frame: FrameTime, rgba: &[u8]| -> Result<()> {
+        write_png(&frame_path(&options.out, frame.index), width, height, rgba)?;
+        if progress {
+            eprint!("\r\x1b[Kframe {}/{} (t = {:.4} s)", frame.index + 1, times.len(), frame.time);
+            let _ = std::io::stderr().flush();
+        }
+        Ok(())
+    };
+    let mut view = options.view;
+    let result = render_sequence(ctx, &mut world, &mut renderer, &target, &mut view, &times, hook, &mut write_frame);
+    if progress {
+        eprintln!();
+    }
+    Ok(RenderSummary {
+        frames: times.len(),
+        particles: world.particle_count(),
+        wall_seconds: started.elapsed().as_secs_f64(),
+        timing: result?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_times_include_both_ends() {
+        assert_eq!(frame_times(0.0, 30.0).unwrap(), [0.0]);
+        let times = frame_times(0.3, 30.0).unwrap();
+        assert_eq!(times.len(), 10, "0.3 s at 30 fps is frames 0..=9");
+        assert!((times[9] - 0.3).abs() < 1e-12);
+        assert_eq!(frame_times(1.0, 4.0).unwrap(), [0.0, 0.25, 0.5, 0.75, 1.0]);
+        assert_eq!(frame_times(0.99, 4.0).unwrap().len(), 4);
+    }
+
+    #[test]
+    fn bad_times_and_rates_are_refused() {
+        for (time, fps) in [(-1.0, 30.0), (1.0, 0.0), (1.0, -5.0), (f64::NAN, 30.0), (1.0, f64::INFINITY), (1e9, 30.0)]
+        {
+            assert!(frame_times(time, fps).is_err(), "time {time}, fps {fps}");
+        }
+        let message = frame_times(1.0, 0.0).unwrap_err().to_string();
+        assert!(message.contains("--fps"), "{message}");
+    }
+
+    #[test]
+    fn sizes_cameras_and_points_parse_with_clear_errors() {
+        assert_eq!("640x360".parse::<FrameSize>(), Ok(FrameSize { width: 640, height: 360 }));
+        assert_eq!("1X2".parse::<FrameSize>(), Ok(FrameSize { width: 1, height: 2 }));
+        for bad in ["640", "640x", "x360", "0x10", "-4x3", "ax3", "640x360x2"] {
+            let err = bad.parse::<FrameSize>().unwrap_err();
+            assert!(err.contains(bad), "{bad}: {err}");
+        }
+        let orbit: CameraOrbit = "30, -10, 2.5".parse().unwrap();
+        assert_eq!(orbit, CameraOrbit { yaw_degrees: 30.0, pitch_degrees: -10.0, distance: 2.5 });
+        assert!("30,10".parse::<CameraOrbit>().is_err());
+        assert!("30,10,0".parse::<CameraOrbit>().unwrap_err().contains("distance"));
+        assert!("30,95,1".parse::<CameraOrbit>().unwrap_err().contains("pitch"));
+        assert!("1,nan,1".parse::<CameraOrbit>().is_err());
+        assert_eq!("0.1,0.2,0.3".parse::<Point3>().unwrap().0, Vec3::new(0.1, 0.2, 0.3));
+        assert!("0.1,0.2".parse::<Point3>().is_err());
+    }
+
+    #[test]
+    fn frames_are_numbered_with_five_digits() {
+        assert_eq!(frame_path(Path::new("out"), 7), Path::new("out/frame_00007.png"));
+    }
+}

@@ -1,0 +1,314 @@
+//! The stiff and extreme cases of the stability suite, each small enough for lavapipe: a scene
+//! (as TOML, so refusals come through the same validation as a user's file), optionally its own
+//! initial particles or a stir, how long to run, and the verdict it must reach.
+
+use super::Expect;
+use crate::scene::{InitialParticles, Scene};
+use glam::DVec3;
+
+/// A stir held for the whole run: the strongest the scene allows, swirling, along the view ray
+/// through the centre of the default camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MaxStir;
+
+pub struct Case {
+    pub name: &'static str,
+    /// What is extreme about it, for the table.
+    pub setting: String,
+    /// The scene text; the particle count comes from `particles` when set.
+    pub toml: String,
+    pub particles: Option<usize>,
+    /// Replaces the scene's spawned particles.
+    pub initial: Option<fn(&Scene) -> InitialParticles>,
+    pub stir: Option<MaxStir>,
+    /// Simulated seconds.
+    pub duration: f64,
+    pub expect: Expect,
+    /// A stable case must keep the largest density error below this.
+    pub density_error_bound: f64,
+    /// A stable case's total energy may rise by at most this fraction of its initial energy
+    /// between samples `energy_window` seconds apart (energy decays under viscosity).
+    pub energy_rise: Option<(f64, f64)>,
+}
+
+/// Settings of the dam-break column the cases vary: a column a × 2a × a in a box 4a × 2.5a × a.
+struct Column {
+    a: f64,
+    /// Particles per column width.
+    resolution: f64,
+    solver: String,
+    viscosity: String,
+    time: String,
+    velocity: [f64; 3],
+    /// Fill the whole box instead of the column.
+    fill: bool,
+    /// Depth of the box (z) as a multiple of a; the column is a deep from z = 0.
+    depth: f64,
+}
+
+impl Column {
+    fn new(a: f64, resolution: f64) -> Self {
+        let c0 = 10.0 * (2.0 * 9.81 * 2.0 * a).sqrt();
+        Self {
+            a,
+            resolution,
+            solver: format!("method = \"wcsph\"\nsound_speed = {c0}"),
+            viscosity: "artificial = 0.05".into(),
+            time: String::new(),
+            velocity: [0.0; 3],
+            fill: false,
+            depth: 1.0,
+        }
+    }
+
+    fn solver(mut self, text: impl Into<String>) -> Self {
+        self.solver = text.into();
+        self
+    }
+
+    fn viscosity(mut self, text: impl Into<String>) -> Self {
+        self.viscosity = text.into();
+        self
+    }
+
+    fn time(mut self, text: impl Into<String>) -> Self {
+        self.time = text.into();
+        self
+    }
+
+    fn toml(&self) -> String {
+        let a = self.a;
+        let (x, y) = if self.fill { (4.0 * a, 2.5 * a) } else { (a, 2.0 * a) };
+        format!(
+            "end_time = 1.0\n\
+             [domain]\nmin = [0.0, 0.0, 0.0]\nmax = [{}, {}, {}]\n\
+             [fluid]\nspacing = {}\n\
+             [[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [{x}, {y}, {a}]\nvelocity = {:?}\n\
+             [solver]\n{}\n[viscosity]\n{}\n[time]\n{}\n",
+            4.0 * a,
+            2.5 * a,
+            self.depth * a,
+            a / self.resolution,
+            self.velocity,
+            self.solver,
+            self.viscosity,
+            self.time,
+        )
+    }
+}
+
+/// The CFL bound of a column at rest, λ h / c0 with the defaults (λ = 0.3, h = 2 spacing).
+fn rest_cfl(a: f64, resolution: f64, c0: f64) -> f64 {
+    0.3 * 2.0 * a / resolution / c0
+}
+
+fn case(name: &'static str, setting: impl Into<String>, column: &Column, duration: f64, expect: Expect) -> Case {
+    Case {
+        name,
+        setting: setting.into(),
+        toml: column.toml(),
+        particles: None,
+        initial: None,
+        stir: None,
+        duration,
+        expect,
+        density_error_bound: 0.2,
+        energy_rise: None,
+    }
+}
+
+/// Every particle of the scene's blocks moved to one point, the column's centre.
+fn one_point(scene: &Scene) -> InitialParticles {
+    let mut initial = scene.spawn();
+    let centre = 0.5 * (scene.domain.min + scene.domain.max);
+    initial.positions.iter_mut().for_each(|p| *p = centre);
+    initial
+}
+
+/// Every particle inside one grid cell (a cube of side h/2 at the box's centre), on a lattice.
+fn one_cell(scene: &Scene) -> InitialParticles {
+    let mut initial = scene.spawn();
+    let n = initial.positions.len();
+    let side = (n as f64).cbrt().ceil() as usize;
+    let h = scene.smoothing_length();
+    let corner = 0.5 * (scene.domain.min + scene.domain.max) - DVec3::splat(0.25 * h);
+    for (i, p) in initial.positions.iter_mut().enumerate() {
+        let (x, y, z) = (i % side, (i / side) % side, i / (side * side));
+        *p = corner + DVec3::new(x as f64, y as f64, z as f64) * (0.5 * h / side as f64);
+    }
+    initial
+}
+
+/// The column's particles moved onto cell boundaries: the lattice (spacing h/2, points at
+/// half-integer multiples) shifted up by half a spacing, so every coordinate is a whole
+/// multiple of h/2 and every other plane of particles lies exactly on a cell face. The box is
+/// deeper than the column so that the shift puts no layer onto a wall.
+fn on_cell_faces(scene: &Scene) -> InitialParticles {
+    let mut initial = scene.spawn();
+    let half = 0.5 * scene.smoothing_length();
+    for p in &mut initial.positions {
+        *p = (*p / half).ceil() * half;
+    }
+    initial
+}
+
+/// The column with its first particle duplicated onto its second's position.
+fn coincident_pair(scene: &Scene) -> InitialParticles {
+    let mut initial = scene.spawn();
+    initial.positions[0] = initial.positions[1];
+    initial
+}
+
+pub fn all() -> Vec<Case> {
+    let (a, res) = (0.1, 8.0);
+    let c0 = 10.0 * (2.0f64 * 9.81 * 2.0 * a).sqrt();
+    let v_max = (2.0f64 * 9.81 * 2.0 * a).sqrt();
+    let sesph = |k: f64| format!("method = \"sesph\"\nstiffness = {k}");
+    let base = || Column::new(a, res);
+    vec![
+        case(
+            "sesph_stiff_100x",
+            "SESPH k = 1e5 (100x the hydrostatic scene's 1e3)",
+            &base().solver(sesph(1e5)),
+            0.05,
+            Expect::Stable,
+        ),
+        case(
+            "sesph_stiff_10000x",
+            "SESPH k = 1e7 (10^4 x), c = 3162 m/s",
+            &base().solver(sesph(1e7)),
+            0.004,
+            Expect::Stable,
+        ),
+        case(
+            "tait_c0_100vmax",
+            format!("Tait c0 = 100 v_max = {:.0} m/s", 100.0 * v_max),
+            &base().solver(format!("method = \"wcsph\"\nsound_speed = {}", 100.0 * v_max)),
+            0.05,
+            Expect::Stable,
+        ),
+        case(
+            "fixed_dt_above_cfl",
+            "fixed dt = 10x the CFL bound at rest",
+            &base().time(format!("mode = \"fixed\"\ndt = {}", 10.0 * rest_cfl(a, res, c0))),
+            0.1,
+            Expect::Refused,
+        ),
+        case(
+            "fixed_dt_at_cfl",
+            "fixed dt = 0.9x the CFL bound at rest",
+            &base().time(format!("mode = \"fixed\"\ndt = {}", 0.9 * rest_cfl(a, res, c0))),
+            0.3,
+            Expect::Stable,
+        ),
+        case(
+            "dt_max_10x_cfl",
+            "adaptive, dt_max = 10x the CFL bound: held to CFL",
+            &base().time(format!("dt_max = {}", 10.0 * rest_cfl(a, res, c0))),
+            0.3,
+            Expect::Stable,
+        ),
+        Case {
+            initial: Some(one_point),
+            ..case("one_point", "all particles at one point", &base(), 0.05, Expect::StableOrStopped)
+        },
+        Case {
+            initial: Some(one_cell),
+            ..case("one_cell", "all particles in one cell (h/2 cube)", &base(), 0.05, Expect::StableOrStopped)
+        },
+        Case {
+            initial: Some(on_cell_faces),
+            ..case(
+                "on_cell_faces",
+                "particles exactly on cell boundaries",
+                &Column { depth: 2.0, ..base() },
+                0.2,
+                Expect::Stable,
+            )
+        },
+        Case {
+            initial: Some(coincident_pair),
+            ..case("coincident_pair", "two particles at the same position", &base(), 0.2, Expect::Stable)
+        },
+        case(
+            "thrown_100ms_mach3",
+            format!("block thrown at 100 m/s into a wall, c0 = {c0:.0} m/s"),
+            &Column { velocity: [100.0, 0.0, 0.0], ..base() },
+            0.05,
+            Expect::Stopped,
+        ),
+        case(
+            "thrown_100ms_c0_2000",
+            "block thrown at 100 m/s into a wall, c0 = 2000 m/s",
+            &Column { velocity: [100.0, 0.0, 0.0], ..base().solver("method = \"wcsph\"\nsound_speed = 2000.0") },
+            0.01,
+            Expect::Stable,
+        ),
+        Case {
+            stir: Some(MaxStir),
+            density_error_bound: 0.3,
+            ..case("stir_max_2s", "strongest swirl (0.3 c0) held for 2 s", &base(), 2.0, Expect::Stable)
+        },
+        case("inviscid", "no viscosity at all", &base().viscosity("artificial = 0.0"), 0.5, Expect::Stable),
+        case(
+            "viscous_dt_dominates",
+            "nu = 1 m^2/s: the viscous bound 0.125 h^2 / nu sets dt",
+            &base().viscosity("kinematic = 1.0"),
+            0.1,
+            Expect::Stable,
+        ),
+        Case { particles: Some(1), ..case("one_particle", "a single particle", &base(), 0.3, Expect::Stable) },
+        Case { particles: Some(2), ..case("two_particles", "two particles", &base(), 0.3, Expect::Stable) },
+        case("domain_1mm", "the column in a 4 mm box (a = 1 mm)", &Column::new(0.001, res), 0.02, Expect::Stable),
+        case("domain_100m", "the column in a 400 m box (a = 100 m)", &Column::new(100.0, res), 2.0, Expect::Stable),
+        case(
+            "fills_the_box",
+            "fluid touching all six walls at t = 0",
+            &Column { fill: true, ..base() },
+            0.2,
+            Expect::Stable,
+        ),
+        Case {
+            particles: Some(1 << 28),
+            toml: base().toml().replace("[domain]\n", "[domain]\ngrid = \"hash\"\n"),
+            ..case("over_memory", "2^28 particles: over the adapter's limits", &base(), 0.1, Expect::Refused)
+        },
+        Case {
+            energy_rise: Some((0.01, 2.0)),
+            density_error_bound: 0.1,
+            ..case(
+                "long_run_20s",
+                "dam break for 20 s with nu = 0.01 m^2/s",
+                &Column::new(a, 5.0).viscosity("kinematic = 0.01\nartificial = 0.05"),
+                20.0,
+                Expect::Stable,
+            )
+        },
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(name: &str) -> Scene {
+        let case = all().into_iter().find(|c| c.name == name).unwrap();
+        Scene::from_toml_str(&case.toml, name).unwrap()
+    }
+
+    #[test]
+    fn cell_face_packing_lies_on_faces_without_duplicates() {
+        let scene = scene("on_cell_faces");
+        let positions = on_cell_faces(&scene).positions;
+        let half = 0.5 * scene.smoothing_length();
+        let mut nearest = f64::INFINITY;
+        for (i, p) in positions.iter().enumerate() {
+            let ratio = *p / half;
+            assert!((ratio - ratio.round()).abs().max_element() < 1e-9, "{p} is not on a multiple of h/2");
+            for q in &positions[i + 1..] {
+                nearest = nearest.min(p.distance(*q));
+            }
+        }
+        assert!(nearest > 0.99 * scene.fluid.spacing, "nearest pair {nearest}");
+    }
+}

@@ -1,0 +1,105 @@
+//! The step's guards: a NaN is caught with its particle, step and quantity and the run halts in
+//! its last good state; a stable dt below dt_min stops with the condition that demanded it; the
+//! density cut halves dt; the velocity cap holds; `tamshy run` reports all of it cleanly.
+
+mod common;
+
+use common::{gpu, scene_from};
+use tamshy::sim::{DtLimit, FaultKind, World};
+
+fn column(extra: &str) -> String {
+    format!(
+        "end_time = 1.0\n[domain]\nmin = [0.0, 0.0, 0.0]\nmax = [0.4, 0.25, 0.1]\n[fluid]\nspacing = 0.0125\n\
+         [[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.1, 0.2, 0.1]\n\
+         [solver]\nmethod = \"wcsph\"\nsound_speed = 20.0\n[viscosity]\nartificial = 0.05\n{extra}"
+    )
+}
+
+#[test]
+fn a_nan_is_caught_with_its_particle_and_the_state_stays_the_last_good_one() {
+    let scene = scene_from(&column(""));
+    let mut world = World::new(gpu(), &scene).unwrap();
+    world.advance_to(0.01);
+    let before = world.read_particles();
+    let victim = 137usize;
+    let nan = [f32::NAN, 0.0, 0.0, 0.0];
+    gpu().queue.write_buffer(world.velocity_buffer(), (victim * 16) as u64, bytemuck::cast_slice(&nan));
+    world.advance_to(0.02);
+    let stats = world.statistics();
+    let fault = stats.fault.expect("the NaN is recorded as a fault");
+    assert_eq!(fault.kind, FaultKind::NonFiniteVelocity);
+    assert_eq!(fault.sorted_index, Some(victim as u32));
+    assert_eq!(fault.step as u64, stats.steps + 1, "the faulty step did not advance time");
+    assert!((stats.time - before.time).abs() < 1e-9, "time stopped where the fault happened");
+    let report = world.fault_report(fault);
+    let particle = report.particle.as_ref().unwrap();
+    assert_eq!(particle.id, before.id[victim]);
+    assert!(particle.neighbours > 10, "{report}");
+    let text = report.to_string();
+    assert!(text.contains("non-finite velocity") && text.contains(&format!("particle {}", particle.id)), "{text}");
+    // Nothing but the injected value changed: the run halted in its last good state.
+    let after = world.read_particles();
+    assert_eq!(after.id, before.id);
+    for i in 0..after.id.len() {
+        assert_eq!(after.position[i], before.position[i], "particle {i} moved after the fault");
+        if i != victim {
+            assert_eq!(after.velocity[i], before.velocity[i]);
+        }
+    }
+    assert_eq!(stats.nonfinite, 1);
+}
+
+#[test]
+fn a_stable_dt_below_dt_min_stops_with_the_condition() {
+    // CFL bound at rest: 0.3 * 0.025 / 20 = 3.75e-4 s, below dt_min.
+    let scene = scene_from(&column("[time]\ndt_min = 1e-3\ndt_max = 2e-3"));
+    let mut world = World::new(gpu(), &scene).unwrap();
+    world.advance_to(0.1);
+    let stats = world.statistics();
+    assert_eq!(stats.steps, 0);
+    let fault = stats.fault.expect("the run stopped");
+    assert_eq!(fault.kind, FaultKind::DtBelowMin(DtLimit::Cfl));
+    let text = world.fault_report(fault).to_string();
+    assert!(text.contains("fell below time.dt_min") && text.contains("CFL"), "{text}");
+}
+
+#[test]
+fn exceeding_the_density_limit_halves_dt_until_the_run_stops() {
+    let scene = scene_from(&column("[limits]\nmax_density_error = 1e-6"));
+    let mut world = World::new(gpu(), &scene).unwrap();
+    world.advance_to(0.05);
+    let stats = world.statistics();
+    assert!(stats.dt_cuts > 0);
+    let fault = stats.fault.expect("the cuts drive dt below dt_min");
+    assert_eq!(fault.kind, FaultKind::DtBelowMin(DtLimit::DensityCut));
+    assert!(world.fault_report(fault).to_string().contains("max_density_error"));
+}
+
+#[test]
+fn the_velocity_cap_holds() {
+    let scene = scene_from(&column("[limits]\nvelocity_cap = 0.5"));
+    let mut world = World::new(gpu(), &scene).unwrap();
+    world.advance_to(0.3);
+    let stats = world.statistics();
+    assert!(stats.fault.is_none());
+    assert!(stats.speed_clamps > 0);
+    assert!(stats.max_speed <= 0.5 * (1.0 + 1e-5), "max speed {}", stats.max_speed);
+}
+
+#[test]
+fn tamshy_run_stops_with_the_diagnostic_and_dumps_the_last_good_state() {
+    let dir = std::env::temp_dir().join(format!("tamshy-guards-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("too_small_dt_min.toml");
+    std::fs::write(&scene, column("[time]\ndt_min = 1e-3\ndt_max = 2e-3")).unwrap();
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_tamshy"))
+        .args(["run", scene.to_str().unwrap(), "--time", "0.05", "--dump", dir.join("dump").to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.contains("the run stopped") && stderr.contains("dt_min") && stderr.contains("frame 1"), "{stderr}");
+    assert!(dir.join("dump/frame_000001.csv").exists(), "{stderr}");
+}

@@ -1,0 +1,67 @@
+//! `tamshy render` as a user runs it: a short render writes one PNG per frame time, and bad
+//! arguments end with a clear message and a non-zero exit, never a panic.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn tamshy(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tamshy")).args(args).output().expect("the tamshy binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tamshy-render-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn assert_clean_failure(args: &[&str], expected: &[&str]) {
+    let output = tamshy(args);
+    let err = stderr(&output);
+    assert!(!output.status.success(), "{args:?}: expected a failure, got success; stderr: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: a panic instead of a message: {err}");
+    for text in expected {
+        assert!(err.contains(text), "{args:?}: message lacks `{text}`: {err}");
+    }
+}
+
+#[test]
+fn render_writes_one_png_per_frame_time() {
+    let dir = temp_dir("ok");
+    let out = dir.to_str().unwrap();
+    let args = ["render", "hydrostatic", "--particles", "500", "--time", "0.1", "--fps", "20", "--size", "100x60"];
+    let output = tamshy(&[&args[..], &["--out", out, "--color", "density-error", "--camera", "-30,20,1.5"]].concat());
+    assert!(output.status.success(), "render failed: {}", stderr(&output));
+    let mut frames: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    frames.sort();
+    let expected: Vec<String> = (0..=2).map(|k| format!("frame_{k:05}.png")).collect();
+    assert_eq!(frames, expected, "t = 0, 0.05, 0.1 s");
+    let (width, height, _) = tamshy::render::read_png(&dir.join("frame_00002.png")).unwrap();
+    assert_eq!((width, height), (100, 60));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("rendered 3 frames") && stdout.lines().count() == 1, "summary: {stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_render_arguments_are_refused_clearly() {
+    let out = temp_dir("bad");
+    let out = out.to_str().unwrap();
+    let base = ["render", "hydrostatic", "--out", out];
+    let with = |extra: &[&'static str]| -> Vec<&str> { base.iter().chain(extra).copied().collect() };
+    assert_clean_failure(&with(&["--size", "640by360"]), &["--size", "WIDTHxHEIGHT", "640by360"]);
+    assert_clean_failure(&with(&["--size", "0x360"]), &["--size", "1x1"]);
+    assert_clean_failure(&with(&["--fps", "0"]), &["--fps", "positive"]);
+    assert_clean_failure(&with(&["--time", "-1"]), &["--time", "non-negative"]);
+    assert_clean_failure(&with(&["--time=-0.5"]), &["--time"]);
+    assert_clean_failure(&with(&["--camera", "10,20"]), &["--camera", "yaw,pitch,distance"]);
+    assert_clean_failure(&with(&["--camera", "10,20,-1"]), &["distance"]);
+    assert_clean_failure(&with(&["--target", "a,b,c"]), &["--target", "x,y,z"]);
+    assert_clean_failure(&with(&["--color", "rainbow"]), &["rainbow", "speed", "density-error"]);
+    assert_clean_failure(&["render", "no_such_scene", "--out", out], &["no_such_scene", "cannot read"]);
+    assert!(!std::path::Path::new(out).exists(), "a refused render must not create its output directory");
+}

@@ -1,0 +1,268 @@
+//! Screenshot regression tests: fixed scenes at fixed simulated times, rendered offscreen at small
+//! sizes and compared with golden PNGs in tests/golden/<name>.png. A pixel differs when any
+//! channel differs by more than 8/255; a shot fails when more than 0.5 % of its pixels differ. On
+//! failure the test writes target/screenshot-failures/<name>.actual.png and <name>.diff.png
+//! (differing pixels in red over a dimmed copy of the frame).
+//!
+//! The goldens were rendered on the adapter named in tests/golden/ADAPTER.txt. Other adapters
+//! (another driver, a real GPU) step and rasterise with slightly different floating point, so
+//! there the same shots are held to a looser bound (5 % of pixels) and the test says so.
+//!
+//! After an intended change to the renderer or the simulation, regenerate the goldens with
+//!
+//! ```sh
+//! TAMSHY_UPDATE_GOLDENS=1 cargo test --release --test screenshots
+//! ```
+//!
+//! and look at every changed PNG before committing it.
+//!
+//! Also here: rendering is deterministic, a frame is not blank, the WGSL colour maps equal their
+//! CPU mirror, and the readback of a frame whose rows need padding (100 px) is exact.
+
+mod common;
+
+use common::{gpu, load_scene};
+use std::path::{Path, PathBuf};
+use tamshy::gpu::compute::storage_buffer;
+use tamshy::gpu::readback::read_pod;
+use tamshy::gpu::shader::{compose, Flags};
+use tamshy::gpu::ComputeKernel;
+use tamshy::render::colour::{cool_warm, viridis};
+use tamshy::render::{
+    camera_for, read_png, render_frame, write_png, CameraOrbit, ColourMode, OffscreenTarget, OrbitCamera,
+    ParticleRenderer,
+};
+use tamshy::scene::Scene;
+use tamshy::sim::World;
+
+const SIZE: (u32, u32) = (256, 144);
+/// A channel difference above this (of 255) makes a pixel count as different.
+const CHANNEL_TOLERANCE: u8 = 8;
+/// Largest fraction of differing pixels on the goldens' own adapter, and on any other.
+const SAME_ADAPTER_FRACTION: f64 = 0.005;
+const OTHER_ADAPTER_FRACTION: f64 = 0.05;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn golden_dir() -> PathBuf {
+    root().join("tests/golden")
+}
+
+fn updating() -> bool {
+    std::env::var_os("TAMSHY_UPDATE_GOLDENS").is_some_and(|v| !v.is_empty() && v != "0")
+}
+
+/// A scene respaced to about `particles` particles, so the shots stay fast on lavapipe.
+fn scene(name: &str, particles: usize) -> Scene {
+    load_scene(&format!("{name}.toml")).with_particle_count(particles).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Renders `scene` at simulated time `time`.
+fn shot(scene: &Scene, time: f64, camera: OrbitCamera, mode: ColourMode, size: (u32, u32)) -> Vec<u8> {
+    let ctx = gpu();
+    let mut world = World::new(ctx, scene).unwrap_or_else(|e| panic!("{e}"));
+    if time > 0.0 {
+        world.advance_to(time);
+    }
+    let mut renderer = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
+    render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, mode)
+}
+
+fn default_camera(scene: &Scene) -> OrbitCamera {
+    camera_for(scene, None, None)
+}
+
+/// Pixels whose largest channel difference exceeds the tolerance, and the diff image.
+fn compare(actual: &[u8], expected: &[u8]) -> (usize, Vec<u8>) {
+    let mut differing = 0;
+    let mut diff = Vec::with_capacity(actual.len());
+    for (a, e) in actual.chunks_exact(4).zip(expected.chunks_exact(4)) {
+        let worst = a.iter().zip(e).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
+        if worst > CHANNEL_TOLERANCE {
+            differing += 1;
+            diff.extend_from_slice(&[255, 0, 0, 255]);
+        } else {
+            let grey = ((a[0] as u32 + a[1] as u32 + a[2] as u32) / 9) as u8;
+            diff.extend_from_slice(&[grey, grey, grey, 255]);
+        }
+    }
+    (differing, diff)
+}
+
+fn golden_adapter() -> Option<String> {
+    std::fs::read_to_string(golden_dir().join("ADAPTER.txt")).ok().map(|s| s.trim().to_string())
+}
+
+fn check_golden(name: &str, rgba: &[u8]) {
+    let (width, height) = SIZE;
+    let golden = golden_dir().join(format!("{name}.png"));
+    if updating() {
+        std::fs::create_dir_all(golden_dir()).unwrap();
+        write_png(&golden, width, height, rgba).unwrap();
+        std::fs::write(golden_dir().join("ADAPTER.txt"), format!("{}\n", gpu().describe())).unwrap();
+        eprintln!("updated {}", golden.display());
+        return;
+    }
+    let (w, h, expected) = read_png(&golden).unwrap_or_else(|e| {
+        panic!("{e:#}\nno usable golden for `{name}`: create it with TAMSHY_UPDATE_GOLDENS=1 cargo test --release --test screenshots")
+    });
+    assert_eq!((w, h), SIZE, "golden {} has the wrong size", golden.display());
+    let (differing, diff) = compare(rgba, &expected);
+    let same_adapter = golden_adapter().as_deref() == Some(gpu().describe().as_str());
+    let allowed = if same_adapter { SAME_ADAPTER_FRACTION } else { OTHER_ADAPTER_FRACTION };
+    let fraction = differing as f64 / (width * height) as f64;
+    if !same_adapter {
+        eprintln!("{name}: goldens come from another adapter, allowing {:.0} % differing pixels", 100.0 * allowed);
+    }
+    if fraction > allowed {
+        let failures = root().join("target/screenshot-failures");
+        std::fs::create_dir_all(&failures).unwrap();
+        let actual_path = failures.join(format!("{name}.actual.png"));
+        let diff_path = failures.join(format!("{name}.diff.png"));
+        write_png(&actual_path, width, height, rgba).unwrap();
+        write_png(&diff_path, width, height, &diff).unwrap();
+        panic!(
+            "{name}: {differing} of {} pixels ({:.2} %) differ from {} by more than {CHANNEL_TOLERANCE}/255 \
+             (allowed {:.1} %); wrote {} and {}. If the change is intended, regenerate the goldens with \
+             TAMSHY_UPDATE_GOLDENS=1 cargo test --release --test screenshots",
+            width * height,
+            100.0 * fraction,
+            golden.display(),
+            100.0 * allowed,
+            actual_path.display(),
+            diff_path.display()
+        );
+    }
+}
+
+#[test]
+fn dam_break_at_rest_coloured_by_speed() {
+    let scene = scene("dam_break", 1000);
+    check_golden("dam_break_t0_speed", &shot(&scene, 0.0, default_camera(&scene), ColourMode::Speed, SIZE));
+}
+
+#[test]
+fn dam_break_surge_coloured_by_speed() {
+    let scene = scene("dam_break", 1000);
+    check_golden("dam_break_t0.3_speed", &shot(&scene, 0.3, default_camera(&scene), ColourMode::Speed, SIZE));
+}
+
+#[test]
+fn hydrostatic_tank_coloured_by_pressure() {
+    let scene = scene("hydrostatic", 1000);
+    check_golden("hydrostatic_t0.2_pressure", &shot(&scene, 0.2, default_camera(&scene), ColourMode::Pressure, SIZE));
+}
+
+#[test]
+fn drop_impact_coloured_by_density_error() {
+    let scene = scene("drop", 1500);
+    let orbit = CameraOrbit { yaw_degrees: 35.0, pitch_degrees: 28.0, distance: 1.45 };
+    let camera = camera_for(&scene, Some(orbit), Some(glam::Vec3::new(0.3, 0.2, 0.3)));
+    check_golden("drop_t0.21_density_error", &shot(&scene, 0.21, camera, ColourMode::DensityError, SIZE));
+}
+
+#[test]
+fn rendering_the_same_state_twice_gives_identical_bytes() {
+    let ctx = gpu();
+    let scene = scene("dam_break", 1000);
+    let world = World::new(ctx, &scene).unwrap();
+    let camera = default_camera(&scene);
+    let target = OffscreenTarget::new(&ctx.device, SIZE.0, SIZE.1);
+    let mut renderer = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let first = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Water);
+    // A different mode in between must leave nothing behind.
+    render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Pressure);
+    let mut other = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let second = render_frame(&ctx.device, &ctx.queue, &world, &mut other, &target, &camera, ColourMode::Water);
+    assert!(first == second, "two renders of one state differ");
+}
+
+#[test]
+fn a_frame_shows_the_fluid_the_box_and_the_background() {
+    let scene = scene("dam_break", 1000);
+    let camera = default_camera(&scene);
+    let (width, height) = SIZE;
+    let rgba = shot(&scene, 0.0, camera, ColourMode::Water, SIZE);
+    let pixel = |x: u32, y: u32| -> [u8; 3] {
+        let i = 4 * (y * width + x) as usize;
+        [rgba[i], rgba[i + 1], rgba[i + 2]]
+    };
+    let mut colours: Vec<[u8; 3]> = rgba.chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() > 50, "only {} distinct colours: a blank or flat frame", colours.len());
+    // The water column's centre lies inside its silhouette: that pixel is water, blue above all.
+    let centre =
+        camera.project(glam::Vec3::new(0.15, 0.3, 0.15), glam::Vec2::new(width as f32, height as f32)).unwrap();
+    let [r, g, b] = pixel(centre.x as u32, centre.y as u32);
+    assert!(b > 80 && b > r + 30 && b > g, "no water at the column's centre {centre}: {:?}", [r, g, b]);
+    // A corner of the frame sees nothing but the background.
+    let background = tamshy::render::BACKGROUND_SRGB.map(|c| (c * 255.0).round() as i32);
+    let corner = pixel(0, 0).map(|c| c as i32);
+    assert!(corner.iter().zip(background).all(|(a, e)| (a - e).abs() <= 1), "corner {corner:?} vs {background:?}");
+    // The box's far top edge is drawn: light pixels in the top half, away from the fluid.
+    let light = (0..height / 2).flat_map(|y| (0..width).map(move |x| (x, y))).filter(|&(x, y)| {
+        let [r, g, b] = pixel(x, y);
+        r > 100 && g > 100 && b > 100
+    });
+    assert!(light.count() > 50, "no box lines in the upper half of the frame");
+}
+
+#[test]
+fn frames_whose_rows_need_padding_read_back_exactly() {
+    // 100 px = 400 bytes per row, padded to 512 in the copy: the readback must drop the padding.
+    let scene = scene("hydrostatic", 400);
+    let camera = default_camera(&scene);
+    let narrow = shot(&scene, 0.0, camera, ColourMode::Water, (100, 60));
+    assert_eq!(narrow.len(), 100 * 60 * 4);
+    // Every row starts on the background (the box is framed with a margin) and alpha is opaque.
+    let background = tamshy::render::BACKGROUND_SRGB.map(|c| (c * 255.0).round() as i32);
+    for row in narrow.chunks_exact(400) {
+        let first = [row[0], row[1], row[2]].map(|c| c as i32);
+        assert!(first.iter().zip(background).all(|(a, e)| (a - e).abs() <= 1), "row starts with {first:?}");
+        assert!(row.chunks_exact(4).all(|p| p[3] == 255));
+    }
+    // Same frame through a PNG: the round trip is lossless.
+    let path = std::env::temp_dir().join(format!("tamshy-narrow-{}.png", std::process::id()));
+    write_png(&path, 100, 60, &narrow).unwrap();
+    assert_eq!(read_png(&path).unwrap(), (100, 60, narrow));
+    let _ = std::fs::remove_file(&path);
+}
+
+#[test]
+fn wgsl_colour_maps_equal_their_cpu_mirror() {
+    const SAMPLES: u32 = 101;
+    let ctx = gpu();
+    let probe = "
+@group(0) @binding(0) var<storage, read_write> colours: array<vec4<f32>>;
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if (id.x >= 101u) { return; }
+    let t = f32(id.x) / 100.0;
+    colours[2u * id.x] = vec4<f32>(viridis(t), 0.0);
+    colours[2u * id.x + 1u] = vec4<f32>(cool_warm(t), 0.0);
+}
+";
+    let source = compose(&["colour_maps"], &Flags::new()) + probe;
+    let kernel = ComputeKernel::new(&ctx.device, "colour map probe", &source, "main");
+    let buffer = storage_buffer(&ctx.device, "colours", SAMPLES as u64 * 2 * 16);
+    let group = kernel.bind(&ctx.device, &[&buffer]);
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        kernel.dispatch(&mut pass, &group, tamshy::gpu::Workgroups::for_items(SAMPLES, 64));
+    }
+    ctx.queue.submit([encoder.finish()]);
+    let colours: Vec<[f32; 4]> = read_pod(&ctx.device, &ctx.queue, &buffer, SAMPLES as usize * 2);
+    for i in 0..SAMPLES as usize {
+        let t = i as f32 / 100.0;
+        for (gpu_colour, cpu_colour) in [(colours[2 * i], viridis(t)), (colours[2 * i + 1], cool_warm(t))] {
+            for c in 0..3 {
+                assert!((gpu_colour[c] - cpu_colour[c]).abs() < 1e-5, "t = {t}: {gpu_colour:?} vs {cpu_colour:?}");
+            }
+        }
+    }
+}

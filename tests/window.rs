@@ -1,0 +1,137 @@
+//! The real window: `tamshy view` under a virtual X server (Xvfb) opens the dam break, stirs it
+//! with a scripted cursor for a few frames, writes a screenshot of the last frame and quits with
+//! success. Without a display it fails with a message pointing to the headless commands.
+//!
+//! The test starts its own Xvfb; where Xvfb is not installed it uses $DISPLAY, and with neither it
+//! fails and says what to install (it never skips).
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+struct VirtualDisplay {
+    server: Option<Child>,
+    name: String,
+}
+
+impl Drop for VirtualDisplay {
+    fn drop(&mut self) {
+        if let Some(server) = &mut self.server {
+            let _ = server.kill();
+            let _ = server.wait();
+        }
+    }
+}
+
+/// Starts Xvfb on the first free display number from :91 and waits for its socket.
+fn virtual_display() -> VirtualDisplay {
+    for number in 91..120 {
+        if Path::new(&format!("/tmp/.X{number}-lock")).exists() {
+            continue;
+        }
+        let spawned = Command::new("Xvfb")
+            .args([format!(":{number}").as_str(), "-screen", "0", "800x600x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn();
+        let Ok(mut server) = spawned else {
+            return match std::env::var("DISPLAY") {
+                Ok(name) if !name.is_empty() => VirtualDisplay { server: None, name },
+                _ => panic!("the window test needs Xvfb (apt-get install xvfb) or a DISPLAY"),
+            };
+        };
+        let socket = PathBuf::from(format!("/tmp/.X11-unix/X{number}"));
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(10) {
+            if socket.exists() {
+                return VirtualDisplay { server: Some(server), name: format!(":{number}") };
+            }
+            if server.try_wait().ok().flatten().is_some() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let _ = server.kill();
+    }
+    panic!("could not start Xvfb on any display from :91 to :119");
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tamshy-window-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn tamshy(args: &[&str], display: Option<&str>) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_tamshy"));
+    command.args(args).env_remove("WAYLAND_DISPLAY").env_remove("DISPLAY");
+    if let Some(display) = display {
+        command.env("DISPLAY", display);
+    }
+    command.output().expect("the tamshy binary runs")
+}
+
+fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgba);
+    pixels.truncate(info.buffer_size());
+    (info.width, info.height, pixels)
+}
+
+#[test]
+fn the_window_opens_stirs_takes_a_screenshot_and_quits() {
+    let display = virtual_display();
+    let dir = temp_dir("screenshot");
+    let script = dir.join("stir.toml");
+    std::fs::write(
+        &script,
+        "viewport = [320, 240]\n[[key]]\ntime = 0.0\ncursor = [120, 150]\npressed = true\nmode = \"swirl\"\n\
+         [[key]]\ntime = 0.2\ncursor = [200, 150]\npressed = true\n",
+    )
+    .unwrap();
+    let shot = dir.join("window.png");
+    let output = tamshy(
+        &[
+            "view",
+            "dam_break",
+            "--particles",
+            "2000",
+            "--size",
+            "320x240",
+            "--frames",
+            "12",
+            "--color",
+            "speed",
+            "--stir",
+            script.to_str().unwrap(),
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+        Some(&display.name),
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "tamshy view failed: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let (width, height, pixels) = read_png(&shot);
+    assert_eq!((width, height), (320, 240));
+    let mut colours: Vec<[u8; 4]> = pixels.chunks_exact(4).map(|p| [p[0], p[1], p[2], p[3]]).collect();
+    let background = colours[0];
+    let covered = colours.iter().filter(|c| **c != background).count() as f64 / colours.len() as f64;
+    colours.sort();
+    colours.dedup();
+    assert!(covered > 0.05, "only {:.1}% of the screenshot differs from the background", 100.0 * covered);
+    assert!(colours.len() > 50, "the screenshot has only {} colours", colours.len());
+}
+
+#[test]
+fn without_a_display_the_window_points_to_the_headless_commands() {
+    let output = tamshy(&["view", "dam_break", "--frames", "1"], None);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.contains("no display") && stderr.contains("tamshy render"), "{stderr}");
+}
