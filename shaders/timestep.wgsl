@@ -52,8 +52,9 @@ fn main() {
         state.dt_scale = min(1.0, state.dt_scale * 1.1);
     }
     let stability = stability_bound(v_max, a_max);
+    // The cuts are what limits dt only while the uncut bound would still be acceptable.
     var limit = u32(stability.y);
-    if (state.dt_scale < 1.0) {
+    if (state.dt_scale < 1.0 && stability.x >= params.dt_min) {
         limit = state.last_cut;
     }
     var bound = stability.x * state.dt_scale;

@@ -4,7 +4,7 @@ use crate::app::{self, ViewOptions, DEFAULT_MAX_SUBSTEPS};
 use crate::dump::DumpFormat;
 use crate::gpu::context::{backend_names, describe_adapter, list_adapters};
 use crate::gpu::{AdapterChoice, BackendChoice, GpuContext};
-use crate::interaction::StirScript;
+use crate::interaction::{ScriptedStir, StirScript, StirSettings};
 use crate::render::{ColourMode, FrameSize};
 use crate::runner::{self, Duration, RunOptions};
 use crate::scene::Scene;
@@ -135,6 +135,9 @@ pub struct RenderArgs {
     /// Point the camera orbits, x,y,z in metres (default: the box centre).
     #[arg(long, allow_hyphen_values = true)]
     pub target: Option<crate::render::Point3>,
+    /// A scripted cursor (TOML, as for `tamshy view --stir`) that stirs the fluid.
+    #[arg(long)]
+    pub stir: Option<PathBuf>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -159,6 +162,9 @@ pub struct ViewArgs {
     /// Write the last frame to this PNG file (needs --frames).
     #[arg(long, requires = "frames")]
     pub screenshot: Option<PathBuf>,
+    /// Ask for this window size halfway through --frames (for scripted demos and tests).
+    #[arg(long, requires = "frames")]
+    pub resize: Option<FrameSize>,
 }
 
 impl ViewArgs {
@@ -171,6 +177,7 @@ impl ViewArgs {
             stir: None,
             frames: None,
             screenshot: None,
+            resize: None,
         }
     }
 }
@@ -266,6 +273,7 @@ fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
         script,
         frames: args.frames,
         screenshot: args.screenshot.clone(),
+        resize: args.resize.map(|size| (size.width, size.height)),
     };
     app::run(scene, options)
 }
@@ -297,10 +305,18 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
     let end_time = args.time.unwrap_or(scene.end_time);
     // Refuse bad numbers before the (slow) device and World creation.
     crate::render::frame_times(end_time, args.fps)?;
+    let script = args.stir.as_deref().map(StirScript::load).transpose()?;
     let ctx = GpuContext::headless(&gpu.choice())?;
     let view = FrameView { camera: camera_for(&scene, args.camera, args.target.map(|p| p.0)), mode: args.color };
     let options = RenderOptions { out: args.out.clone(), size: args.size, end_time, fps: args.fps, view };
-    let summary = render_to_directory(&ctx, &scene, &options, &mut NoHook)?;
+    let summary = match script {
+        Some(script) => {
+            let viewport = glam::Vec2::new(args.size.width as f32, args.size.height as f32);
+            let mut hook = ScriptedStir::new(script, StirSettings::for_scene(&scene), viewport);
+            render_to_directory(&ctx, &scene, &options, &mut hook)?
+        }
+        None => render_to_directory(&ctx, &scene, &options, &mut NoHook)?,
+    };
     println!(
         "rendered {} frames of {} ({} particles, {} colouring, t = 0..{end_time} s, {}) to {} on {} in {:.2} s \
          (simulation {:.2} s, drawing + PNG {:.1} ms/frame)",

@@ -65,3 +65,37 @@ fn bad_render_arguments_are_refused_clearly() {
     assert_clean_failure(&["render", "no_such_scene", "--out", out], &["no_such_scene", "cannot read"]);
     assert!(!std::path::Path::new(out).exists(), "a refused render must not create its output directory");
 }
+
+#[test]
+fn a_scripted_stir_changes_the_rendered_frames() {
+    let render = |name: &str, stir: Option<&str>| -> Vec<u8> {
+        let dir = temp_dir(name);
+        let out = dir.to_str().unwrap().to_string();
+        let mut args =
+            vec!["render", "dam_break", "--particles", "1500", "--time", "0.2", "--fps", "10", "--size", "160x90"];
+        args.extend(["--color", "speed", "--out", &out]);
+        if let Some(script) = stir {
+            args.extend(["--stir", script]);
+        }
+        let output = tamshy(&args);
+        assert!(output.status.success(), "render failed: {}", stderr(&output));
+        let (_, _, pixels) = tamshy::render::read_png(&dir.join("frame_00002.png")).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        pixels
+    };
+    let script = std::env::temp_dir().join(format!("tamshy-render-stir-{}.toml", std::process::id()));
+    // Pressed on the column (left of centre in the default view) and dragged right.
+    std::fs::write(
+        &script,
+        "viewport = [160, 90]\n[[key]]\ntime = 0.0\ncursor = [60, 55]\npressed = true\nmode = \"push\"\n\
+         [[key]]\ntime = 0.2\ncursor = [100, 55]\npressed = true\n",
+    )
+    .unwrap();
+    let plain = render("plain", None);
+    let again = render("again", None);
+    let stirred = render("stirred", Some(script.to_str().unwrap()));
+    assert_eq!(plain, again, "rendering without a stir is deterministic");
+    let differing = plain.chunks_exact(4).zip(stirred.chunks_exact(4)).filter(|(a, b)| a != b).count();
+    assert!(differing > 100, "the stir changed only {differing} pixels");
+    let _ = std::fs::remove_file(&script);
+}

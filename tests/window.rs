@@ -1,6 +1,6 @@
 //! The real window: `tamshy view` under a virtual X server (Xvfb) opens the dam break, stirs it
-//! with a scripted cursor for a few frames, writes a screenshot of the last frame and quits with
-//! success. Without a display it fails with a message pointing to the headless commands.
+//! with a scripted cursor for a few frames, is resized halfway, writes a screenshot of the last
+//! frame and quits with success. Without a display it fails with a message pointing to the headless commands.
 //!
 //! The test starts its own Xvfb; where Xvfb is not installed it uses $DISPLAY, and with neither it
 //! fails and says what to install (it never skips).
@@ -110,6 +110,8 @@ fn the_window_opens_stirs_takes_a_screenshot_and_quits() {
             script.to_str().unwrap(),
             "--screenshot",
             shot.to_str().unwrap(),
+            "--resize",
+            "400x300",
         ],
         Some(&display.name),
     );
@@ -117,7 +119,8 @@ fn the_window_opens_stirs_takes_a_screenshot_and_quits() {
     assert!(output.status.success(), "tamshy view failed: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
     let (width, height, pixels) = read_png(&shot);
-    assert_eq!((width, height), (320, 240));
+    // The window was resized halfway: the last frame has the new size.
+    assert_eq!((width, height), (400, 300));
     let mut colours: Vec<[u8; 4]> = pixels.chunks_exact(4).map(|p| [p[0], p[1], p[2], p[3]]).collect();
     let background = colours[0];
     let covered = colours.iter().filter(|c| **c != background).count() as f64 / colours.len() as f64;

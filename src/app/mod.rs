@@ -38,6 +38,8 @@ pub struct ViewOptions {
     pub frames: Option<u64>,
     /// Write the last frame to this PNG (with `frames`).
     pub screenshot: Option<PathBuf>,
+    /// Ask for this window size halfway through `frames` (exercises resizing in tests).
+    pub resize: Option<(u32, u32)>,
 }
 
 const NO_DISPLAY: &str = "no display to open a window on (is DISPLAY or WAYLAND_DISPLAY set?). Without a \

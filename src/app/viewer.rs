@@ -303,6 +303,11 @@ impl Viewer {
         self.sim.renderer.draw(&mut encoder, &view, &self.depth.view);
         self.ctx.queue.submit([encoder.finish()]);
         self.frames_drawn += 1;
+        if let (Some(frames), Some((width, height))) = (self.options.frames, self.options.resize) {
+            if self.frames_drawn == frames.div_ceil(2) {
+                let _ = self.window.request_inner_size(winit::dpi::PhysicalSize::new(width, height));
+            }
+        }
         let last = self.options.frames.is_some_and(|n| self.frames_drawn >= n);
         if last {
             if let Some(path) = self.options.screenshot.clone() {

@@ -5,6 +5,7 @@ pub mod compute;
 pub mod context;
 pub mod readback;
 pub mod shader;
+pub mod timestamps;
 
 pub use compute::{ComputeKernel, Workgroups};
 pub use context::{AdapterChoice, BackendChoice, GpuContext, GpuError};

@@ -5,5 +5,5 @@
 pub mod script;
 pub mod stir;
 
-pub use script::{StirKey, StirScript};
+pub use script::{ScriptedStir, StirKey, StirScript};
 pub use stir::{Stir, StirMode, StirSettings};

@@ -14,7 +14,8 @@
 //! The cursor moves linearly between keys; button, mode, speed and radius hold until the next key.
 
 use super::stir::{Stir, StirMode, StirSettings};
-use crate::render::OrbitCamera;
+use crate::render::{FrameHook, FrameTime, FrameView, OrbitCamera};
+use crate::sim::World;
 use glam::Vec2;
 use serde::Deserialize;
 use std::path::Path;
@@ -146,6 +147,40 @@ impl StirScript {
         self.settings_at(time, settings);
         let state = self.cursor_at(time, viewport);
         state.pressed.then(|| settings.along(camera.ray_through_pixel(state.cursor, viewport)))
+    }
+}
+
+/// Longest stretch of simulated time a headless render holds one cursor position for: the cursor
+/// moves in steps no coarser than a 120 Hz mouse.
+const CURSOR_INTERVAL: f64 = 1.0 / 120.0;
+
+/// Applies a script to a headless frame sequence (`tamshy render --stir`): between frames the
+/// World is stepped in stretches of at most `CURSOR_INTERVAL`, each with the stir the script gives
+/// at its start, seen through the frame's camera.
+pub struct ScriptedStir {
+    script: StirScript,
+    settings: StirSettings,
+    viewport: Vec2,
+    time: f64,
+}
+
+impl ScriptedStir {
+    pub fn new(script: StirScript, settings: StirSettings, viewport: Vec2) -> Self {
+        Self { script, settings, viewport, time: 0.0 }
+    }
+}
+
+impl FrameHook for ScriptedStir {
+    fn before_frame(&mut self, world: &mut World, view: &mut FrameView, frame: FrameTime) -> anyhow::Result<()> {
+        while self.time < frame.time {
+            let stir = self.script.stir_at(self.time, &view.camera, self.viewport, &mut self.settings);
+            world.set_stir(stir.as_ref());
+            self.time = (self.time + CURSOR_INTERVAL).min(frame.time);
+            world.advance_to(self.time);
+        }
+        let stir = self.script.stir_at(frame.time, &view.camera, self.viewport, &mut self.settings);
+        world.set_stir(stir.as_ref());
+        Ok(())
     }
 }
 

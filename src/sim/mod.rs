@@ -5,6 +5,7 @@ pub mod fault;
 mod memory;
 pub mod params;
 pub mod plan;
+mod profile;
 mod scan;
 pub mod sort;
 pub mod stats;
@@ -13,5 +14,6 @@ mod world;
 
 pub use fault::{DtLimit, Fault, FaultKind, FaultReport};
 pub use memory::{MemoryEstimate, SimError};
+pub use profile::{PassTimings, StageTime};
 pub use stats::FrameStats;
 pub use world::{GpuEvaluation, ParticleSnapshot, World};

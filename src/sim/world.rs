@@ -9,6 +9,7 @@ use super::fault::{Fault, FaultReport, ParticleReport};
 use super::memory::{MemoryEstimate, SimError};
 use super::params::{key_count, SimParams, StepState};
 use super::plan::{step_sources, STATISTICS_MODULES};
+use super::profile::{time_stages, PassTimings, Stage};
 use super::sort::CountingSort;
 use super::stats::{FrameStats, PARTIAL_STRIDE};
 use super::stir::{StirParams, StirPass};
@@ -314,6 +315,32 @@ impl World {
         labels
     }
 
+    /// The stages of one step in recording order, each with the dispatches it records: the same
+    /// sequence as `encode_steps`, grouped the way `profile_step` times it.
+    fn step_stages(&self) -> Vec<Stage<'_>> {
+        fn bound(pass: &BoundPass) -> Stage<'_> {
+            Stage { name: &pass.kernel.label, encode: Box::new(move |p| pass.encode(p)) }
+        }
+        let sort = Stage { name: "counting sort", encode: Box::new(|p| self.sort.encode(p)) };
+        let mut stages = vec![bound(&self.cell_key), sort];
+        stages.extend([&self.reorder, &self.density, &self.forces].map(bound));
+        if let Some(stir) = self.active_stir() {
+            stages.push(Stage { name: stir.label(), encode: Box::new(move |p| stir.encode(p)) });
+        }
+        stages.extend([&self.timestep, &self.integrate].map(bound));
+        stages
+    }
+
+    /// Runs one step with each stage in its own compute pass between GPU timestamps and returns
+    /// the GPU time of each (waiting for them); `None` when the adapter has no timestamp queries.
+    /// The step is a real one: the state advances as with `step(1)`.
+    pub fn profile_step(&self) -> Option<PassTimings> {
+        if self.particle_count == 0 {
+            return Some(PassTimings { stages: vec![] });
+        }
+        time_stages(&self.device, &self.queue, &self.step_stages())
+    }
+
     /// Buffers the renderer reads directly (no copy through the CPU).
     pub fn position_buffer(&self) -> &wgpu::Buffer {
         &self.buffers.position
@@ -404,7 +431,7 @@ impl World {
     }
 
     /// Advances to simulated time `time`, submitting batches of steps sized from the last dt and
-    /// reading back only the 48-byte step state between batches. Returns that state.
+    /// reading back only the 80-byte step state between batches. Returns that state.
     pub fn advance_to(&mut self, time: f64) -> StepState {
         self.set_target_time(time);
         let mut state = self.read_state();

@@ -1,0 +1,2 @@
+//! The step benchmark (in progress).
+fn main() {}
