@@ -1,31 +1,13 @@
 //! The `tamshy` binary as a user runs it: headless runs write statistics and dumps, and bad input
 //! (no adapter, a bad scene) ends with a clear message and a non-zero exit, never a panic.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn tamshy(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tamshy")).args(args).output().expect("the tamshy binary runs")
-}
+use common::{assert_clean_failure, stderr, tamshy};
+use std::path::{Path, PathBuf};
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tamshy-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
-fn assert_clean_failure(output: &Output, expected: &[&str]) {
-    let err = stderr(output);
-    assert!(!output.status.success(), "expected a failure, got success; stderr: {err}");
-    assert!(!err.contains("panicked"), "a panic instead of a message: {err}");
-    for text in expected {
-        assert!(err.contains(text), "message lacks `{text}`: {err}");
-    }
+    common::temp_dir(&format!("cli-{name}"))
 }
 
 #[test]

@@ -88,9 +88,7 @@ fn the_velocity_cap_holds() {
 
 #[test]
 fn tamshy_run_stops_with_the_diagnostic_and_dumps_the_last_good_state() {
-    let dir = std::env::temp_dir().join(format!("tamshy-guards-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::temp_dir("guards");
     let scene = dir.join("too_small_dt_min.toml");
     std::fs::write(&scene, column("[time]\ndt_min = 1e-3\ndt_max = 2e-3")).unwrap();
     let output = std::process::Command::new(env!("CARGO_BIN_EXE_tamshy"))

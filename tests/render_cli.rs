@@ -1,31 +1,18 @@
 //! `tamshy render` as a user runs it: a short render writes one PNG per frame time, and bad
 //! arguments end with a clear message and a non-zero exit, never a panic.
 
+mod common;
+
+use common::{stderr, tamshy};
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn tamshy(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tamshy")).args(args).output().expect("the tamshy binary runs")
-}
-
+/// Where a render may write: nothing is there yet (bad arguments must not create it).
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tamshy-render-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
+    common::fresh_path(&format!("render-{name}"))
 }
 
 fn assert_clean_failure(args: &[&str], expected: &[&str]) {
-    let output = tamshy(args);
-    let err = stderr(&output);
-    assert!(!output.status.success(), "{args:?}: expected a failure, got success; stderr: {err}");
-    assert!(!err.contains("panicked"), "{args:?}: a panic instead of a message: {err}");
-    for text in expected {
-        assert!(err.contains(text), "{args:?}: message lacks `{text}`: {err}");
-    }
+    common::assert_clean_failure(&tamshy(args), expected);
 }
 
 #[test]

@@ -5,6 +5,8 @@
 //! The test starts its own Xvfb; where Xvfb is not installed it uses $DISPLAY, and with neither it
 //! fails and says what to install (it never skips).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -56,13 +58,6 @@ fn virtual_display() -> VirtualDisplay {
     panic!("could not start Xvfb on any display from :91 to :119");
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tamshy-window-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn tamshy(args: &[&str], display: Option<&str>) -> Output {
     let mut command = Command::new(env!("CARGO_BIN_EXE_tamshy"));
     command.args(args).env_remove("WAYLAND_DISPLAY").env_remove("DISPLAY");
@@ -85,7 +80,7 @@ fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
 #[test]
 fn the_window_opens_stirs_takes_a_screenshot_and_quits() {
     let display = virtual_display();
-    let dir = temp_dir("screenshot");
+    let dir = common::temp_dir("window");
     let script = dir.join("stir.toml");
     std::fs::write(
         &script,

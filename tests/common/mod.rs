@@ -29,3 +29,36 @@ pub fn load_scene(name: &str) -> Scene {
 pub fn scene_from(text: &str) -> Scene {
     Scene::from_toml_str(text, "test.toml").unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// Runs the `tamshy` binary with `args`.
+pub fn tamshy(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tamshy")).args(args).output().expect("the tamshy binary runs")
+}
+
+pub fn stderr(output: &std::process::Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// The run failed with a message containing every `expected` text, and not with a panic.
+pub fn assert_clean_failure(output: &std::process::Output, expected: &[&str]) {
+    let err = stderr(output);
+    assert!(!output.status.success(), "expected a failure, got success; stderr: {err}");
+    assert!(!err.contains("panicked"), "a panic instead of a message: {err}");
+    for text in expected {
+        assert!(err.contains(text), "message lacks `{text}`: {err}");
+    }
+}
+
+/// A path under the temp directory, unique to this test process, with nothing at it yet.
+pub fn fresh_path(name: &str) -> std::path::PathBuf {
+    let path = std::env::temp_dir().join(format!("tamshy-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&path);
+    path
+}
+
+/// An empty directory under the temp directory, unique to this test process.
+pub fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = fresh_path(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
