@@ -91,8 +91,8 @@ fn viscous_dt_dominates() {
 }
 
 #[test]
-fn thrown_100ms_mach3() {
-    let outcome = outcome("thrown_100ms_mach3");
+fn thrown_100ms_mach5() {
+    let outcome = outcome("thrown_100ms_mach5");
     assert!(message(&outcome).contains("max_mach"), "{}", message(&outcome));
     assert!(message(&outcome).contains("dt_min"), "{}", message(&outcome));
 }

@@ -231,7 +231,7 @@ pub fn all() -> Vec<Case> {
             ..case("coincident_pair", "two particles at the same position", &base(), 0.2, Expect::Stable)
         },
         case(
-            "thrown_100ms_mach3",
+            "thrown_100ms_mach5",
             format!("block thrown at 100 m/s into a wall, c0 = {c0:.0} m/s"),
             &Column { velocity: [100.0, 0.0, 0.0], ..base() },
             0.05,
