@@ -13,14 +13,6 @@ fn cell_of(x: vec3<f32>) -> vec3<i32> {
 #endif
 }
 
-fn cell_in_grid(c: vec3<i32>) -> bool {
-#if GRID_HASH
-    return true;
-#else
-    return all(c >= vec3<i32>(0)) && all(c < vec3<i32>(params.grid_dims));
-#endif
-}
-
 fn cell_key(c: vec3<i32>) -> u32 {
 #if GRID_HASH
     // Teschner et al. 2003 spatial hash
