@@ -51,6 +51,30 @@ pub enum Command {
     Render(RenderArgs),
     /// Run the stability suite: stiff and extreme cases, each with its verdict.
     Stress(StressArgs),
+    /// Time the step on one particle count: ms/step, throughput, GPU time per pass, memory.
+    BenchStep(BenchStepArgs),
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct BenchStepArgs {
+    /// Scene file, or the name of a scene in assets/scenes.
+    #[arg(default_value = DEFAULT_SCENE)]
+    pub scene: String,
+    /// Respace the fluid so the scene has about this many particles.
+    #[arg(long)]
+    pub particles: usize,
+    /// Steps in each timed batch (one submission).
+    #[arg(long, default_value_t = 10)]
+    pub steps: u32,
+    /// Timed batches; ms/step is their median.
+    #[arg(long, default_value_t = 5)]
+    pub batches: u32,
+    /// Untimed steps before the batches.
+    #[arg(long, default_value_t = 3)]
+    pub warmup: u32,
+    /// Also write the figures to this JSON file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -225,8 +249,38 @@ pub fn main_with(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(&cli.gpu, &args),
         Some(Command::View(args)) => view(&cli.gpu, &args),
         Some(Command::Stress(args)) => stress(&cli.gpu, &args),
+        Some(Command::BenchStep(args)) => bench_step(&cli.gpu, &args),
         None => view(&cli.gpu, &ViewArgs::defaults()),
     }
+}
+
+fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
+    use crate::bench::{measure, report, Machine, MeasurementPlan, Outcome, StepTimingPlan, PROFILED_STEPS};
+    if args.steps == 0 || args.batches == 0 {
+        bail!("--steps and --batches must be at least 1");
+    }
+    let scene = Scene::load(&resolve_scene(&args.scene))?;
+    let ctx = GpuContext::headless(&gpu.choice())?;
+    let machine = Machine::describe(&ctx);
+    println!("bench-step on {} ({}, {} threads)", machine.adapter, machine.cpu, machine.cpu_threads);
+    let step = StepTimingPlan {
+        warmup_steps: args.warmup,
+        steps_per_batch: Some(args.steps),
+        batches: args.batches,
+        profiled_steps: PROFILED_STEPS,
+    };
+    let plan = MeasurementPlan { step, reference_steps: 0, render_frames: 0 };
+    let measurement = match measure(&ctx, &scene, args.particles, &plan)? {
+        Outcome::Measured(measurement) => measurement,
+        Outcome::Skipped(skipped) => bail!("{} particles were not measured: {}", args.particles, skipped.reason),
+    };
+    print!("{}", report::measurement_text(&measurement));
+    if let Some(path) = &args.json {
+        std::fs::write(path, report::measurement_json(&machine, &measurement))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }
 
 fn stress(gpu: &GpuArgs, args: &StressArgs) -> Result<()> {

@@ -1,6 +1,7 @@
 //! Tamshy: real-time 3D SPH fluid simulation on the GPU (wgpu + WGSL compute shaders).
 
 pub mod app;
+pub mod bench;
 pub mod boundary;
 pub mod cli;
 pub mod dump;

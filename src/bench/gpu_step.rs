@@ -17,6 +17,9 @@ const BATCH_SECONDS: f64 = 0.5;
 /// Most steps in one batch (one submission), as `World::advance_to` records at most.
 const MAX_STEPS_PER_BATCH: u32 = 256;
 
+/// Steps profiled per pass by default; the per-pass times are their medians.
+pub const PROFILED_STEPS: u32 = 3;
+
 /// How the step is timed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepTimingPlan {

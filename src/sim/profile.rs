@@ -4,6 +4,9 @@
 //! bracket as a whole. The profiled step records the same stages in the same order, each in its
 //! own compute pass with begin/end timestamps, so it is a real step that the state advances by,
 //! at the cost of a few pass boundaries; the normal path is left untouched.
+//!
+//! On lavapipe, profile on a device that has not rendered: after a render pass, its compute-pass
+//! timestamps no longer bracket their passes (src/bench/render_fps.rs renders on its own device).
 
 use crate::gpu::timestamps::TimestampSpans;
 use serde::Serialize;
