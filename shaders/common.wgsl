@@ -57,9 +57,10 @@ struct SimParams {
     speed_bound: f32,
     // > 0: speeds are clamped to this (integrate.wgsl)
     velocity_cap: f32,
+    // 1 / cell edge of the neighbour grid (h/2 dense, h hash)
+    inv_cell_size: f32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
     fields: array<ForceField, 4>,
 }
 

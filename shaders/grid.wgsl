@@ -1,14 +1,16 @@
-// The uniform grid of cell size h: a particle's cell and the cell's key in the counting sort.
-//   dense (default): cells of the domain box numbered x-fastest; positions are clamped into the box
-//   GRID_HASH: unbounded cell coordinates hashed into a power-of-two table (Teschner et al. 2003);
-//              several cells can share a key, which the neighbour loop resolves
+// The uniform grid: a particle's cell and the cell's key in the counting sort.
+//   dense (default): cells of edge h/2 over the domain box, numbered x-fastest; positions are
+//              clamped into the box
+//   GRID_HASH: cells of edge h with unbounded coordinates, hashed into a power-of-two table
+//              (Teschner et al. 2003); several cells can share a key, which the neighbour loop
+//              resolves
 // Needs `params: SimParams`.
 
 fn cell_of(x: vec3<f32>) -> vec3<i32> {
 #if GRID_HASH
-    return vec3<i32>(floor(x * params.inv_h));
+    return vec3<i32>(floor(x * params.inv_cell_size));
 #else
-    let c = vec3<i32>(floor((x - params.domain_min) * params.inv_h));
+    let c = vec3<i32>(floor((x - params.domain_min) * params.inv_cell_size));
     return clamp(c, vec3<i32>(0), vec3<i32>(params.grid_dims) - vec3<i32>(1));
 #endif
 }

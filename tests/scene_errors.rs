@@ -357,7 +357,9 @@ fn bundled_scenes_have_the_documented_setup() {
     let dam = dam_break();
     assert_eq!(dam.particle_count(), 15 * 30 * 15);
     assert_eq!(dam.sound_speed(), 35.0);
-    assert_eq!(dam.dense_grid_dims(), [30, 18, 8]);
+    // Cells of h/2 = 0.02 m over the 1.2 x 0.7 x 0.3 m box.
+    assert_eq!(dam.cell_size(), 0.5 * dam.smoothing_length());
+    assert_eq!(dam.dense_grid_dims(), [60, 35, 15]);
     let drop = Scene::load(&scenes_dir().join("drop.toml")).unwrap();
     assert_eq!(drop.fluid.blocks.len(), 2);
     let tank = Scene::load(&scenes_dir().join("hydrostatic.toml")).unwrap();

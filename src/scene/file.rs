@@ -830,7 +830,7 @@ impl Scene {
                 dims[0],
                 dims[1],
                 dims[2],
-                self.smoothing_length()
+                self.cell_size()
             ),
         ))
     }

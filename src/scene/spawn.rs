@@ -6,7 +6,7 @@
 //! runs of kept indices, so `particle_count()` is exactly `spawn().positions.len()` and counting
 //! costs O(rows) rather than O(particles).
 
-use super::file::{SceneError, MAX_PARTICLES};
+use super::file::{SceneError, MAX_DENSE_CELLS, MAX_PARTICLES};
 use super::model::*;
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
@@ -48,7 +48,20 @@ impl Scene {
         }
     }
 
-    /// Cells of a dense grid of cell size h over the domain box, per axis (at least 1). Particles
+    /// Edge of a neighbour-grid cell. The dense grid's neighbour loop walks contiguous runs of
+    /// cells, so smaller cells mean fewer candidates beyond h at little cost: h/2, unless that
+    /// grid would have more than `MAX_DENSE_CELLS` cells, then h. The hash grid uses h, since
+    /// every cell it visits is a separate lookup.
+    pub fn cell_size(&self) -> f64 {
+        let h = self.smoothing_length();
+        let fits = |edge: f64| self.cells_of_edge(edge).iter().product::<f64>() <= MAX_DENSE_CELLS as f64;
+        match self.domain.grid {
+            GridKind::Dense if fits(0.5 * h) => 0.5 * h,
+            GridKind::Dense | GridKind::Hash => h,
+        }
+    }
+
+    /// Cells of a dense grid of cell size `cell_size()` over the domain box, per axis (at least 1). Particles
     /// on the max walls fall on index `dims`, so cell lookups must clamp to `dims - 1`.
     pub fn dense_grid_dims(&self) -> [u32; 3] {
         // `as` saturates: a hash-grid scene may have a box far too large for a dense grid.
@@ -57,7 +70,11 @@ impl Scene {
 
     /// `dense_grid_dims` in f64, for the cell-count check without overflow.
     pub(crate) fn dense_grid_extent(&self) -> [f64; 3] {
-        let cells = (self.domain.max - self.domain.min) / self.smoothing_length();
+        self.cells_of_edge(self.cell_size())
+    }
+
+    fn cells_of_edge(&self, edge: f64) -> [f64; 3] {
+        let cells = (self.domain.max - self.domain.min) / edge;
         // The slack keeps 0.6 / 0.04 = 15.000000000000002 at 15 cells.
         cells.to_array().map(|n| (n - LATTICE_SLACK).ceil().max(1.0))
     }
@@ -499,10 +516,23 @@ mod tests {
         let s = scene(BOX, "");
         assert_eq!(s.sound_speed(), 20.0);
         assert!((s.smoothing_length() - 0.04).abs() < 1e-15);
-        assert_eq!(s.dense_grid_dims(), [25, 25, 25]);
+        // Dense cells have edge h/2: 1 m / 0.02 m.
+        assert_eq!(s.cell_size(), 0.02);
+        assert_eq!(s.dense_grid_dims(), [50, 50, 50]);
         let mut sesph = s.clone();
         sesph.solver.pressure = PressureLaw::Sesph { stiffness: 400.0 };
         assert_eq!(sesph.sound_speed(), 20.0);
+    }
+
+    #[test]
+    fn dense_cells_are_half_h_unless_too_many() {
+        let s = scene(BOX, "");
+        assert_eq!(s.cell_size(), 0.5 * s.smoothing_length());
+        // 1 m box, h = 0.004 m: 500^3 cells of h/2 are over 2^24, 250^3 cells of h are not.
+        let mut fine = s.clone();
+        fine.fluid.spacing = 0.002;
+        assert_eq!(fine.cell_size(), fine.smoothing_length());
+        assert!(fine.dense_grid_dims().iter().map(|&n| n as u64).product::<u64>() <= MAX_DENSE_CELLS as u64);
     }
 
     #[test]

@@ -52,7 +52,8 @@ pub struct SimParams {
     pub max_density_error: f32,
     pub speed_bound: f32,
     pub velocity_cap: f32,
-    pub _pad: [u32; 3],
+    pub inv_cell_size: f32,
+    pub _pad: [u32; 2],
     pub fields: [ForceFieldGpu; MAX_FORCE_FIELDS],
 }
 
@@ -199,7 +200,8 @@ impl SimParams {
             max_density_error: scene.limits.max_density_error as f32,
             speed_bound: (scene.limits.max_mach * scene.sound_speed()) as f32,
             velocity_cap: scene.limits.velocity_cap.unwrap_or(0.0) as f32,
-            _pad: [0; 3],
+            inv_cell_size: (1.0 / scene.cell_size()) as f32,
+            _pad: [0; 2],
             fields,
         }
     }
