@@ -9,17 +9,22 @@
 // farther than h from the particle. A run starts at its first occupied cell, found from
 // `cell_start` validated against `sorted_key` (a stale start left by an earlier step points at a
 // particle of another cell, so no clearing pass is needed), and ends where the key passes the
-// row's last cell.
+// row's last cell; the key is read with the candidate's position (sorted_position.w).
 // GRID_HASH: the cells are visited one by one; a bucket shared by several cells holds particles
 // of all of them, so each particle's own cell is recomputed and compared before it counts: no
 // neighbour is missed or counted twice.
 
-fn visit_candidate(i: u32, j: u32, x_i: vec3<f32>, h2: f32) {
-    let x_ij = x_i - sorted_position[j].xyz;
+fn visit_candidate(i: u32, j: u32, x_i: vec3<f32>, x_j: vec3<f32>, h2: f32) {
+    let x_ij = x_i - x_j;
     let r2 = dot(x_ij, x_ij);
     if (r2 < h2) {
         interact(i, j, x_ij, r2);
     }
+}
+
+// A candidate's cell key, which reorder.wgsl stores in sorted_position.w.
+fn key_of(candidate: vec4<f32>) -> u32 {
+    return bitcast<u32>(candidate.w);
 }
 
 #if GRID_HASH
@@ -33,9 +38,17 @@ fn visit_neighbours(i: u32, x_i: vec3<f32>) {
             for (var x = lo.x; x <= hi.x; x++) {
                 let c = vec3<i32>(x, y, z);
                 let key = cell_key(c);
-                for (var j = cell_start[key]; j < n && sorted_key[j] == key; j++) {
-                    if (all(cell_of(sorted_position[j].xyz) == c)) {
-                        visit_candidate(i, j, x_i, h2);
+                let start = cell_start[key];
+                if (start >= n || sorted_key[start] != key) {
+                    continue;
+                }
+                for (var j = start; j < n; j++) {
+                    let candidate = sorted_position[j];
+                    if (key_of(candidate) != key) {
+                        break;
+                    }
+                    if (all(cell_of(candidate.xyz) == c)) {
+                        visit_candidate(i, j, x_i, candidate.xyz, h2);
                     }
                 }
             }
@@ -75,8 +88,12 @@ fn visit_neighbours(i: u32, x_i: vec3<f32>) {
             }
             let first = cell_key(vec3<i32>(lo.x, y, z));
             let last = first + u32(hi.x - lo.x);
-            for (var j = run_start(first, last, n); j < n && sorted_key[j] <= last; j++) {
-                visit_candidate(i, j, x_i, h2);
+            for (var j = run_start(first, last, n); j < n; j++) {
+                let candidate = sorted_position[j];
+                if (key_of(candidate) > last) {
+                    break;
+                }
+                visit_candidate(i, j, x_i, candidate.xyz, h2);
             }
         }
     }

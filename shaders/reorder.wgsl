@@ -1,8 +1,11 @@
 // Reorders every particle attribute into cell order (coherent memory for the neighbour passes)
-// and records where each occupied cell starts in that order.
+// and records where each occupied cell starts in that order. The cell key travels in
+// sorted_position.w (as its bits), so the neighbour loop reads a candidate's position and key in
+// one load.
 // in:  params, sorted_key, sorted_order (old index of the particle now at i), position, velocity,
 //      particle_id (all in the old order)
-// out: sorted_position, sorted_velocity, sorted_id, cell_start[key] for every occupied cell
+// out: sorted_position (w: the key's bits), sorted_velocity, sorted_id, cell_start[key] for every
+//      occupied cell
 //      (entries of empty cells are left stale; the neighbour loop rejects them)
 
 @group(0) @binding(0) var<uniform> params: SimParams;
@@ -24,10 +27,10 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         return;
     }
     let source = sorted_order[i];
-    sorted_position[i] = position[source];
+    let key = sorted_key[i];
+    sorted_position[i] = vec4<f32>(position[source].xyz, bitcast<f32>(key));
     sorted_velocity[i] = velocity[source];
     sorted_id[i] = particle_id[source];
-    let key = sorted_key[i];
     if (i == 0u || sorted_key[i - 1u] != key) {
         cell_start[key] = i;
     }
