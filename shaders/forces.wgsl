@@ -36,26 +36,28 @@ var<private> artificial_sum: vec3<f32>;
 var<workgroup> workgroup_max_speed: atomic<u32>;
 var<workgroup> workgroup_max_acceleration: atomic<u32>;
 
+// The constant factors (m, m/2) are applied once per particle in particle_acceleration, and the
+// divisions are folded so a pair costs one reciprocal square root and at most two divisions.
 fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
     let h = params.h;
     if (r2 < 1e-12 * h * h) {
         return;
     }
-    let r = sqrt(r2);
-    let q = r * params.inv_h;
-    let grad_w = (kernel_dw(q) / r) * x_ij;
+    let inv_r = inverseSqrt(r2);
+    let q = r2 * inv_r * params.inv_h;
+    let grad_w = (kernel_dw(q) * inv_r) * x_ij;
     let rho_j = density[j];
-    pressure_sum += params.mass * (p_i + pressure[j]) / (2.0 * rho_j) * grad_w;
+    pressure_sum += (p_i + pressure[j]) / rho_j * grad_w;
 #if VISCOSITY_LAPLACIAN
-    viscosity_sum += params.mass * (sorted_velocity[j].xyz - v_i) / rho_j * kernel_laplacian(q);
+    viscosity_sum += (sorted_velocity[j].xyz - v_i) * (kernel_laplacian(q) / rho_j);
 #endif
 #if VISCOSITY_ARTIFICIAL
     let v_ij = v_i - sorted_velocity[j].xyz;
     let approach = dot(v_ij, x_ij);
     if (approach < 0.0) {
-        let mu_ij = h * approach / (r2 + 0.01 * h * h);
-        let pi_ij = -params.artificial_alpha * params.sound_speed * mu_ij / (0.5 * (rho_i + rho_j));
-        artificial_sum += params.mass * pi_ij * grad_w;
+        // Pi_ij / (-alpha c0 m): mu_ij / rho_bar in one division
+        let pi_ij = 2.0 * h * approach / ((r2 + 0.01 * h * h) * (rho_i + rho_j));
+        artificial_sum += pi_ij * grad_w;
     }
 #endif
 }
@@ -96,12 +98,12 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
     artificial_sum = vec3<f32>(0.0);
 #endif
     visit_neighbours(i, x_i);
-    var a = (p_i * wall_push(x_i) - pressure_sum) / rho_i + params.gravity;
+    var a = (p_i * wall_push(x_i) - 0.5 * params.mass * pressure_sum) / rho_i + params.gravity;
 #if VISCOSITY_LAPLACIAN
-    a += params.dynamic_viscosity / rho_i * viscosity_sum;
+    a += params.mass * params.dynamic_viscosity / rho_i * viscosity_sum;
 #endif
 #if VISCOSITY_ARTIFICIAL
-    a -= artificial_sum;
+    a += params.mass * params.artificial_alpha * params.sound_speed * artificial_sum;
 #endif
 #if FORCE_FIELDS
     a += field_acceleration(x_i);
