@@ -63,7 +63,7 @@ impl Output {
         if let Some(csv) = &mut self.csv {
             writeln!(csv, "{}", stats.csv_row())?;
         }
-        if self.verbose || index % self.print_every == 0 || last {
+        if self.verbose || index.is_multiple_of(self.print_every) || last {
             if self.progress {
                 eprint!("\r\x1b[K");
             }
@@ -204,7 +204,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
 
 fn dump_frame(world: &World, options: &RunOptions, frame: u32) -> Result<()> {
     let Some(dir) = &options.dump else { return Ok(()) };
-    if frame % options.dump_every.max(1) != 0 {
+    if !frame.is_multiple_of(options.dump_every.max(1)) {
         return Ok(());
     }
     write_dump(dir, frame, &world.read_particles(), options.dump_format)

@@ -29,7 +29,7 @@ fn run_one_second(scene: &Scene) -> ParticleSnapshot {
         }
         // The frame's last step may be shortened to land on the frame time, never lengthened.
         assert!(dt > 0.0 && dt <= bound * (1.0 + 1e-5), "frame {frame}: dt {dt:e} exceeds the bound {bound:e}");
-        assert!(dt <= scene.time.dt_max as f64 * (1.0 + 1e-6));
+        assert!(dt <= scene.time.dt_max * (1.0 + 1e-6));
         let stats = world.statistics();
         assert_eq!(stats.fault, None, "frame {frame}: the run stopped");
         assert_eq!(stats.dt_cuts, 0, "frame {frame}: the density error or speed exceeded the scene's limits");

@@ -87,7 +87,7 @@ mod tests {
     fn every_key_in_the_table_does_something() {
         for key in ["M", "+", "-", "]", "[", "N", "R", "V", "C", "H", "1", "9"] {
             assert!(action_for_character(key).is_some(), "{key}");
-            let listed = CONTROLS.iter().any(|(input, _)| input.split(|c| c == ' ' || c == '/').any(|k| k == key));
+            let listed = CONTROLS.iter().any(|(input, _)| input.split([' ', '/']).any(|k| k == key));
             assert!(listed || key.parse::<u8>().is_ok(), "{key} missing from CONTROLS");
         }
         assert_eq!(action_for_character("3"), Some(Action::PickScene(2)));

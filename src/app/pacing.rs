@@ -33,7 +33,7 @@ impl Pacing {
     /// Records that a frame with `steps` steps took `wall_dt` seconds (rendering included, so
     /// the budget leaves room for it).
     pub fn measure(&mut self, wall_dt: f64, steps: u32) {
-        if steps == 0 || !(wall_dt > 0.0) {
+        if steps == 0 || wall_dt.is_nan() || wall_dt <= 0.0 {
             return;
         }
         let cost = wall_dt / steps as f64;
@@ -59,7 +59,7 @@ impl Pacing {
     /// choosing now.
     pub fn plan(&mut self, wall_dt: f64, dt_estimate: f64) -> FramePlan {
         let wanted = wall_dt.clamp(0.0, MAX_FRAME_ADVANCE);
-        if wanted <= 0.0 || !(dt_estimate > 0.0) {
+        if wanted <= 0.0 || dt_estimate.is_nan() || dt_estimate <= 0.0 {
             return FramePlan { steps: 0, target: self.target, speed: 0.0 };
         }
         let steps = (wanted / dt_estimate).ceil().min(self.step_limit());

@@ -15,7 +15,7 @@ use crate::scene::Scene;
 use crate::sim::{FrameStats, World};
 use anyhow::{Context, Result};
 use glam::Vec2;
-use std::path::PathBuf;
+use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use winit::window::Window;
@@ -225,7 +225,7 @@ impl Viewer {
     }
 
     /// Opens a scene file; a bad file is reported and the current scene stays.
-    fn open(&mut self, path: &PathBuf) {
+    fn open(&mut self, path: &Path) {
         let loaded = Scene::load(path).map_err(anyhow::Error::from).and_then(|scene| self.load(scene));
         match loaded {
             Ok(()) => println!("opened {} ({} particles)", self.sim.scene.name, self.sim.world.particle_count()),
@@ -320,7 +320,7 @@ impl Viewer {
         Ok(!last)
     }
 
-    fn screenshot(&mut self, texture: &wgpu::Texture, path: &PathBuf) -> Result<()> {
+    fn screenshot(&mut self, texture: &wgpu::Texture, path: &Path) -> Result<()> {
         let (width, height) = (self.config.width, self.config.height);
         let rgba = if self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
             read_texture_rgba8(&self.ctx.device, &self.ctx.queue, texture)

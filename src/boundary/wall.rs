@@ -7,6 +7,7 @@
 //! - pressure:  a_i += (p_i / ρ_i) Γ(d) n̂, the symmetric pressure term of seed eq. (4) with the
 //!   virtual particles at the particle's own pressure and rest density: Γ(d) = |Σ_virtual ∇W| / Σ_full W,
 //!   n̂ pointing into the fluid.
+//!
 //! So a lattice at rest next to a wall has exactly rest density and feels no net pressure force.
 //! Where walls meet, the regions beyond them overlap; treating the axes as independent, the
 //! missing fraction is 1 − Π_axes (1 − Φ_axis) and each axis' push is scaled by the other axes'

@@ -6,8 +6,9 @@ use super::params::{StepState, NO_FAULT};
 use std::fmt;
 
 /// What limited the time step (`StepState::dt_limit`, the LIMIT_* codes of common.wgsl).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum DtLimit {
+    #[default]
     Cfl,
     Viscous,
     Force,

@@ -56,12 +56,6 @@ pub struct FrameStats {
     pub fault: Option<Fault>,
 }
 
-impl Default for DtLimit {
-    fn default() -> Self {
-        DtLimit::Cfl
-    }
-}
-
 impl FrameStats {
     pub const CSV_HEADER: &'static str =
         "time,dt,substeps,steps,max_speed,max_acceleration,density_error_mean,density_error_max,\
