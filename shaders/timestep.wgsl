@@ -1,8 +1,11 @@
 // The adaptive time step, on one thread, from this step's maxima:
 //   bound = min(cfl h / (c0 + v_max), 0.125 h^2 / nu, 0.25 sqrt(h / a_max)) * dt_scale
 //   dt = clamp(bound, dt_min, dt_max)   (or the scene's fixed dt times dt_scale)
-// dt_scale is halved whenever the step's density error or speed exceeded the scene's [limits]
-// and recovers by 10% per step that stays within them. A bound below dt_min, or any fault,
+// dt_scale is halved after a step whose speed is above limits.max_mach c0 (a smaller dt cannot
+// make such a flow weakly compressible again, so this ends at dt_min unless the flow slows), or
+// whose density error is above limits.max_density_error and still growing (an impact that peaks
+// and relaxes costs a few halvings, a blow-up keeps halving until dt_min); it is held while the
+// density error is above its limit but falling, and recovers by 10% per step within the limits. A bound below dt_min, or any fault,
 // stops the run: dt is 0 from then on, so the state stays the last good one. dt is shortened so
 // the step ends exactly at params.target_time; once the target is reached dt is 0 and the
 // remaining steps of a batch change nothing.
@@ -41,14 +44,16 @@ fn main() {
         state.dt = 0.0;
         return;
     }
-    // The cut responds to the step just evaluated, once per step that advances time.
-    let density_exceeded = density_error > params.max_density_error;
-    let speed_exceeded = v_max > params.speed_bound;
-    if (density_exceeded || speed_exceeded) {
+    // The cut responds to the step just evaluated, once per step that advances time; last_max_*
+    // still hold the previous step's maxima here.
+    let density_over = density_error > params.max_density_error;
+    let speed_over = v_max > params.speed_bound;
+    let density_growing = density_over && density_error > state.last_max_density_error;
+    if (density_growing || speed_over) {
         state.dt_scale *= 0.5;
         state.dt_cuts += 1u;
-        state.last_cut = select(LIMIT_SPEED_CUT, LIMIT_DENSITY_CUT, density_exceeded);
-    } else {
+        state.last_cut = select(LIMIT_SPEED_CUT, LIMIT_DENSITY_CUT, density_growing);
+    } else if (!density_over && !speed_over) {
         state.dt_scale = min(1.0, state.dt_scale * 1.1);
     }
     let stability = stability_bound(v_max, a_max);

@@ -141,7 +141,8 @@ pub struct TimeControl {
 /// What the step treats as going wrong, and the optional speed cap (`[limits]`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
-    /// Largest ρ/ρ0 − 1 a step may reach; above it dt is halved for the next steps.
+    /// Largest ρ/ρ0 − 1 a step may reach; above it, while still growing, dt is halved for the
+    /// next steps.
     pub max_density_error: f64,
     /// Largest speed as a multiple of the sound speed; above it dt is halved for the next steps.
     pub max_mach: f64,

@@ -247,9 +247,24 @@ pub fn all() -> Vec<Case> {
         Case {
             stir: Some(MaxStir),
             density_error_bound: 0.3,
-            ..case("stir_max_2s", "strongest swirl (0.3 c0) held for 2 s", &base(), 2.0, Expect::Stable)
+            ..case(
+                "stir_max_2s",
+                "strongest swirl (0.3 c0) held for 2 s (density bound 0.3)",
+                &base(),
+                2.0,
+                Expect::Stable,
+            )
         },
-        case("inviscid", "no viscosity at all", &base().viscosity("artificial = 0.0"), 0.5, Expect::Stable),
+        Case {
+            density_error_bound: 0.3,
+            ..case(
+                "inviscid",
+                "no viscosity at all (density bound 0.3: impacts are noisier)",
+                &base().viscosity("artificial = 0.0"),
+                0.5,
+                Expect::Stable,
+            )
+        },
         case(
             "viscous_dt_dominates",
             "nu = 1 m^2/s: the viscous bound 0.125 h^2 / nu sets dt",
