@@ -129,3 +129,15 @@ fn releasing_the_button_removes_the_stir_pass() {
     assert!(!world.is_stirring());
     assert!(!world.step_dispatches().iter().any(|d| d == "stir"));
 }
+
+#[test]
+fn the_shipped_scripts_parse() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/stir");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        StirScript::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        count += 1;
+    }
+    assert!(count >= 1);
+}
