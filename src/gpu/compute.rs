@@ -31,6 +31,19 @@ impl Workgroups {
     }
 }
 
+/// A pipeline with its bind group and dispatch size: one dispatch of a step.
+pub struct BoundPass {
+    pub kernel: ComputeKernel,
+    pub group: wgpu::BindGroup,
+    pub size: Workgroups,
+}
+
+impl BoundPass {
+    pub fn encode(&self, pass: &mut wgpu::ComputePass<'_>) {
+        self.kernel.dispatch(pass, &self.group, self.size);
+    }
+}
+
 /// One compute entry point and its pipeline.
 pub struct ComputeKernel {
     pub label: String,

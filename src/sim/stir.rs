@@ -1,7 +1,7 @@
 //! The stir pass (shaders/stir.wgsl): built the first time a stir becomes active, recorded between
 //! the forces and the time step only while it is active.
 
-use crate::gpu::compute::uniform_buffer;
+use crate::gpu::compute::{uniform_buffer, BoundPass};
 use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, Workgroups};
 use crate::interaction::Stir;
@@ -38,9 +38,7 @@ impl From<&Stir> for StirParams {
 
 pub struct StirPass {
     pub uniform: wgpu::Buffer,
-    kernel: ComputeKernel,
-    group: wgpu::BindGroup,
-    size: Workgroups,
+    pub pass: BoundPass,
 }
 
 impl StirPass {
@@ -50,15 +48,7 @@ impl StirPass {
         let kernel = ComputeKernel::new(device, "stir", &compose(STIR_MODULES, &Flags::new()), "main");
         let [params, position, velocity, acceleration, state] = bindings;
         let group = kernel.bind(device, &[params, &uniform, position, velocity, acceleration, state]);
-        Self { uniform, kernel, group, size }
-    }
-
-    pub fn label(&self) -> &str {
-        &self.kernel.label
-    }
-
-    pub fn encode(&self, pass: &mut wgpu::ComputePass<'_>) {
-        self.kernel.dispatch(pass, &self.group, self.size);
+        Self { uniform, pass: BoundPass { kernel, group, size } }
     }
 }
 

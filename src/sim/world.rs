@@ -14,7 +14,7 @@ use super::sort::CountingSort;
 use super::stats::{FrameStats, PARTIAL_STRIDE};
 use super::stir::{StirParams, StirPass};
 use crate::boundary::WallTable;
-use crate::gpu::compute::{storage_buffer, uniform_buffer};
+use crate::gpu::compute::{storage_buffer, uniform_buffer, BoundPass};
 use crate::gpu::readback::{read_pod, AsyncReadback};
 use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, GpuContext, Workgroups};
@@ -25,19 +25,6 @@ use wgpu::util::DeviceExt;
 const WORKGROUP_SIZE: u32 = 256;
 /// Most steps recorded into one submission by `advance_to`.
 const MAX_STEPS_PER_SUBMIT: u32 = 256;
-
-/// A pipeline with its bind group and dispatch size.
-struct BoundPass {
-    kernel: ComputeKernel,
-    group: wgpu::BindGroup,
-    size: Workgroups,
-}
-
-impl BoundPass {
-    fn encode(&self, pass: &mut wgpu::ComputePass<'_>) {
-        self.kernel.dispatch(pass, &self.group, self.size);
-    }
-}
 
 struct ParticleBuffers {
     params: wgpu::Buffer,
@@ -307,7 +294,7 @@ impl World {
             labels.push(pass.kernel.label.clone());
         }
         if let Some(stir) = self.active_stir() {
-            labels.push(stir.label().to_string());
+            labels.push(stir.kernel.label.clone());
         }
         for pass in [&self.timestep, &self.integrate] {
             labels.push(pass.kernel.label.clone());
@@ -325,7 +312,7 @@ impl World {
         let mut stages = vec![bound(&self.cell_key), sort];
         stages.extend([&self.reorder, &self.density, &self.forces].map(bound));
         if let Some(stir) = self.active_stir() {
-            stages.push(Stage { name: stir.label(), encode: Box::new(move |p| stir.encode(p)) });
+            stages.push(bound(stir));
         }
         stages.extend([&self.timestep, &self.integrate].map(bound));
         stages
@@ -384,8 +371,8 @@ impl World {
         }
     }
 
-    fn active_stir(&self) -> Option<&StirPass> {
-        self.stir.as_ref().filter(|_| self.stir_active)
+    fn active_stir(&self) -> Option<&BoundPass> {
+        self.stir.as_ref().filter(|_| self.stir_active).map(|stir| &stir.pass)
     }
 
     /// Starts, moves or (with `None`) stops the stir the following steps feel. The stir pass is
