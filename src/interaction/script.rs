@@ -15,18 +15,11 @@
 
 use super::stir::{Stir, StirMode, StirSettings};
 use crate::render::{FrameHook, FrameTime, FrameView, OrbitCamera};
+use crate::scene::SceneError;
 use crate::sim::World;
 use glam::Vec2;
 use serde::Deserialize;
 use std::path::Path;
-
-#[derive(Debug, thiserror::Error)]
-#[error("{file}: {key}: {message}")]
-pub struct ScriptError {
-    pub file: String,
-    pub key: String,
-    pub message: String,
-}
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -55,18 +48,16 @@ pub struct CursorState {
 }
 
 impl StirScript {
-    pub fn load(path: &Path) -> Result<Self, ScriptError> {
+    /// Errors name the file, the key and the allowed range, as a scene's do.
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScriptError {
-            file: file.clone(),
-            key: "(file)".into(),
-            message: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::new(&file, None, format!("cannot read {file}: {e}")))?;
         Self::parse(&text, &file)
     }
 
-    pub fn parse(text: &str, file: &str) -> Result<Self, ScriptError> {
-        let error = |key: String, message: String| ScriptError { file: file.to_string(), key, message };
+    pub fn parse(text: &str, file: &str) -> Result<Self, SceneError> {
+        let error = |key: String, message: String| SceneError::new(file, Some(&key), message);
         let script: StirScript = toml::from_str(text).map_err(|e| error("(syntax)".into(), e.message().to_string()))?;
         let [width, height] = script.viewport;
         if !(width >= 1.0 && height >= 1.0 && width.is_finite() && height.is_finite()) {
@@ -224,7 +215,7 @@ pressed = false
         ];
         for (text, key) in cases {
             let error = StirScript::parse(text, "s.toml").unwrap_err();
-            assert_eq!(error.key, key, "{error}");
+            assert_eq!(error.key.as_deref(), Some(key), "{error}");
             assert!(error.to_string().starts_with("s.toml: "));
         }
     }
