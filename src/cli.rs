@@ -208,11 +208,7 @@ impl ViewArgs {
 
 /// The scenes under assets/scenes, alphabetical: what the number keys open.
 pub fn scene_catalogue() -> Vec<PathBuf> {
-    let Some(directory) = [Path::new("."), Path::new(env!("CARGO_MANIFEST_DIR"))]
-        .iter()
-        .map(|root| root.join("assets/scenes"))
-        .find(|dir| dir.is_dir())
-    else {
+    let Some(directory) = scene_directories().find(|dir| dir.is_dir()) else {
         return vec![];
     };
     let mut scenes: Vec<PathBuf> = std::fs::read_dir(directory)
@@ -233,13 +229,13 @@ pub fn resolve_scene(arg: &str) -> PathBuf {
         return direct.to_path_buf();
     }
     let file = if arg.ends_with(".toml") { arg.to_string() } else { format!("{arg}.toml") };
-    for root in [Path::new("."), Path::new(env!("CARGO_MANIFEST_DIR"))] {
-        let candidate = root.join("assets/scenes").join(&file);
-        if candidate.exists() {
-            return candidate;
-        }
-    }
-    direct.to_path_buf()
+    scene_directories().map(|dir| dir.join(&file)).find(|candidate| candidate.exists()).unwrap_or(direct.to_path_buf())
+}
+
+/// Where scene names are looked up, in order: assets/scenes under the current directory, then
+/// under the crate directory the binary was built from.
+fn scene_directories() -> impl Iterator<Item = PathBuf> {
+    [Path::new("."), Path::new(env!("CARGO_MANIFEST_DIR"))].into_iter().map(|root| root.join("assets/scenes"))
 }
 
 pub fn main_with(cli: Cli) -> Result<()> {

@@ -67,16 +67,6 @@ fn tamshy(args: &[&str], display: Option<&str>) -> Output {
     command.output().expect("the tamshy binary runs")
 }
 
-fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut pixels).unwrap();
-    assert_eq!(info.color_type, png::ColorType::Rgba);
-    pixels.truncate(info.buffer_size());
-    (info.width, info.height, pixels)
-}
-
 #[test]
 fn the_window_opens_stirs_takes_a_screenshot_and_quits() {
     let display = virtual_display();
@@ -113,7 +103,7 @@ fn the_window_opens_stirs_takes_a_screenshot_and_quits() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "tamshy view failed: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
-    let (width, height, pixels) = read_png(&shot);
+    let (width, height, pixels) = tamshy::render::read_png(&shot).unwrap();
     // The window was resized halfway: the last frame has the new size.
     assert_eq!((width, height), (400, 300));
     let mut colours: Vec<[u8; 4]> = pixels.chunks_exact(4).map(|p| [p[0], p[1], p[2], p[3]]).collect();

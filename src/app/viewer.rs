@@ -8,7 +8,7 @@ use super::ViewOptions;
 use crate::gpu::GpuContext;
 use crate::interaction::StirSettings;
 use crate::render::{
-    read_texture_rgba8, render_frame, write_png, ColourMode, DepthTarget, OffscreenTarget, OrbitCamera,
+    camera_for, read_texture_rgba8, render_frame, write_png, ColourMode, DepthTarget, OffscreenTarget, OrbitCamera,
     ParticleRenderer,
 };
 use crate::scene::Scene;
@@ -49,8 +49,7 @@ impl Simulation {
     }
 
     fn camera(&self) -> OrbitCamera {
-        let domain = &self.scene.domain;
-        OrbitCamera::framing(domain.min.as_vec3(), domain.max.as_vec3())
+        camera_for(&self.scene, None, None)
     }
 }
 

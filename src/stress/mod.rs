@@ -8,7 +8,7 @@ pub mod cases;
 
 use crate::gpu::GpuContext;
 use crate::interaction::StirSettings;
-use crate::render::OrbitCamera;
+use crate::render::camera_for;
 use crate::scene::Scene;
 use crate::sim::{DtLimit, FrameStats, World};
 use cases::Case;
@@ -159,7 +159,7 @@ pub fn run_case(ctx: &GpuContext, case: &Case) -> Outcome {
     if case.stir.is_some() {
         let mut stir = StirSettings::for_scene(&scene);
         stir.set_speed(stir.max_speed());
-        let camera = OrbitCamera::framing(scene.domain.min.as_vec3(), scene.domain.max.as_vec3());
+        let camera = camera_for(&scene, None, None);
         let viewport = glam::Vec2::new(640.0, 480.0);
         world.set_stir(Some(&stir.along(camera.ray_through_pixel(0.5 * viewport, viewport))));
     }
