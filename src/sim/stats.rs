@@ -48,8 +48,6 @@ pub struct FrameStats {
     pub dt_limit: DtLimit,
     /// Steps after which dt was halved (density error or speed over the scene's [limits]).
     pub dt_cuts: u64,
-    /// Largest compression ρ/ρ0 − 1 the last step saw (what the density cut tests).
-    pub step_density_error: f64,
     /// Speeds clamped to limits.velocity_cap since the start.
     pub speed_clamps: u64,
     /// The run's first fault, once there is one: the run has stopped in the state before it.
@@ -95,7 +93,6 @@ kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,dt_l
             dt_bound: state.last_dt_bound as f64,
             dt_limit: DtLimit::from_code(state.dt_limit),
             dt_cuts: state.dt_cuts as u64,
-            step_density_error: state.last_max_density_error as f64,
             speed_clamps: state.speed_clamps as u64,
             fault: Fault::decode(state),
         }
