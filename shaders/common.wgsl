@@ -55,12 +55,14 @@ struct SimParams {
     max_density_error: f32,
     // max_mach c0
     speed_bound: f32,
+    // 1 / cell edge of the neighbour grid per axis (h/2 dense, h hash; stretched to tile a
+    // periodic axis)
+    inv_cell_size: vec3<f32>,
     // > 0: speeds are clamped to this (integrate.wgsl)
     velocity_cap: f32,
-    // 1 / cell edge of the neighbour grid (h/2 dense, h hash)
-    inv_cell_size: f32,
+    // 1 / period along a periodic axis, 0 along a wall axis
+    inv_period: vec3<f32>,
     _pad0: u32,
-    _pad1: u32,
     fields: array<ForceField, 4>,
 }
 

@@ -15,7 +15,7 @@
 @group(0) @binding(3) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(4) var<storage, read_write> density: array<f32>;
 @group(0) @binding(5) var<storage, read_write> pressure: array<f32>;
-@group(0) @binding(6) var<storage, read> wall_table: array<vec2<f32>>;
+@group(0) @binding(6) var<storage, read> wall_table: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> state: StepState;
 
 var<private> kernel_sum: f32;
@@ -63,7 +63,7 @@ fn particle_density(i: u32) -> f32 {
         record_fault(i, FAULT_POSITION, step);
     }
     visit_neighbours(i, x_i);
-    let rho = params.mass * kernel_sum + params.rest_density * wall_density_fraction(x_i);
+    let rho = params.mass * kernel_sum + params.rest_density * wall_terms(x_i).missing;
     let p = equation_of_state(rho);
     density[i] = rho;
     pressure[i] = p;

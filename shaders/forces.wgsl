@@ -3,6 +3,8 @@
 //   VISCOSITY_LAPLACIAN (eq. 6):    a_i += (mu/rho_i) sum_j m (v_j - v_i) / rho_j L(r_ij)
 //   VISCOSITY_ARTIFICIAL (Monaghan): a_i -= sum_j m Pi_ij grad W_ij, Pi_ij for approaching pairs
 //   walls (walls.wgsl):             a_i += (p_i / rho_i) sum_walls Gamma(d) n
+//   WALL_NO_SLIP:                   a_i -= (mu / rho_i) Lambda(d) v_i, the walls' fluid moving
+//                                   with the mirrored velocity (Morris et al. 1997)
 //   gravity, and FORCE_FIELDS: the scene's uniform and point fields
 // Pairs closer than 1e-6 h are skipped (their direction is undefined); they still count in density.
 // in:  params, sorted_position, sorted_velocity, sorted_key, cell_start, density, pressure,
@@ -20,7 +22,7 @@
 @group(0) @binding(6) var<storage, read> pressure: array<f32>;
 @group(0) @binding(7) var<storage, read_write> acceleration: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read_write> state: StepState;
-@group(0) @binding(9) var<storage, read> wall_table: array<vec2<f32>>;
+@group(0) @binding(9) var<storage, read> wall_table: array<vec4<f32>>;
 
 var<private> v_i: vec3<f32>;
 var<private> rho_i: f32;
@@ -98,9 +100,13 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
     artificial_sum = vec3<f32>(0.0);
 #endif
     visit_neighbours(i, x_i);
-    var a = (p_i * wall_push(x_i) - 0.5 * params.mass * pressure_sum) / rho_i + params.gravity;
+    let walls = wall_terms(x_i);
+    var a = (p_i * walls.push - 0.5 * params.mass * pressure_sum) / rho_i + params.gravity;
 #if VISCOSITY_LAPLACIAN
     a += params.mass * params.dynamic_viscosity / rho_i * viscosity_sum;
+#endif
+#if WALL_NO_SLIP
+    a -= params.dynamic_viscosity / rho_i * walls.drag * v_i;
 #endif
 #if VISCOSITY_ARTIFICIAL
     a += params.mass * params.artificial_alpha * params.sound_speed * artificial_sum;

@@ -1,7 +1,8 @@
 // Symplectic Euler (seed eqs. 12-13): v += dt a, then x += dt v with the new v; with a velocity
 // cap (params.velocity_cap > 0) speeds are clamped to it. Then the box walls: a particle past a
 // wall is put back on it, its normal velocity reversed and scaled by the restitution if it still
-// points outward, its tangential velocity reduced by the friction. No particle can leave the box.
+// points outward, its tangential velocity reduced by the friction; one past a periodic face
+// (PERIODIC) re-enters through the opposite face. No particle can leave the box.
 // A step with dt = 0 (a reached target, or a fault) copies the state through unchanged, so a NaN
 // acceleration cannot leak into it; a particle whose update is not finite keeps its old state
 // and records the fault. Writes the new state back in the sorted order, which becomes the order
@@ -29,10 +30,20 @@ fn capped(v: vec3<f32>) -> vec3<f32> {
     return v;
 }
 
+#if PERIODIC
+// A particle that left through a periodic face comes back in through the opposite one.
+fn wrap_periodic(x: vec3<f32>) -> vec3<f32> {
+    return x - (params.domain_max - params.domain_min) * floor((x - params.domain_min) * params.inv_period);
+}
+#endif
+
 // Puts a particle that left the box back on the wall; returns whether it had to.
 fn resolve_walls(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
     var corrected = false;
     for (var k = 0; k < 3; k++) {
+        if (params.inv_period[k] > 0.0) {
+            continue;
+        }
         var outward = 0.0;
         if ((*x)[k] < params.domain_min[k]) {
             (*x)[k] = params.domain_min[k];
@@ -69,6 +80,9 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     if (dt > 0.0) {
         v = capped(v_old + dt * acceleration[i].xyz);
         x = x_old + dt * v;
+#if PERIODIC
+        x = wrap_periodic(x);
+#endif
         if (resolve_walls(&x, &v)) {
             atomicAdd(&state.wall_corrections, 1u);
         }

@@ -197,3 +197,97 @@ fn one_step_integrates_like_the_reference() {
     }
     assert!(report.dt == dt);
 }
+
+/// A slab periodic along x and z between no-slip walls in y, filled across both periods and
+/// sheared, so that pairs meet across the periodic faces and the walls drag.
+fn periodic_channel_scene(depth: f64) -> Scene {
+    common::scene_from(&format!(
+        r#"
+        end_time = 1.0
+        [domain]
+        min = [0.0, 0.0, 0.0]
+        max = [0.55, 0.5, {depth}]
+        periodic = ["x", "z"]
+        no_slip = true
+        [fluid]
+        spacing = 0.022
+        jitter = 0.15
+        seed = 5
+        [[fluid.blocks]]
+        shape = "box"
+        min = [0.0, 0.0, 0.0]
+        max = [0.55, 0.396, {depth}]
+        velocity = [0.4, 0.0, 0.25]
+        [solver]
+        method = "wcsph"
+        sound_speed = 30.0
+        kernel = "wendland_c2"
+        support = 2.1
+        clamp_negative_pressure = false
+        [viscosity]
+        kinematic = 2e-3
+        artificial = 0.1
+        [forces]
+        gravity = [0.5, -9.81, 0.0]
+        "#
+    ))
+}
+
+#[test]
+fn a_period_barely_over_2h_visits_each_cell_once() {
+    // 5 spacings = 2.4 h across z: 4 grid cells, fewer than the 5 that x ± h overlaps, so the
+    // range is capped at one period and a cell's nearest image is not always the one visited.
+    let scene = periodic_channel_scene(0.11);
+    assert_eq!(scene.dense_grid_dims()[2], 4);
+    let world = World::new(common::gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+    let gpu = world.evaluate();
+    let cpu = evaluate(&reference_for(&scene), &to_dvec3(&gpu.position), &to_dvec3(&gpu.velocity));
+    let density_error =
+        gpu.density.iter().zip(&cpu.density).map(|(&g, &c)| (g as f64 - c).abs() / c).fold(0.0, f64::max);
+    assert!(density_error <= TOLERANCE, "narrow period density relative error {density_error:e}");
+    let acceleration_error = vector_error(&to_dvec3(&gpu.acceleration), &cpu.acceleration);
+    assert!(acceleration_error <= TOLERANCE, "narrow period acceleration error {acceleration_error:e}");
+}
+
+#[test]
+fn periodic_axes_and_no_slip_walls_match_the_reference() {
+    let scene = periodic_channel_scene(0.55);
+    let (mut world, gpu) = gpu_evaluation(&scene, 3);
+    let params = reference_for(&scene);
+    let cpu = evaluate(&params, &to_dvec3(&gpu.position), &to_dvec3(&gpu.velocity));
+    let density_error =
+        gpu.density.iter().zip(&cpu.density).map(|(&g, &c)| (g as f64 - c).abs() / c).fold(0.0, f64::max);
+    assert!(density_error <= TOLERANCE, "periodic density relative error {density_error:e}");
+    let acceleration_error = vector_error(&to_dvec3(&gpu.acceleration), &cpu.acceleration);
+    assert!(acceleration_error <= TOLERANCE, "periodic acceleration error {acceleration_error:e}");
+    // Particles at a periodic face have as many neighbours as those inside: the interior density
+    // reaches the faces (it would drop by about half across a missing neighbourhood).
+    let faces: Vec<f64> = (0..gpu.density.len())
+        .filter(|&i| gpu.position[i][0] < 0.011 && (0.1..0.3).contains(&gpu.position[i][1]))
+        .map(|i| gpu.density[i] as f64)
+        .collect();
+    assert!(!faces.is_empty() && faces.iter().all(|&rho| rho > 850.0), "densities at the x face: {faces:?}");
+    // The no-slip drag is in the reference's acceleration: without it the two differ.
+    let mut slip = params.clone();
+    slip.no_slip = false;
+    let without_drag = evaluate(&slip, &to_dvec3(&gpu.position), &to_dvec3(&gpu.velocity));
+    assert!(vector_error(&without_drag.acceleration, &cpu.acceleration) > 10.0 * TOLERANCE);
+
+    // One step: particles crossing the +x face re-enter at x = 0, as in the reference.
+    world.step(1);
+    let dt = world.read_state().last_step_dt as f64;
+    let after = world.read_particles();
+    let mut reference = ReferenceState::new(to_dvec3(&gpu.position), to_dvec3(&gpu.velocity));
+    reference.advance(&params, &to_dvec3(&gpu.acceleration), dt);
+    let mut by_id = vec![usize::MAX; gpu.id.len()];
+    for (i, &id) in after.id.iter().enumerate() {
+        by_id[id as usize] = i;
+    }
+    let periodic = params.periodic_box();
+    for (k, &id) in gpu.id.iter().enumerate() {
+        let x = after.position[by_id[id as usize]];
+        let x = DVec3::new(x[0] as f64, x[1] as f64, x[2] as f64);
+        assert!(x.cmpge(scene.domain.min).all() && x.cmple(scene.domain.max).all(), "particle {id} left: {x}");
+        assert!(periodic.separation(x, reference.positions[k]).length() <= 1e-5, "particle {id} position");
+    }
+}

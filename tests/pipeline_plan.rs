@@ -47,3 +47,20 @@ fn pressure_law_and_clamping_follow_the_scene() {
     let density = dam.shader_source("density").unwrap();
     assert!(density.contains("x3 * x3 * x") && density.contains("max(p, 0.0)"));
 }
+
+#[test]
+fn periodic_wrapping_and_no_slip_drag_are_compiled_only_when_asked_for() {
+    let walled = World::new(common::gpu(), &with_viscosity(1e-3, 0.0)).unwrap();
+    for pass in ["density", "forces"] {
+        assert!(!walled.shader_source(pass).unwrap().contains("inv_period)"), "{pass}: minimum image in a box");
+    }
+    assert!(!walled.shader_source("integrate").unwrap().contains("wrap_periodic"));
+    assert!(!walled.shader_source("forces").unwrap().contains("walls.drag"));
+    let mut scene = with_viscosity(1e-3, 0.0);
+    scene.domain.periodic = [true, false, false];
+    scene.domain.no_slip = true;
+    let channel = World::new(common::gpu(), &scene).unwrap();
+    assert!(channel.shader_source("density").unwrap().contains("round(x_ij * params.inv_period)"));
+    assert!(channel.shader_source("integrate").unwrap().contains("wrap_periodic(x)"));
+    assert!(channel.shader_source("forces").unwrap().contains("walls.drag * v_i"));
+}

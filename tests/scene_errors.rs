@@ -167,6 +167,35 @@ fn dense_grid_too_large() {
 }
 
 #[test]
+fn periodic_axes_need_a_dense_grid_a_period_over_2h_and_no_seam() {
+    let periodic = |axes: &str| edited("restitution = 0.0", &format!("restitution = 0.0\nperiodic = [{axes}]"));
+    let ok = Scene::from_toml_str(&periodic("\"x\", \"z\""), FILE).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(ok.domain.periodic, [true, false, true]);
+    // Cells stretch to tile the period: 1.0 m / 0.02 m cells = 50, 0.5 m = 25.
+    assert_eq!(ok.dense_grid_dims(), [50, 25, 25]);
+    let e = error_of(&periodic("\"x\"").replacen("restitution = 0.0", "grid = \"hash\"", 1));
+    assert_error(&e, "domain.periodic", &["grid = \"dense\""]);
+    let e = error_of(&periodic("\"w\""));
+    assert_error(&e, "domain.periodic", &["unknown variant `w`", "x", "y", "z"]);
+    // h = 0.04 m: a 0.07 m period is too short for one image per neighbour.
+    let short = periodic("\"z\"").replacen("max = [1.0, 0.5, 0.5]", "max = [1.0, 0.5, 0.07]", 1);
+    let e = error_of(&short.replacen("max = [0.2, 0.2, 0.2]", "max = [0.2, 0.2, 0.07]", 1));
+    assert_error(&e, "domain.periodic", &["periodic z axis is 0.07 m long", "more than 2h = 0.08 m"]);
+    // A block filling a period of 25.5 spacings would leave a seam.
+    let seam = periodic("\"z\"").replacen("max = [1.0, 0.5, 0.5]", "max = [1.0, 0.5, 0.51]", 1);
+    let e = error_of(&seam.replacen("max = [0.2, 0.2, 0.2]", "max = [0.2, 0.2, 0.51]", 1));
+    assert_error(&e, "domain.periodic", &["25.5000 times fluid.spacing", "whole number of spacings"]);
+}
+
+#[test]
+fn no_slip_walls_need_viscosity() {
+    let e = error_of(&edited("restitution = 0.0", "no_slip = true"));
+    assert_error(&e, "domain.no_slip", &["viscosity.kinematic > 0"]);
+    let viscous = edited("restitution = 0.0", "no_slip = true") + "[viscosity]\nkinematic = 1e-3\n";
+    assert!(Scene::from_toml_str(&viscous, FILE).unwrap_or_else(|e| panic!("{e}")).domain.no_slip);
+}
+
+#[test]
 fn non_finite_values() {
     let e = error_of(&edited("end_time = 1.0", "end_time = nan"));
     assert_error(&e, "end_time", &["end_time = NaN is not a finite number", "(0, 1000000]"]);

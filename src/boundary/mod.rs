@@ -5,4 +5,4 @@
 
 mod wall;
 
-pub use wall::{WallTable, WALL_TABLE_SIZE};
+pub use wall::{WallTable, WallTerms, WALL_TABLE_SIZE};

@@ -6,13 +6,18 @@
 //!   m = ρ0 / Σ_full lattice W makes each virtual particle worth m / ρ0 of volume);
 //! - pressure:  a_i += (p_i / ρ_i) Γ(d) n̂, the symmetric pressure term of seed eq. (4) with the
 //!   virtual particles at the particle's own pressure and rest density: Γ(d) = |Σ_virtual ∇W| / Σ_full W,
-//!   n̂ pointing into the fluid.
+//!   n̂ pointing into the fluid;
+//! - no-slip:   a_i −= (μ / ρ_i) Λ(d) v_i, the Laplacian viscosity of seed eq. (6) with each virtual
+//!   particle moving at the particle's velocity mirrored through the wall, v_B = −(d_B / d) v_i
+//!   (Morris, Fox & Zhu 1997), so the velocity extrapolates to zero on the wall plane:
+//!   Λ(d) = Σ_virtual β L(r) / Σ_full W with β = 1 + d_B / d, capped at 1.5 as Morris et al. do
+//!   for particles very close to the wall.
 //!
 //! So a lattice at rest next to a wall has exactly rest density and feels no net pressure force.
 //! Where walls meet, the regions beyond them overlap; treating the axes as independent, the
-//! missing fraction is 1 − Π_axes (1 − Φ_axis) and each axis' push is scaled by the other axes'
-//! (1 − Φ). The table is interpolated linearly, on the GPU (shaders/walls.wgsl) and in the CPU
-//! reference alike.
+//! missing fraction is 1 − Π_axes (1 − Φ_axis) and each axis' push and drag are scaled by the
+//! other axes' (1 − Φ). A periodic axis has no walls. The table is interpolated linearly, on the
+//! GPU (shaders/walls.wgsl) and in the CPU reference alike.
 
 use crate::kernel::KernelKind;
 use glam::DVec3;
@@ -20,10 +25,24 @@ use glam::DVec3;
 /// Samples of q = d/h over [0, 1], endpoints included.
 pub const WALL_TABLE_SIZE: usize = 256;
 
+/// Morris et al.'s cap on the mirrored velocity's factor β = 1 + d_B / d.
+const NO_SLIP_BETA_MAX: f64 = 1.5;
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct WallTable {
-    /// Per sample: [Φ(q), h Γ(q)] (both dimensionless).
-    pub samples: Vec<[f32; 2]>,
+    /// Per sample: [Φ(q), h Γ(q), h² Λ(q), 0] (dimensionless; the 0 pads the GPU's vec4).
+    pub samples: Vec<[f32; 4]>,
+}
+
+/// What the walls of a box add at one point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallTerms {
+    /// Fraction of the kernel's lattice sum lying beyond the walls.
+    pub missing: f64,
+    /// Σ Γ n̂ (1/m, into the box).
+    pub push: DVec3,
+    /// Σ Λ (1/m²), the no-slip drag weight.
+    pub drag: f64,
 }
 
 impl WallTable {
@@ -39,7 +58,7 @@ impl WallTable {
         let samples = (0..WALL_TABLE_SIZE)
             .map(|sample| {
                 let d = h * sample as f64 / (WALL_TABLE_SIZE - 1) as f64;
-                let (mut phi, mut gamma) = (0.0, 0.0);
+                let (mut phi, mut gamma, mut lambda) = (0.0, 0.0, 0.0);
                 for (i, j) in lateral() {
                     for k in 0..=reach {
                         let depth = d + (k as f64 + 0.5) * spacing;
@@ -47,47 +66,50 @@ impl WallTable {
                         if r < h {
                             phi += kernel.w(r);
                             gamma += -kernel.dw(r) * depth / r;
+                            let beta = if d > 0.0 { (depth / d).min(NO_SLIP_BETA_MAX) } else { NO_SLIP_BETA_MAX };
+                            lambda += beta * kernel.laplacian(r);
                         }
                     }
                 }
-                [(phi / full) as f32, (gamma * h / full) as f32]
+                [(phi / full) as f32, (gamma * h / full) as f32, (lambda * h * h / full) as f32, 0.0]
             })
             .collect();
         Self { samples }
     }
 
-    /// [Φ, h Γ] at distance `d` from a wall, interpolated as the GPU does.
-    pub fn sample(&self, d: f64, h: f64) -> [f64; 2] {
+    /// [Φ, h Γ, h² Λ] at distance `d` from a wall, interpolated as the GPU does.
+    pub fn sample(&self, d: f64, h: f64) -> [f64; 3] {
         let q = d / h;
         if q >= 1.0 {
-            return [0.0, 0.0];
+            return [0.0; 3];
         }
         let last = (WALL_TABLE_SIZE - 1) as f64;
         let t = q.max(0.0) * last;
         let k = (t.floor() as usize).min(WALL_TABLE_SIZE - 2);
         let f = t - k as f64;
         let (a, b) = (self.samples[k], self.samples[k + 1]);
-        [0, 1].map(|c| a[c] as f64 + (b[c] as f64 - a[c] as f64) * f)
+        [0, 1, 2].map(|c| a[c] as f64 + (b[c] as f64 - a[c] as f64) * f)
     }
 
-    /// The missing density fraction and the push Σ Γ n̂ (1/m) of the six walls of the box at `x`.
-    pub fn box_terms(&self, x: DVec3, min: DVec3, max: DVec3, h: f64) -> (f64, DVec3) {
+    /// The terms of the walls of the box [min, max] at `x`; `periodic` axes have none.
+    pub fn box_terms(&self, x: DVec3, min: DVec3, max: DVec3, h: f64, periodic: [bool; 3]) -> WallTerms {
         let mut fraction = [0.0; 3];
         let mut push = [0.0; 3];
-        for axis in 0..3 {
-            let [low_phi, low_gamma] = self.sample(x[axis] - min[axis], h);
-            let [high_phi, high_gamma] = self.sample(max[axis] - x[axis], h);
-            fraction[axis] = low_phi + high_phi;
-            push[axis] = (low_gamma - high_gamma) / h;
+        let mut drag = [0.0; 3];
+        for axis in (0..3).filter(|&axis| !periodic[axis]) {
+            let low = self.sample(x[axis] - min[axis], h);
+            let high = self.sample(max[axis] - x[axis], h);
+            fraction[axis] = low[0] + high[0];
+            push[axis] = (low[1] - high[1]) / h;
+            drag[axis] = (low[2] + high[2]) / (h * h);
         }
-        let inside = |axis: usize| 1.0 - fraction[axis];
-        let missing = 1.0 - inside(0) * inside(1) * inside(2);
-        let push = DVec3::new(
-            push[0] * inside(1) * inside(2),
-            push[1] * inside(0) * inside(2),
-            push[2] * inside(0) * inside(1),
-        );
-        (missing, push)
+        let inside = fraction.map(|f| 1.0 - f);
+        let others = DVec3::new(inside[1] * inside[2], inside[0] * inside[2], inside[0] * inside[1]);
+        WallTerms {
+            missing: 1.0 - inside[0] * inside[1] * inside[2],
+            push: DVec3::from_array(push) * others,
+            drag: DVec3::from_array(drag).dot(others),
+        }
     }
 }
 
@@ -100,7 +122,7 @@ mod tests {
         for kind in KernelKind::ALL {
             let table = WallTable::new(kind, 0.1, 0.05);
             assert!((table.samples[0][0] - 0.5).abs() < 0.05, "{kind:?}: Φ(0) = {}", table.samples[0][0]);
-            assert_eq!(table.samples[WALL_TABLE_SIZE - 1], [0.0, 0.0]);
+            assert_eq!(table.samples[WALL_TABLE_SIZE - 1], [0.0; 4]);
             assert!(table.samples.windows(2).all(|w| w[1][0] <= w[0][0] && w[1][1] <= w[0][1]), "{kind:?} monotone");
         }
     }
@@ -129,7 +151,7 @@ mod tests {
                 }
             }
             let x = DVec3::new(0.5, 0.5 * spacing, 0.5);
-            let (missing, push) = table.box_terms(x, DVec3::ZERO, DVec3::ONE, h);
+            let WallTerms { missing, push, .. } = table.box_terms(x, DVec3::ZERO, DVec3::ONE, h, [false; 3]);
             assert!(
                 (fluid_w / full_w + missing - 1.0).abs() < 1e-5,
                 "{kind:?}: density {}",
@@ -148,10 +170,14 @@ mod tests {
     #[test]
     fn the_wall_pushes_into_the_box() {
         let table = WallTable::new(KernelKind::WendlandC2, 0.1, 0.05);
-        let (fraction, push) = table.box_terms(DVec3::new(0.5, 0.02, 0.5), DVec3::ZERO, DVec3::ONE, 0.1);
-        assert!(fraction > 0.0 && fraction < 0.5);
-        assert!(push.y > 0.0 && push.x == 0.0 && push.z == 0.0);
-        let (fraction, push) = table.box_terms(DVec3::splat(0.5), DVec3::ZERO, DVec3::ONE, 0.1);
-        assert_eq!((fraction, push), (0.0, DVec3::ZERO));
+        let near_floor = table.box_terms(DVec3::new(0.5, 0.02, 0.5), DVec3::ZERO, DVec3::ONE, 0.1, [false; 3]);
+        assert!(near_floor.missing > 0.0 && near_floor.missing < 0.5);
+        assert!(near_floor.push.y > 0.0 && near_floor.push.x == 0.0 && near_floor.push.z == 0.0);
+        assert!(near_floor.drag > 0.0);
+        let centre = table.box_terms(DVec3::splat(0.5), DVec3::ZERO, DVec3::ONE, 0.1, [false; 3]);
+        assert_eq!(centre, WallTerms { missing: 0.0, push: DVec3::ZERO, drag: 0.0 });
+        // A periodic y axis has no floor.
+        let periodic = table.box_terms(DVec3::new(0.5, 0.02, 0.5), DVec3::ZERO, DVec3::ONE, 0.1, [false, true, false]);
+        assert_eq!(periodic, WallTerms { missing: 0.0, push: DVec3::ZERO, drag: 0.0 });
     }
 }

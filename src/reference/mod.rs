@@ -12,8 +12,10 @@
 //! - Laplacian viscosity (seed eq. 6), μ = ν ρ0  a_i += (μ m / ρ_i) Σ_j (v_j − v_i) / ρ_j L(r);
 //! - Monaghan artificial viscosity for approaching pairs (v_ij · x_ij < 0):
 //!   μ_ij = h v_ij·x_ij / (r² + 0.01 h²), Π_ij = −α c0 μ_ij / ρ̄_ij, a_i −= m Σ_j Π_ij ∇W;
-//! - box walls (src/boundary): ρ_i += ρ0 Σ_walls Φ(d), a_i += (p_i / ρ_i) Σ_walls Γ(d) n̂;
-//! - gravity and force fields, then symplectic Euler and wall reflection.
+//! - box walls (src/boundary): ρ_i += ρ0 Σ_walls Φ(d), a_i += (p_i / ρ_i) Σ_walls Γ(d) n̂, and
+//!   with no-slip walls a_i −= (μ / ρ_i) Σ_walls Λ(d) v_i;
+//! - periodic axes: x_ij is the separation from j's nearest image, and no walls;
+//! - gravity and force fields, then symplectic Euler, wrapping and wall reflection.
 //!
 //! Pairs closer than 1e-6 h are left out of every force term (x_ij / r is undefined for them) but
 //! still count in the density.
@@ -22,9 +24,9 @@ mod neighbours;
 #[cfg(test)]
 mod tests;
 
-pub use neighbours::{NeighbourList, BRUTE_FORCE_BELOW};
+pub use neighbours::{NeighbourList, PeriodicBox, BRUTE_FORCE_BELOW};
 
-use crate::boundary::WallTable;
+use crate::boundary::{WallTable, WallTerms};
 use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};
 use crate::scene::{ForceField, PressureLaw, Scene, StepMode, TimeControl, Viscosity};
 use glam::DVec3;
@@ -57,6 +59,10 @@ pub struct ReferenceParams {
     pub time: TimeControl,
     /// The walls' kernel integrals, the same table the GPU interpolates.
     pub walls: WallTable,
+    /// Axes whose faces are joined instead of walled.
+    pub periodic: [bool; 3],
+    /// Walls hold the fluid at rest through the Laplacian viscosity.
+    pub no_slip: bool,
 }
 
 impl ReferenceParams {
@@ -79,7 +85,14 @@ impl ReferenceParams {
             friction: scene.domain.friction,
             time: scene.time,
             walls: WallTable::new(scene.solver.kernel, h, scene.fluid.spacing),
+            periodic: scene.domain.periodic,
+            no_slip: scene.domain.no_slip,
         }
+    }
+
+    /// The domain box and its periodic axes.
+    pub fn periodic_box(&self) -> PeriodicBox {
+        PeriodicBox { min: self.domain_min, size: self.domain_max - self.domain_min, axes: self.periodic }
     }
 
     /// Numerical sound speed c0: given for WCSPH, √k for SESPH (p = k(ρ − ρ0) = c²(ρ − ρ0)).
@@ -152,7 +165,7 @@ pub struct Evaluation {
 
 /// Densities, pressures and accelerations of the particles, with the neighbours searched here.
 pub fn evaluate(params: &ReferenceParams, positions: &[DVec3], velocities: &[DVec3]) -> Evaluation {
-    let neighbours = NeighbourList::build(positions, params.h);
+    let neighbours = NeighbourList::build_periodic(positions, params.h, &params.periodic_box());
     evaluate_with(params, &neighbours, positions, velocities)
 }
 
@@ -201,10 +214,13 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         let internal: Vec<DVec3> = (0..positions.len())
             .map(|i| self.internal_acceleration(i, neighbours.of(i), positions, velocities, &density, &pressure))
             .collect();
+        let no_slip = self.params.no_slip && self.mu > 0.0;
         let acceleration = (0..positions.len())
             .map(|i| {
                 let x = positions[i];
-                internal[i] + self.wall_push(x) * (pressure[i] / density[i]) + self.params.external_acceleration(x)
+                let walls = self.wall_terms(x);
+                let drag = if no_slip { velocities[i] * (-self.mu * walls.drag / density[i]) } else { DVec3::ZERO };
+                internal[i] + walls.push * (pressure[i] / density[i]) + drag + self.params.external_acceleration(x)
             })
             .collect();
         let internal_force = internal.iter().map(|&a| m * a).collect();
@@ -214,23 +230,23 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
     fn densities(&self, neighbours: &NeighbourList, positions: &[DVec3]) -> Vec<f64> {
         let m = self.params.mass;
         let self_weight = self.kernel.w(0.0);
+        let periodic = self.params.periodic_box();
         (0..positions.len())
             .map(|i| {
                 let xi = positions[i];
-                let sum: f64 =
-                    neighbours.of(i).iter().map(|&j| self.kernel.w(xi.distance(positions[j as usize]))).sum();
-                m * (self_weight + sum) + self.params.rest_density * self.wall_terms(xi).0
+                let sum: f64 = neighbours
+                    .of(i)
+                    .iter()
+                    .map(|&j| self.kernel.w(periodic.separation(xi, positions[j as usize]).length()))
+                    .sum();
+                m * (self_weight + sum) + self.params.rest_density * self.wall_terms(xi).missing
             })
             .collect()
     }
 
-    fn wall_terms(&self, x: DVec3) -> (f64, DVec3) {
+    fn wall_terms(&self, x: DVec3) -> WallTerms {
         let p = self.params;
-        p.walls.box_terms(x, p.domain_min, p.domain_max, p.h)
-    }
-
-    fn wall_push(&self, x: DVec3) -> DVec3 {
-        self.wall_terms(x).1
+        p.walls.box_terms(x, p.domain_min, p.domain_max, p.h, p.periodic)
     }
 
     /// Pressure plus viscosity acceleration of particle `i`.
@@ -249,9 +265,10 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         let artificial = self.alpha_c0 > 0.0;
         // Σ_j (p_i + p_j) / (2 ρ_j) ∇W, Σ_j v_ij / ρ_j L(r), Σ_j Π_ij ∇W.
         let (mut pressure_sum, mut viscous_sum, mut artificial_sum) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        let periodic = self.params.periodic_box();
         for &j in neighbours {
             let j = j as usize;
-            let x_ij = xi - positions[j];
+            let x_ij = periodic.separation(xi, positions[j]);
             let r = x_ij.length();
             if r < MIN_PAIR_DISTANCE * h {
                 continue;
@@ -341,13 +358,14 @@ impl ReferenceState {
     }
 
     /// Symplectic Euler with the given accelerations (v += dt a, then x += dt v with the new v),
-    /// then wall resolution; time advances by dt.
+    /// then periodic wrapping and wall resolution; time advances by dt.
     pub fn advance(&mut self, params: &ReferenceParams, accelerations: &[DVec3], dt: f64) -> StepReport {
         assert_eq!(accelerations.len(), self.positions.len(), "one acceleration per particle");
         let mut corrected = 0;
+        let periodic = params.periodic_box();
         for ((x, v), &a) in self.positions.iter_mut().zip(&mut self.velocities).zip(accelerations) {
             *v += dt * a;
-            *x += dt * *v;
+            *x = periodic.wrap(*x + dt * *v);
             if resolve_walls(params, x, v) {
                 corrected += 1;
             }
@@ -362,7 +380,7 @@ impl ReferenceState {
 /// fraction. Returns whether any axis was corrected.
 pub fn resolve_walls(params: &ReferenceParams, x: &mut DVec3, v: &mut DVec3) -> bool {
     let mut corrected = false;
-    for k in 0..3 {
+    for k in (0..3).filter(|&k| !params.periodic[k]) {
         let (lo, hi) = (params.domain_min[k], params.domain_max[k]);
         // Only a velocity still pointing out of the domain is reflected; one already heading back
         // in is left as it is.

@@ -28,6 +28,26 @@ impl NeighbourList {
         }
     }
 
+    /// As [`build`](Self::build), with particles also neighbours across the periodic faces of
+    /// `periodic`: the search runs on the particles plus their images beyond those faces (those
+    /// within h of a face), and each image found is reported as the particle it copies. A period
+    /// longer than 2h keeps a pair from meeting twice.
+    pub fn build_periodic(positions: &[DVec3], h: f64, periodic: &PeriodicBox) -> Self {
+        if !periodic.axes.contains(&true) {
+            return Self::build(positions, h);
+        }
+        let mut extended = positions.to_vec();
+        let mut original: Vec<u32> = (0..positions.len() as u32).collect();
+        for (i, &x) in positions.iter().enumerate() {
+            for shift in periodic.image_shifts(x, h) {
+                extended.push(x + shift);
+                original.push(i as u32);
+            }
+        }
+        let list = Self::build(&extended, h);
+        Self::from_rows(positions.len(), |i, row| row.extend(list.of(i).iter().map(|&j| original[j as usize])))
+    }
+
     /// Tests every pair: the obviously correct search the grid is checked against.
     pub fn brute_force(positions: &[DVec3], h: f64) -> Self {
         let h2 = h * h;
@@ -88,6 +108,54 @@ impl NeighbourList {
             offsets.push(indices.len());
         }
         Self { offsets, indices }
+    }
+}
+
+/// The domain box with some axes periodic: what leaves through one face of such an axis enters
+/// through the other, and distances along it are to the nearest image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeriodicBox {
+    pub min: DVec3,
+    pub size: DVec3,
+    pub axes: [bool; 3],
+}
+
+impl PeriodicBox {
+    /// x_a − x_b to the nearest image of b.
+    pub fn separation(&self, a: DVec3, b: DVec3) -> DVec3 {
+        let mut d = a - b;
+        for axis in (0..3).filter(|&axis| self.axes[axis]) {
+            d[axis] -= self.size[axis] * (d[axis] / self.size[axis]).round();
+        }
+        d
+    }
+
+    /// `x` brought back into the box along the periodic axes.
+    pub fn wrap(&self, mut x: DVec3) -> DVec3 {
+        for axis in (0..3).filter(|&axis| self.axes[axis]) {
+            x[axis] -= self.size[axis] * ((x[axis] - self.min[axis]) / self.size[axis]).floor();
+        }
+        x
+    }
+
+    /// The shifts to the images of `x` that lie within `h` of the box (x itself excluded).
+    fn image_shifts(&self, x: DVec3, h: f64) -> Vec<DVec3> {
+        let mut shifts = vec![DVec3::ZERO];
+        for axis in (0..3).filter(|&axis| self.axes[axis]) {
+            let mut step = DVec3::ZERO;
+            if x[axis] - self.min[axis] < h {
+                step[axis] = self.size[axis];
+            } else if self.min[axis] + self.size[axis] - x[axis] < h {
+                step[axis] = -self.size[axis];
+            } else {
+                continue;
+            }
+            let count = shifts.len();
+            shifts.extend_from_within(..count);
+            shifts[count..].iter_mut().for_each(|shift| *shift += step);
+        }
+        shifts.remove(0);
+        shifts
     }
 }
 
@@ -264,6 +332,27 @@ mod tests {
                 assert!(positions[i].distance(positions[j as usize]) < 0.15);
             }
         }
+    }
+
+    #[test]
+    fn periodic_neighbours_are_the_nearest_images_within_h() {
+        let periodic = PeriodicBox { min: DVec3::ZERO, size: DVec3::ONE, axes: [true, false, true] };
+        let positions = random_cloud(2500, 0.0, 1.0, 13);
+        let h = 0.12;
+        let list = NeighbourList::build_periodic(&positions, h, &periodic);
+        for i in 0..positions.len() {
+            let expected: Vec<u32> = (0..positions.len())
+                .filter(|&j| j != i && periodic.separation(positions[i], positions[j]).length() < h)
+                .map(|j| j as u32)
+                .collect();
+            assert_eq!(list.of(i), expected, "neighbours of particle {i}");
+        }
+        // Corners see across both periodic axes at once.
+        let corner = [DVec3::new(0.01, 0.5, 0.01), DVec3::new(0.99, 0.5, 0.99), DVec3::new(0.99, 0.5, 0.5)];
+        let list = NeighbourList::build_periodic(&corner, h, &periodic);
+        assert_eq!(list.of(0), &[1]);
+        assert!(list.of(2).is_empty());
+        assert!((periodic.wrap(DVec3::new(1.25, 1.25, -0.25)) - DVec3::new(0.25, 1.25, 0.75)).length() < 1e-12);
     }
 
     #[test]

@@ -24,6 +24,8 @@ fn params(kernel: KernelKind) -> ReferenceParams {
         friction: 0.2,
         time: TimeControl { mode: StepMode::Adaptive, cfl: 0.4, dt_min: 1e-6, dt_max: 1.0, frame_interval: 0.01 },
         walls: crate::boundary::WallTable::new(kernel, 2.0 * SPACING, SPACING),
+        periodic: [false; 3],
+        no_slip: false,
     }
 }
 

@@ -95,6 +95,17 @@ struct RawDomain {
     grid: Option<RawGrid>,
     restitution: Option<f64>,
     friction: Option<f64>,
+    #[serde(default)]
+    periodic: Vec<RawAxis>,
+    no_slip: Option<bool>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "snake_case")]
+enum RawAxis {
+    X,
+    Y,
+    Z,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -455,6 +466,8 @@ impl Checker<'_> {
             limits: self.limits(&raw.limits.unwrap_or_default())?,
         };
         self.blocks_inside_domain(&scene)?;
+        self.periodic_axes_usable(&scene)?;
+        self.no_slip_has_viscosity(&scene)?;
         self.fixed_dt_within_cfl(&scene)?;
         Ok(scene)
     }
@@ -470,6 +483,8 @@ impl Checker<'_> {
             },
             restitution: self.optional("domain.restitution", raw.restitution, 0.0, Range::Closed(0.0, 1.0), "")?,
             friction: self.optional("domain.friction", raw.friction, 0.0, Range::Closed(0.0, 1.0), "")?,
+            periodic: [RawAxis::X, RawAxis::Y, RawAxis::Z].map(|axis| raw.periodic.contains(&axis)),
+            no_slip: raw.no_slip.unwrap_or(false),
         })
     }
 
@@ -718,6 +733,65 @@ impl Checker<'_> {
                     scene.smoothing_length(),
                     scene.sound_speed()
                 ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A periodic axis needs the dense grid (whose cells it wraps) and a period longer than 2h, so
+    /// that a particle meets at most one image of each neighbour; a block filling the period must
+    /// hold a whole number of lattice layers, or the lattice would have a seam where it wraps.
+    fn periodic_axes_usable(&self, scene: &Scene) -> Result<(), SceneError> {
+        let domain = &scene.domain;
+        if !domain.has_periodic_axis() {
+            return Ok(());
+        }
+        if domain.grid != GridKind::Dense {
+            return Err(self.error(
+                "domain.periodic",
+                "periodic axes need grid = \"dense\" (the hashed grid cannot wrap its cells)",
+            ));
+        }
+        let (h, spacing) = (scene.smoothing_length(), scene.fluid.spacing);
+        let size = domain.size();
+        for axis in (0..3).filter(|&axis| domain.periodic[axis]) {
+            let name = ["x", "y", "z"][axis];
+            if size[axis] <= 2.0 * h {
+                return Err(self.error(
+                    "domain.periodic",
+                    format!(
+                        "the periodic {name} axis is {} m long, which must be more than 2h = {} m \
+                         (h = solver.support * fluid.spacing): widen the domain or make the axis a wall",
+                        size[axis],
+                        2.0 * h
+                    ),
+                ));
+            }
+            let layers = size[axis] / spacing;
+            let fills = scene.fluid.blocks.iter().any(|block| {
+                let (bmin, bmax) = block.shape.bounding_box();
+                bmin[axis] <= domain.min[axis] + 1e-9 * size[axis] && bmax[axis] >= domain.max[axis] - 1e-9 * size[axis]
+            });
+            if fills && (layers - layers.round()).abs() > 1e-6 * layers {
+                return Err(self.error(
+                    "domain.periodic",
+                    format!(
+                        "the periodic {name} axis is {} m long, {layers:.4} times fluid.spacing = {spacing} m: a \
+                         block fills it, so its length must be a whole number of spacings",
+                        size[axis]
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// No-slip walls act through the Laplacian viscosity; without one they would do nothing.
+    fn no_slip_has_viscosity(&self, scene: &Scene) -> Result<(), SceneError> {
+        if scene.domain.no_slip && scene.viscosity.kinematic <= 0.0 {
+            return Err(self.error(
+                "domain.no_slip",
+                "no-slip walls act through the viscous stress: set viscosity.kinematic > 0, or no_slip = false",
             ));
         }
         Ok(())

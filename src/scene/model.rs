@@ -36,6 +36,37 @@ pub struct Domain {
     pub restitution: f64,
     /// Fraction of the tangential velocity removed at a wall contact, [0, 1].
     pub friction: f64,
+    /// Per axis: the two faces are joined (what leaves through one enters through the other, and
+    /// particles interact across them) instead of being walls.
+    pub periodic: [bool; 3],
+    /// The walls hold the fluid at rest: the Laplacian viscosity sees them as fluid whose velocity
+    /// is the particle's mirrored through the wall (Morris et al. 1997). Off: free slip.
+    pub no_slip: bool,
+}
+
+impl Domain {
+    /// Length of the box along each axis.
+    pub fn size(&self) -> DVec3 {
+        self.max - self.min
+    }
+
+    /// `x` moved into the box: wrapped along periodic axes, clamped onto the walls otherwise.
+    pub fn bring_inside(&self, mut x: DVec3) -> DVec3 {
+        let size = self.size();
+        for axis in 0..3 {
+            x[axis] = if self.periodic[axis] {
+                x[axis] - size[axis] * ((x[axis] - self.min[axis]) / size[axis]).floor()
+            } else {
+                x[axis].clamp(self.min[axis], self.max[axis])
+            };
+        }
+        x
+    }
+
+    /// Whether any axis is periodic.
+    pub fn has_periodic_axis(&self) -> bool {
+        self.periodic.contains(&true)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

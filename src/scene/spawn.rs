@@ -61,6 +61,15 @@ impl Scene {
         }
     }
 
+    /// Edge of a dense-grid cell per axis: `cell_size()`, except along a periodic axis, where the
+    /// cells are stretched to tile the period exactly, so the wrapped neighbour loop sees every
+    /// cell at its true distance.
+    pub fn cell_edges(&self) -> DVec3 {
+        let cells = DVec3::from_array(self.dense_grid_extent());
+        let nominal = DVec3::splat(self.cell_size());
+        DVec3::select(glam::BVec3::from(self.domain.periodic), self.domain.size() / cells, nominal)
+    }
+
     /// Cells of a dense grid of cell size `cell_size()` over the domain box, per axis (at least 1). Particles
     /// on the max walls fall on index `dims`, so cell lookups must clamp to `dims - 1`.
     pub fn dense_grid_dims(&self) -> [u32; 3] {
@@ -73,10 +82,16 @@ impl Scene {
         self.cells_of_edge(self.cell_size())
     }
 
+    /// A periodic axis rounds down (its cells must be at least `edge`, so that the ones
+    /// overlapping x ± h are still all within reach), a wall axis up.
     fn cells_of_edge(&self, edge: f64) -> [f64; 3] {
-        let cells = (self.domain.max - self.domain.min) / edge;
+        let cells = self.domain.size() / edge;
         // The slack keeps 0.6 / 0.04 = 15.000000000000002 at 15 cells.
-        cells.to_array().map(|n| (n - LATTICE_SLACK).ceil().max(1.0))
+        let mut out = cells.to_array().map(|n| (n - LATTICE_SLACK).ceil().max(1.0));
+        for axis in (0..3).filter(|&axis| self.domain.periodic[axis]) {
+            out[axis] = (cells[axis] + LATTICE_SLACK).floor().max(1.0);
+        }
+        out
     }
 
     /// Number of particles `spawn()` creates.
@@ -111,7 +126,7 @@ impl Scene {
     }
 
     /// The initial particles: lattice points of every block (minus those inside earlier blocks),
-    /// then the seeded jitter, clamped to the domain.
+    /// then the seeded jitter, kept in the domain (clamped to the walls, wrapped along periodic axes).
     pub fn spawn(&self) -> InitialParticles {
         let count = self.particle_count();
         let mut positions = Vec::with_capacity(count);
@@ -129,7 +144,7 @@ impl Scene {
     }
 
     /// Adds U(−1, 1) × jitter × spacing to every component, from a Pcg64 seeded with `seed`, in
-    /// spawn order (so a seed always gives the same particles), then clamps into the domain.
+    /// spawn order (so a seed always gives the same particles), then brings them into the domain.
     fn apply_jitter(&self, positions: &mut [DVec3]) {
         if self.fluid.jitter == 0.0 {
             return;
@@ -139,7 +154,7 @@ impl Scene {
         for p in positions {
             let offset =
                 DVec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
-            *p = (*p + offset * amplitude).clamp(self.domain.min, self.domain.max);
+            *p = self.domain.bring_inside(*p + offset * amplitude);
         }
     }
 

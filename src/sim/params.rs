@@ -51,9 +51,10 @@ pub struct SimParams {
     pub kernel_laplacian: f32,
     pub max_density_error: f32,
     pub speed_bound: f32,
+    pub inv_cell_size: [f32; 3],
     pub velocity_cap: f32,
-    pub inv_cell_size: f32,
-    pub _pad: [u32; 2],
+    pub inv_period: [f32; 3],
+    pub _pad: u32,
     pub fields: [ForceFieldGpu; MAX_FORCE_FIELDS],
 }
 
@@ -199,9 +200,17 @@ impl SimParams {
             kernel_laplacian: kernel_laplacian as f32,
             max_density_error: scene.limits.max_density_error as f32,
             speed_bound: (scene.limits.max_mach * scene.sound_speed()) as f32,
+            inv_cell_size: vec3(match scene.domain.grid {
+                GridKind::Dense => scene.cell_edges().recip(),
+                GridKind::Hash => glam::DVec3::splat(1.0 / scene.cell_size()),
+            }),
             velocity_cap: scene.limits.velocity_cap.unwrap_or(0.0) as f32,
-            inv_cell_size: (1.0 / scene.cell_size()) as f32,
-            _pad: [0; 2],
+            inv_period: vec3(glam::DVec3::select(
+                glam::BVec3::from(scene.domain.periodic),
+                scene.domain.size().recip(),
+                glam::DVec3::ZERO,
+            )),
+            _pad: 0,
             fields,
         }
     }
@@ -214,7 +223,7 @@ mod tests {
     #[test]
     fn layouts_match_the_wgsl_structs() {
         assert_eq!(std::mem::size_of::<ForceFieldGpu>(), 64);
-        assert_eq!(std::mem::size_of::<SimParams>(), 416);
+        assert_eq!(std::mem::size_of::<SimParams>(), 432);
         assert_eq!(std::mem::size_of::<StepState>(), 80);
     }
 

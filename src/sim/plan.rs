@@ -18,7 +18,9 @@ pub fn step_flags(scene: &Scene) -> Flags {
         .set("VISCOSITY_LAPLACIAN", scene.viscosity.kinematic > 0.0)
         .set("VISCOSITY_ARTIFICIAL", scene.viscosity.artificial > 0.0)
         .set("FORCE_FIELDS", !scene.forces.fields.is_empty())
-        .set("GRID_HASH", scene.domain.grid == GridKind::Hash);
+        .set("GRID_HASH", scene.domain.grid == GridKind::Hash)
+        .set("PERIODIC", scene.domain.has_periodic_axis())
+        .set("WALL_NO_SLIP", scene.domain.no_slip && scene.viscosity.kinematic > 0.0);
     flags
 }
 
