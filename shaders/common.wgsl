@@ -33,7 +33,8 @@ struct SimParams {
     // k (SESPH) or B = rho0 c0^2 / 7 (Tait)
     pressure_coefficient: f32,
     sound_speed: f32,
-    // dynamic viscosity mu = nu rho0 of the Laplacian term
+    // dynamic viscosity mu = nu rho0 of the Laplacian term, times the lattice calibration
+    // (Scene::viscosity_calibration)
     dynamic_viscosity: f32,
     kinematic_viscosity: f32,
     artificial_alpha: f32,

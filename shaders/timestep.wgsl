@@ -1,5 +1,7 @@
 // The adaptive time step, on one thread, from this step's maxima:
-//   bound = min(cfl h / (c0 + v_max), 0.125 h^2 / nu, 0.25 sqrt(h / a_max)) * dt_scale
+//   bound = min(cfl h / (c0 + v_max), 0.125 (h/2)^2 / nu, 0.25 sqrt(h / a_max)) * dt_scale
+// The viscous bound is the explicit diffusion limit on the smoothing length h/2 (h is the
+// support radius): on h itself, a Poiseuille channel grows a checkerboard velocity mode.
 //   dt = clamp(bound, dt_min, dt_max)   (or the scene's fixed dt times dt_scale)
 // dt_scale is halved after a step whose speed is above limits.max_mach c0 (a smaller dt cannot
 // make such a flow weakly compressible again, so this ends at dt_min unless the flow slows), or
@@ -19,8 +21,9 @@ fn stability_bound(v_max: f32, a_max: f32) -> vec2<f32> {
     let h = params.h;
     var bound = params.cfl * h / (params.sound_speed + v_max);
     var limit = LIMIT_CFL;
-    if (params.kinematic_viscosity > 0.0 && 0.125 * h * h / params.kinematic_viscosity < bound) {
-        bound = 0.125 * h * h / params.kinematic_viscosity;
+    let viscous = 0.03125 * h * h / params.kinematic_viscosity;
+    if (params.kinematic_viscosity > 0.0 && viscous < bound) {
+        bound = viscous;
         limit = LIMIT_VISCOUS;
     }
     if (a_max > 0.0 && 0.25 * sqrt(h / a_max) < bound) {

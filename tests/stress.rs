@@ -86,7 +86,7 @@ fn viscous_dt_dominates() {
     // At rest the viscous bound is far below the CFL and force bounds: the first steps take it
     // exactly, and no step exceeds it.
     let h = 2.0 * 0.1 / 8.0;
-    let viscous = 0.125 * h * h / 1.0;
+    let viscous = 0.125 * (0.5 * h) * (0.5 * h) / 1.0;
     assert!((outcome.dt_range.1 / viscous - 1.0).abs() < 1e-5, "dt {:?} vs {viscous:e}", outcome.dt_range);
 }
 

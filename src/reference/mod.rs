@@ -9,7 +9,8 @@
 //! - pressure  SESPH p = k (ρ − ρ0), WCSPH p = B((ρ/ρ0)^7 − 1) with B = ρ0 c0² / 7, optionally
 //!   clamped at 0;
 //! - pressure acceleration (seed eq. 4 / ρ_i)  a_i −= (m / ρ_i) Σ_j (p_i + p_j) / (2 ρ_j) ∇W;
-//! - Laplacian viscosity (seed eq. 6), μ = ν ρ0  a_i += (μ m / ρ_i) Σ_j (v_j − v_i) / ρ_j L(r);
+//! - Laplacian viscosity (seed eq. 6), μ = ν ρ0 c  a_i += (μ m / ρ_i) Σ_j (v_j − v_i) / ρ_j L(r), c the
+//!   scene's lattice calibration (`Scene::viscosity_calibration`);
 //! - Monaghan artificial viscosity for approaching pairs (v_ij · x_ij < 0):
 //!   μ_ij = h v_ij·x_ij / (r² + 0.01 h²), Π_ij = −α c0 μ_ij / ρ̄_ij, a_i −= m Σ_j Π_ij ∇W;
 //! - box walls (src/boundary): ρ_i += ρ0 Σ_walls Φ(d), a_i += (p_i / ρ_i) Σ_walls Γ(d) n̂, and
@@ -59,6 +60,8 @@ pub struct ReferenceParams {
     pub time: TimeControl,
     /// The walls' kernel integrals, the same table the GPU interpolates.
     pub walls: WallTable,
+    /// Factor on μ = ν ρ0 making the viscous sum exact on the rest lattice (1: none).
+    pub viscosity_calibration: f64,
     /// Axes whose faces are joined instead of walled.
     pub periodic: [bool; 3],
     /// Walls hold the fluid at rest through the Laplacian viscosity.
@@ -85,6 +88,7 @@ impl ReferenceParams {
             friction: scene.domain.friction,
             time: scene.time,
             walls: WallTable::new(scene.solver.kernel, h, scene.fluid.spacing),
+            viscosity_calibration: scene.viscosity_calibration(),
             periodic: scene.domain.periodic,
             no_slip: scene.domain.no_slip,
         }
@@ -202,7 +206,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         Self {
             params,
             kernel,
-            mu: params.viscosity.kinematic * params.rest_density,
+            mu: params.viscosity.kinematic * params.rest_density * params.viscosity_calibration,
             alpha_c0: params.viscosity.artificial * params.sound_speed(),
         }
     }
@@ -305,7 +309,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
 /// The time step for the state with these velocities and accelerations.
 ///
 /// Adaptive: the smallest of the CFL condition λ h / (c0 + v_max), the viscous condition
-/// 0.125 h² / ν and the force condition 0.25 √(h / a_max), clamped to [dt_min, dt_max] (dt_max
+/// 0.125 (h/2)² / ν (h/2 the smoothing length) and the force condition 0.25 √(h / a_max), clamped to [dt_min, dt_max] (dt_max
 /// wins should the two cross). Fixed: the given dt, untouched.
 pub fn stable_dt(params: &ReferenceParams, velocities: &[DVec3], accelerations: &[DVec3]) -> f64 {
     let time = &params.time;
@@ -318,7 +322,7 @@ pub fn stable_dt(params: &ReferenceParams, velocities: &[DVec3], accelerations: 
     let mut dt = time.cfl * h / (params.sound_speed() + v_max);
     let nu = params.viscosity.kinematic;
     if nu > 0.0 {
-        dt = dt.min(0.125 * h * h / nu);
+        dt = dt.min(0.125 * (0.5 * h).powi(2) / nu);
     }
     if a_max > 0.0 {
         dt = dt.min(0.25 * (h / a_max).sqrt());

@@ -24,6 +24,7 @@ fn params(kernel: KernelKind) -> ReferenceParams {
         friction: 0.2,
         time: TimeControl { mode: StepMode::Adaptive, cfl: 0.4, dt_min: 1e-6, dt_max: 1.0, frame_interval: 0.01 },
         walls: crate::boundary::WallTable::new(kernel, 2.0 * SPACING, SPACING),
+        viscosity_calibration: 1.0,
         periodic: [false; 3],
         no_slip: false,
     }
@@ -230,11 +231,11 @@ fn stable_dt_picks_the_binding_condition() {
     let moving = [DVec3::X, DVec3::new(0.0, 5.0, 0.0)];
     assert!(relative_error(stable_dt(&p, &moving, &at_rest), 0.0016) < 1e-14);
 
-    // Viscous: 0.125 · 0.1² / 1 = 0.00125 < CFL 0.002.
+    // Viscous: 0.125 · 0.05² / 1 = 0.0003125 < CFL 0.002.
     p.viscosity.kinematic = 1.0;
-    assert!(relative_error(stable_dt(&p, &at_rest, &at_rest), 0.00125) < 1e-14);
+    assert!(relative_error(stable_dt(&p, &at_rest, &at_rest), 0.0003125) < 1e-14);
 
-    // Force: 0.25 √(0.1 / 1e5) = 0.00025 < CFL 0.002 < viscous 1.25.
+    // Force: 0.25 √(0.1 / 1e5) = 0.00025 < CFL 0.002 < viscous 0.3125.
     p.viscosity.kinematic = 1e-3;
     let pushed = [DVec3::ZERO, DVec3::new(0.0, -1e5, 0.0)];
     assert!(relative_error(stable_dt(&p, &at_rest, &pushed), 0.00025) < 1e-14);

@@ -163,23 +163,40 @@ impl Scene {
     /// included). Calibrating to the lattice rather than using ρ0 spacing³ starts the fluid at rest
     /// density for whichever kernel is chosen, so it does not jump at t = 0.
     pub fn particle_mass(&self) -> f64 {
-        let spacing = self.fluid.spacing;
-        let h = self.smoothing_length();
-        let kernel = self.solver.kernel.with_support(h);
+        let kernel = self.solver.kernel.with_support(self.smoothing_length());
+        self.fluid.rest_density / self.lattice_sum(|offset| kernel.w(offset.length()))
+    }
+
+    /// Factor on the scene's viscosity that makes the viscous sum of seed eq. (6) exact on the
+    /// rest lattice: with particle volumes m/ρ0, Σ_j (m/ρ0) (A_j − A_i) L(r_ij) should give
+    /// ∇²A = 2 for A = x², and the factor is 2 over what the lattice sum gives. At support 2 the
+    /// spline kernels' sums fall about 5% short, which would otherwise make the fluid that much
+    /// less viscous than the scene says (a Poiseuille flow that much too fast).
+    pub fn viscosity_calibration(&self) -> f64 {
+        let kernel = self.solver.kernel.with_support(self.smoothing_length());
+        let volume = self.particle_mass() / self.fluid.rest_density;
+        let second_moment = self.lattice_sum(|offset| offset.x * offset.x * kernel.laplacian(offset.length()));
+        2.0 / (volume * second_moment)
+    }
+
+    /// Σ f(offset) over the offsets of the cubic lattice of this spacing within h of the origin
+    /// (the origin included).
+    fn lattice_sum(&self, f: impl Fn(DVec3) -> f64) -> f64 {
+        let (spacing, h) = (self.fluid.spacing, self.smoothing_length());
         let reach = self.solver.support.ceil() as i64;
         let offsets = -reach..=reach;
         let mut sum = 0.0;
         for k in offsets.clone() {
             for j in offsets.clone() {
                 for i in offsets.clone() {
-                    let r = DVec3::new(i as f64, j as f64, k as f64).length() * spacing;
-                    if r < h {
-                        sum += kernel.w(r);
+                    let offset = DVec3::new(i as f64, j as f64, k as f64) * spacing;
+                    if offset.length() < h {
+                        sum += f(offset);
                     }
                 }
             }
         }
-        self.fluid.rest_density / sum
+        sum
     }
 
     /// A copy whose spacing gives a particle count as close to `n` as the search finds (h scales
@@ -548,6 +565,33 @@ mod tests {
         fine.fluid.spacing = 0.002;
         assert_eq!(fine.cell_size(), fine.smoothing_length());
         assert!(fine.dense_grid_dims().iter().map(|&n| n as u64).product::<u64>() <= MAX_DENSE_CELLS as u64);
+    }
+
+    #[test]
+    fn calibrated_viscosity_gives_the_exact_laplacian_of_a_parabola() {
+        // v = (y², 0, 0) on the rest lattice: ν ∇²v = (2ν, 0, 0) at an interior particle.
+        use crate::reference::{evaluate, ReferenceParams};
+        for kernel in ["muller", "cubic_spline", "wendland_c2"] {
+            for support in [2.0, 3.0] {
+                let text = format!(
+                    "end_time = 1\n[domain]\nmin = [0, 0, 0]\nmax = [0.3, 0.3, 0.3]\n[fluid]\nspacing = 0.02\n\
+                     [[fluid.blocks]]\nshape = \"box\"\nmin = [0, 0, 0]\nmax = [0.3, 0.3, 0.3]\n[solver]\n\
+                     method = \"wcsph\"\nsound_speed = 20\nkernel = \"{kernel}\"\nsupport = {support}\n\
+                     [viscosity]\nkinematic = 0.01\n"
+                );
+                let s = Scene::from_toml_str(&text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+                let factor = s.viscosity_calibration();
+                assert!((0.8..1.25).contains(&factor), "{kernel} {support}: calibration {factor}");
+                let particles = s.spawn();
+                let velocities: Vec<DVec3> = particles.positions.iter().map(|p| DVec3::new(p.y * p.y, 0.0, 0.0)).collect();
+                let mut params = ReferenceParams::from_scene(&s, s.smoothing_length(), s.particle_mass());
+                params.gravity = DVec3::ZERO;
+                params.viscosity.artificial = 0.0;
+                let centre = particles.positions.iter().position(|p| (*p - DVec3::splat(0.15)).length() < 0.01).unwrap();
+                let a = evaluate(&params, &particles.positions, &velocities).acceleration[centre];
+                assert!((a.x / 0.02 - 1.0).abs() < 1e-9, "{kernel} {support}: ν∇²v = {} for 0.02", a.x);
+            }
+        }
     }
 
     #[test]

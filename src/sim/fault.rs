@@ -34,7 +34,7 @@ impl DtLimit {
     pub fn describe(self) -> &'static str {
         match self {
             DtLimit::Cfl => "the CFL condition cfl h / (c0 + v_max)",
-            DtLimit::Viscous => "the viscous condition 0.125 h^2 / nu",
+            DtLimit::Viscous => "the viscous condition 0.125 (h/2)^2 / nu",
             DtLimit::Force => "the force condition 0.25 sqrt(h / a_max)",
             DtLimit::DtMax => "time.dt_max",
             DtLimit::Fixed => "the fixed time.dt",

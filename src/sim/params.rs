@@ -34,6 +34,7 @@ pub struct SimParams {
     pub inv_h: f32,
     pub pressure_coefficient: f32,
     pub sound_speed: f32,
+    /// μ = ν ρ0 times the lattice calibration (`Scene::viscosity_calibration`).
     pub dynamic_viscosity: f32,
     pub kinematic_viscosity: f32,
     pub artificial_alpha: f32,
@@ -180,7 +181,7 @@ impl SimParams {
             inv_h: (1.0 / h) as f32,
             pressure_coefficient: pressure_coefficient as f32,
             sound_speed: scene.sound_speed() as f32,
-            dynamic_viscosity: (scene.viscosity.kinematic * rho0) as f32,
+            dynamic_viscosity: (scene.viscosity.kinematic * rho0 * scene.viscosity_calibration()) as f32,
             kinematic_viscosity: scene.viscosity.kinematic as f32,
             artificial_alpha: scene.viscosity.artificial as f32,
             restitution: scene.domain.restitution as f32,

@@ -52,6 +52,8 @@ pub struct ParticleSnapshot {
     pub velocity: Vec<[f32; 4]>,
     /// Density of the last step (computed before its integration).
     pub density: Vec<f32>,
+    /// Pressure of the last step, from that density.
+    pub pressure: Vec<f32>,
 }
 
 /// One evaluation of density, pressure and acceleration, with the inputs it used, all in the
@@ -490,7 +492,7 @@ impl World {
         stats
     }
 
-    /// Every particle's id, position, velocity and density, waiting for the GPU.
+    /// Every particle's id, position, velocity, density and pressure, waiting for the GPU.
     pub fn read_particles(&self) -> ParticleSnapshot {
         let n = self.particle_count as usize;
         let b = &self.buffers;
@@ -500,6 +502,7 @@ impl World {
             position: read_pod(&self.device, &self.queue, &b.position, n),
             velocity: read_pod(&self.device, &self.queue, &b.velocity, n),
             density: read_pod(&self.device, &self.queue, &b.density, n),
+            pressure: read_pod(&self.device, &self.queue, &b.pressure, n),
         }
     }
 

@@ -267,7 +267,7 @@ pub fn all() -> Vec<Case> {
         },
         case(
             "viscous_dt_dominates",
-            "nu = 1 m^2/s: the viscous bound 0.125 h^2 / nu sets dt",
+            "nu = 1 m^2/s: the viscous bound 0.125 (h/2)^2 / nu sets dt",
             &base().viscosity("kinematic = 1.0"),
             0.1,
             Expect::Stable,
