@@ -53,6 +53,25 @@ pub enum Command {
     Stress(StressArgs),
     /// Time the step on one particle count: ms/step, throughput, GPU time per pass, memory.
     BenchStep(BenchStepArgs),
+    /// Validation: error against run time on scenes with known answers, per solver and resolution.
+    Report(ReportArgs),
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct ReportArgs {
+    /// The resolutions that finish in under 5 minutes on lavapipe (the default).
+    #[arg(long, conflicts_with = "full")]
+    pub quick: bool,
+    /// Finer resolutions and more time-step factors, meant for a GPU.
+    #[arg(long)]
+    pub full: bool,
+    /// Directory for report.md, results.csv and the plots (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Run only the cases whose name contains this text (hydrostatic, dam_break, poiseuille,
+    /// momentum, energy).
+    #[arg(long)]
+    pub case: Option<String>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -246,6 +265,7 @@ pub fn main_with(cli: Cli) -> Result<()> {
         Some(Command::View(args)) => view(&cli.gpu, &args),
         Some(Command::Stress(args)) => stress(&cli.gpu, &args),
         Some(Command::BenchStep(args)) => bench_step(&cli.gpu, &args),
+        Some(Command::Report(args)) => report(&cli.gpu, &args),
         None => view(&cli.gpu, &ViewArgs::defaults()),
     }
 }
@@ -276,6 +296,35 @@ fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
             .with_context(|| format!("cannot write {}", path.display()))?;
         println!("wrote {}", path.display());
     }
+    Ok(())
+}
+
+fn report(gpu: &GpuArgs, args: &ReportArgs) -> Result<()> {
+    use crate::report::{run_report, write_report, Mode};
+    let mode = if args.full { Mode::Full } else { Mode::Quick };
+    let ctx = GpuContext::headless(&gpu.choice())?;
+    println!("validation report ({}) on {}", mode.name(), ctx.describe());
+    let report = run_report(&ctx, mode, args.case.as_deref(), |r| {
+        let outcome = match &r.outcome {
+            Ok(m) => format!("error {:.4e}", m.error),
+            Err(message) => format!("FAILED: {message}"),
+        };
+        println!(
+            "{:<12} {:<6} CFL {:<4} n = {:<4} {:>7} particles {:>7} steps {:>8.2} s  {outcome}",
+            r.case,
+            r.solver.name(),
+            r.cfl,
+            r.resolution,
+            r.particles,
+            r.steps,
+            r.wall_seconds
+        );
+    })?;
+    if report.records.is_empty() {
+        bail!("no validation case matches `{}`", args.case.as_deref().unwrap_or_default());
+    }
+    let written = write_report(&report, &args.out)?;
+    println!("wrote {} files to {} in {:.1} s", written.len(), args.out.display(), report.wall_seconds);
     Ok(())
 }
 

@@ -10,6 +10,7 @@ pub mod interaction;
 pub mod kernel;
 pub mod reference;
 pub mod render;
+pub mod report;
 pub mod runner;
 pub mod scene;
 pub mod sim;

@@ -9,9 +9,11 @@
 //!   n̂ pointing into the fluid;
 //! - no-slip:   a_i −= (μ / ρ_i) Λ(d) v_i, the Laplacian viscosity of seed eq. (6) with each virtual
 //!   particle moving at the particle's velocity mirrored through the wall, v_B = −(d_B / d) v_i
-//!   (Morris, Fox & Zhu 1997), so the velocity extrapolates to zero on the wall plane:
-//!   Λ(d) = Σ_virtual β L(r) / Σ_full W with β = 1 + d_B / d, capped at 1.5 as Morris et al. do
-//!   for particles very close to the wall.
+//!   (Morris, Fox & Zhu 1997), so the velocity extrapolates linearly to zero on the wall plane:
+//!   Λ(d) = Σ_virtual β L(r) / Σ_full W with β = 1 + d_B / max(d, s/2). Morris et al. cap β at
+//!   1.5 instead; on the lattice, whose first layer sits s/2 from the wall, that cap undoes the
+//!   extrapolation (β is 2 to 4 there) and leaves a slip that made a Poiseuille profile converge
+//!   at first order only; the floor on d bounds β just the same for a particle pressed closer.
 //!
 //! So a lattice at rest next to a wall has exactly rest density and feels no net pressure force.
 //! Where walls meet, the regions beyond them overlap; treating the axes as independent, the
@@ -25,8 +27,8 @@ use glam::DVec3;
 /// Samples of q = d/h over [0, 1], endpoints included.
 pub const WALL_TABLE_SIZE: usize = 256;
 
-/// Morris et al.'s cap on the mirrored velocity's factor β = 1 + d_B / d.
-const NO_SLIP_BETA_MAX: f64 = 1.5;
+/// The mirrored velocity's factor β = 1 + d_B / d takes d at least this many spacings.
+const NO_SLIP_MIN_DISTANCE: f64 = 0.5;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct WallTable {
@@ -66,7 +68,7 @@ impl WallTable {
                         if r < h {
                             phi += kernel.w(r);
                             gamma += -kernel.dw(r) * depth / r;
-                            let beta = if d > 0.0 { (depth / d).min(NO_SLIP_BETA_MAX) } else { NO_SLIP_BETA_MAX };
+                            let beta = 1.0 + (depth - d) / d.max(NO_SLIP_MIN_DISTANCE * spacing);
                             lambda += beta * kernel.laplacian(r);
                         }
                     }

@@ -1,0 +1,156 @@
+//! Dam break (Martin & Moyce 1952): the surge front and the residual column height against the
+//! experiments, up to T = t √(2g/a) = 3.
+//!
+//! Front: among the particles within h of the floor, the one farthest from the back wall that is
+//! connected to it through gaps shorter than h (so a detached splash does not count), plus half a
+//! spacing (a particle stands for the fluid up to s/2 around its centre): Z = x_front / a.
+//! Height: the same along y among the particles within h of the back wall: H = h_column / (2a).
+//! At t = 0 both measures give the column exactly (Z = 1, H = 1).
+
+use super::{draw, finest_curves, linear, metric, series, Case, Curve, Measurement, Plan, Target};
+use crate::report::metrics::{connected_reach, relative_rms, rms_difference};
+use crate::report::plot::{Chart, Marker};
+use crate::report::refdata::{koshizuka_oka_front, martin_moyce_front, martin_moyce_height};
+use crate::report::run::{Run, Snapshot};
+use crate::report::{Mode, RunRecord};
+use crate::scene::Scene;
+use anyhow::Result;
+use std::path::{Path, PathBuf};
+
+pub struct DamBreak;
+
+/// The comparison runs to T = 3.
+const LAST_T: f64 = 3.0;
+
+/// The column width a.
+fn column_width(scene: &Scene) -> f64 {
+    let (min, max) = scene.fluid.blocks[0].shape.bounding_box();
+    max.x - min.x
+}
+
+/// T = t √(2g/a) per second.
+fn t_scale(scene: &Scene) -> f64 {
+    (2.0 * -scene.forces.gravity.y / column_width(scene)).sqrt()
+}
+
+/// (Z, H) of a snapshot.
+fn front_and_height(scene: &Scene, snapshot: &Snapshot) -> (f64, f64) {
+    let (h, half) = (scene.smoothing_length(), 0.5 * scene.fluid.spacing);
+    let (min, a) = (scene.domain.min, column_width(scene));
+    let floor_band = snapshot.position.iter().filter(|x| x.y - min.y < h).map(|x| x.x);
+    let wall_band = snapshot.position.iter().filter(|x| x.x - min.x < h).map(|x| x.y);
+    let front = connected_reach(floor_band, min.x, h) + half - min.x;
+    let height = connected_reach(wall_band, min.y, h) + half - min.y;
+    (front / a, height / (2.0 * a))
+}
+
+/// Where a series of (T, value) has the reference's T, the value there (the runs sample
+/// exactly at the tabulated times).
+fn at_times(curve: &[(f64, f64)], reference: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
+    reference
+        .iter()
+        .filter_map(|&(t, expected)| {
+            let simulated = curve.iter().find(|(ct, _)| (ct - t).abs() < 1e-9)?;
+            Some((simulated.1, expected))
+        })
+        .unzip()
+}
+
+fn within_t(table: Vec<(f64, f64)>, factor: f64) -> Vec<(f64, f64)> {
+    table.into_iter().filter(|&(t, _)| t * factor <= LAST_T + 1e-9).collect()
+}
+
+impl Case for DamBreak {
+    fn id(&self) -> &'static str {
+        "dam_break"
+    }
+
+    fn title(&self) -> &'static str {
+        "Dam break (Martin & Moyce 1952)"
+    }
+
+    fn resolution_meaning(&self) -> &'static str {
+        "particles per column width a"
+    }
+
+    fn error_definition(&self) -> &'static str {
+        "RMS relative error of the surge front Z = x_front / a against Martin & Moyce's Table 2 at \
+         their tabulated T = t √(2g/a) ≤ 3 (front: the farthest floor particle, within h of the floor, \
+         connected to the back wall through gaps < h, plus s/2)"
+    }
+
+    fn target(&self) -> Option<Target> {
+        Some(Target { bound: 0.05, statement: "dam-break front within 5% RMS of Martin & Moyce over T ≤ 3" })
+    }
+
+    fn plan(&self, mode: Mode) -> Plan {
+        match mode {
+            Mode::Quick => Plan { resolutions: &[10, 16, 24], cfls: &[0.4] },
+            Mode::Full => Plan { resolutions: &[24, 48, 96, 192], cfls: &[0.2, 0.4] },
+        }
+    }
+
+    fn length(&self, base: &Scene) -> f64 {
+        column_width(base)
+    }
+
+    fn measure(&self, run: &mut Run) -> Result<Measurement> {
+        let scene = run.scene().clone();
+        let scale = t_scale(&scene);
+        let front_table = within_t(martin_moyce_front().pairs("T", "Z")?, 1.0);
+        let height_table = within_t(martin_moyce_height().pairs("tau", "H")?, std::f64::consts::SQRT_2);
+        let ko_table = within_t(koshizuka_oka_front().pairs("T", "Z")?, 1.0);
+        // Every tabulated T, the heights' τ as T = √2 τ.
+        let mut times: Vec<f64> = front_table.iter().chain(&ko_table).map(|p| p.0).collect();
+        times.extend(height_table.iter().map(|p| p.0 * std::f64::consts::SQRT_2));
+        times.sort_by(f64::total_cmp);
+        times.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        let (mut front, mut height) = (vec![], vec![]);
+        for t_dimensionless in times {
+            if t_dimensionless > 0.0 {
+                run.advance_to(t_dimensionless / scale)?;
+            }
+            let (z, h) = front_and_height(&scene, &run.snapshot());
+            front.push((t_dimensionless, z));
+            height.push((t_dimensionless / std::f64::consts::SQRT_2, h));
+        }
+        let (z_mm, z_ref) = at_times(&front, &front_table);
+        let (z_ko, z_ko_ref) = at_times(&front, &ko_table);
+        let (h_mm, h_ref) = at_times(&height, &height_table);
+        let error = relative_rms(&z_mm, &z_ref);
+        Ok(Measurement {
+            error,
+            metrics: vec![
+                metric("front_rel_rms_mm", error),
+                metric("front_rms_mm", rms_difference(&z_mm, &z_ref)),
+                metric("front_rel_rms_ko", relative_rms(&z_ko, &z_ko_ref)),
+                metric("height_rel_rms_mm", relative_rms(&h_mm, &h_ref)),
+            ],
+            curves: vec![Curve { name: "front".into(), points: front }, Curve { name: "height".into(), points: height }],
+        })
+    }
+
+    fn plots(&self, finest: &[&RunRecord], dir: &Path) -> Result<Vec<PathBuf>> {
+        let mut fronts = vec![
+            series("Martin & Moyce 1952", within_t(martin_moyce_front().pairs("T", "Z")?, 1.0), Marker::Points),
+            series("Koshizuka & Oka 1996", within_t(koshizuka_oka_front().pairs("T", "Z")?, 1.0), Marker::Points),
+        ];
+        fronts.extend(finest_curves(finest, "front", Marker::Line));
+        let front_chart = Chart {
+            title: "Dam break: surge front (finest runs)".into(),
+            x: linear("T = t √(2g/a)"),
+            y: linear("Z = x_front / a"),
+            series: fronts,
+        };
+        let measured_heights = within_t(martin_moyce_height().pairs("tau", "H")?, std::f64::consts::SQRT_2);
+        let mut heights = vec![series("Martin & Moyce 1952", measured_heights, Marker::Points)];
+        heights.extend(finest_curves(finest, "height", Marker::Line));
+        let height_chart = Chart {
+            title: "Dam break: residual column height (finest runs)".into(),
+            x: linear("τ = t √(g/a)"),
+            y: linear("H = h / (2a)"),
+            series: heights,
+        };
+        Ok(vec![draw(&front_chart, dir, "dam_break_front.png")?, draw(&height_chart, dir, "dam_break_height.png")?])
+    }
+}

@@ -1,0 +1,95 @@
+//! Hydrostatic tank: after settling, the pressure below the surface against p = ρ0 g (H − y).
+
+use super::{draw, finest_curves, linear, metric, series, Case, Measurement, Plan, Target};
+use crate::report::analytic::hydrostatic_pressure;
+use crate::report::metrics::{max_relative, relative_l2};
+use crate::report::plot::{Chart, Marker};
+use crate::report::run::Run;
+use crate::report::{Mode, RunRecord};
+use crate::scene::Scene;
+use anyhow::Result;
+use std::path::{Path, PathBuf};
+
+pub struct Hydrostatic;
+
+/// The free surface H: the top of the first block (the water is spawned at rest up to it).
+fn surface(scene: &Scene) -> f64 {
+    scene.fluid.blocks[0].shape.bounding_box().1.y
+}
+
+impl Case for Hydrostatic {
+    fn id(&self) -> &'static str {
+        "hydrostatic"
+    }
+
+    fn title(&self) -> &'static str {
+        "Hydrostatic tank"
+    }
+
+    fn resolution_meaning(&self) -> &'static str {
+        "particles per water depth H"
+    }
+
+    fn error_definition(&self) -> &'static str {
+        "relative L2 error of the pressure against ρ0 g (H − y) at t = end_time, over the particles at \
+         least h below the initial surface H (the kernel is truncated within h of the free surface)"
+    }
+
+    fn target(&self) -> Option<Target> {
+        Some(Target { bound: 0.02, statement: "hydrostatic pressure L2 error ≤ 2% after settling" })
+    }
+
+    fn plan(&self, mode: Mode) -> Plan {
+        match mode {
+            Mode::Quick => Plan { resolutions: &[10, 20, 40], cfls: &[0.2, 0.4] },
+            Mode::Full => Plan { resolutions: &[20, 40, 80, 160], cfls: &[0.2, 0.4] },
+        }
+    }
+
+    fn length(&self, base: &Scene) -> f64 {
+        surface(base) - base.domain.min.y
+    }
+
+    fn measure(&self, run: &mut Run) -> Result<Measurement> {
+        let scene = run.scene().clone();
+        run.advance_to(scene.end_time)?;
+        let snapshot = run.snapshot();
+        let (rho0, g, h) = (scene.fluid.rest_density, -scene.forces.gravity.y, scene.smoothing_length());
+        let top = surface(&scene);
+        let depth_scale = top - scene.domain.min.y;
+        let below: Vec<usize> = (0..snapshot.position.len()).filter(|&i| top - snapshot.position[i].y >= h).collect();
+        let exact: Vec<f64> = below.iter().map(|&i| hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)).collect();
+        let pressure: Vec<f64> = below.iter().map(|&i| snapshot.pressure[i]).collect();
+        let density_error =
+            below.iter().map(|&i| (snapshot.density[i] / rho0 - 1.0).abs()).sum::<f64>() / below.len().max(1) as f64;
+        let mass = scene.particle_mass();
+        let total_mass = mass * snapshot.position.len() as f64;
+        let kinetic = snapshot.kinetic_energy(mass) / (total_mass * g * depth_scale);
+        let error = relative_l2(&pressure, &exact);
+        let profile = (0..snapshot.position.len())
+            .map(|i| ((top - snapshot.position[i].y) / depth_scale, snapshot.pressure[i] / (rho0 * g * depth_scale)))
+            .collect();
+        Ok(Measurement {
+            error,
+            metrics: vec![
+                metric("pressure_l2", error),
+                metric("pressure_max_rel", max_relative(&pressure, &exact)),
+                metric("density_error_mean", density_error),
+                metric("kinetic_residual", kinetic),
+            ],
+            curves: vec![super::Curve { name: "pressure".into(), points: profile }],
+        })
+    }
+
+    fn plots(&self, finest: &[&RunRecord], dir: &Path) -> Result<Vec<PathBuf>> {
+        let mut all = finest_curves(finest, "pressure", Marker::Points);
+        all.push(series("ρ0 g (H − y)", vec![(0.0, 0.0), (1.0, 1.0)], Marker::Line));
+        let chart = Chart {
+            title: "Hydrostatic tank: pressure against depth after settling (finest runs)".into(),
+            x: linear("depth below the surface (H − y) / H"),
+            y: linear("pressure p / (ρ0 g H)"),
+            series: all,
+        };
+        Ok(vec![draw(&chart, dir, "hydrostatic_pressure.png")?])
+    }
+}

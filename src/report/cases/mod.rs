@@ -1,0 +1,163 @@
+//! The validation cases, one file each, behind one trait; each is a scene under
+//! assets/scenes/validation/ that the report respaces per resolution and runs with each solver.
+
+mod dam_break;
+mod energy;
+mod hydrostatic;
+mod momentum;
+mod poiseuille;
+
+use super::plot::{draw_png, Axis, Chart, Marker, Scale, Series};
+use super::run::Run;
+use super::{Mode, RunRecord, SolverKind};
+use crate::cli::resolve_scene;
+use crate::scene::{Scene, Shape};
+use anyhow::{bail, Result};
+use std::path::{Path, PathBuf};
+
+/// The resolutions and time-step factors a case runs at.
+pub struct Plan {
+    pub resolutions: &'static [u32],
+    pub cfls: &'static [f64],
+}
+
+/// A bound the case's error should meet at the finest resolution of the quick plan.
+pub struct Target {
+    pub bound: f64,
+    pub statement: &'static str,
+}
+
+/// One named figure of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metric {
+    pub name: String,
+    pub value: f64,
+}
+
+/// A sampled curve of a run, for the case's own plots.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// What a case measured on one run: its headline error, every figure behind it, and curves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measurement {
+    pub error: f64,
+    pub metrics: Vec<Metric>,
+    pub curves: Vec<Curve>,
+}
+
+impl Measurement {
+    pub fn curve(&self, name: &str) -> Option<&Curve> {
+        self.curves.iter().find(|c| c.name == name)
+    }
+}
+
+pub fn metric(name: &str, value: f64) -> Metric {
+    Metric { name: name.to_owned(), value }
+}
+
+pub trait Case {
+    /// File stem under assets/scenes/validation and the `case` column of results.csv.
+    fn id(&self) -> &'static str;
+    fn title(&self) -> &'static str;
+    /// What a resolution counts, e.g. "particles per column width a".
+    fn resolution_meaning(&self) -> &'static str;
+    /// How the headline error is defined.
+    fn error_definition(&self) -> &'static str;
+    fn target(&self) -> Option<Target>;
+    fn plan(&self, mode: Mode) -> Plan;
+    /// The length the resolution divides into the particle spacing.
+    fn length(&self, base: &Scene) -> f64;
+    /// Runs the simulation to the times it needs and measures.
+    fn measure(&self, run: &mut Run) -> Result<Measurement>;
+    /// The case's own plots into `dir` from the finest successful run of each solver; returns
+    /// the files written.
+    fn plots(&self, finest: &[&RunRecord], dir: &Path) -> Result<Vec<PathBuf>>;
+}
+
+/// Every case, in report order.
+pub fn all() -> Vec<Box<dyn Case>> {
+    vec![
+        Box::new(hydrostatic::Hydrostatic),
+        Box::new(dam_break::DamBreak),
+        Box::new(poiseuille::Poiseuille),
+        Box::new(momentum::Momentum),
+        Box::new(energy::Energy),
+    ]
+}
+
+/// The case's scene file as written.
+pub fn base_scene(case: &dyn Case) -> Result<Scene> {
+    Ok(Scene::load(&resolve_scene(&format!("validation/{}", case.id())))?)
+}
+
+/// The base scene at `resolution` (spacing = length / resolution), with `solver` at the scene's
+/// sound speed and the CFL number `cfl`.
+pub fn scene_for(case: &dyn Case, base: &Scene, resolution: u32, solver: SolverKind, cfl: f64) -> Result<Scene> {
+    let mut scene = respaced(base, case.length(base) / resolution as f64)?;
+    solver.apply(&mut scene);
+    scene.time.cfl = cfl;
+    scene.check_spawn(&format!("validation/{}.toml", case.id()))?;
+    Ok(scene)
+}
+
+/// `base` with the particle spacing `spacing`. A periodic axis that a block fills keeps its
+/// number of lattice layers (its length scales with the spacing), so the lattice still wraps
+/// without a seam; every other length stays as it is.
+fn respaced(base: &Scene, spacing: f64) -> Result<Scene> {
+    let mut scene = base.clone();
+    let size = base.domain.size();
+    for axis in (0..3).filter(|&axis| base.domain.periodic[axis]) {
+        let tolerance = 1e-9 * size[axis];
+        let fills = |shape: &Shape| {
+            let (min, max) = shape.bounding_box();
+            min[axis] <= base.domain.min[axis] + tolerance && max[axis] >= base.domain.max[axis] - tolerance
+        };
+        if !base.fluid.blocks.iter().any(|block| fills(&block.shape)) {
+            continue;
+        }
+        let layers = (size[axis] / base.fluid.spacing).round();
+        let new_max = base.domain.min[axis] + layers * spacing;
+        for block in scene.fluid.blocks.iter_mut().filter(|block| fills(&block.shape)) {
+            if let Shape::Box { max, .. } = &mut block.shape {
+                max[axis] = new_max;
+            }
+        }
+        scene.domain.max[axis] = new_max;
+        if layers * spacing <= 2.0 * base.solver.support * spacing {
+            bail!("{}: the periodic axis {axis} has {layers} layers, too few for a period over 2h", base.name);
+        }
+    }
+    scene.fluid.spacing = spacing;
+    Ok(scene)
+}
+
+/// A series without point labels.
+fn series(label: impl Into<String>, points: Vec<(f64, f64)>, marker: Marker) -> Series {
+    Series { label: label.into(), points, point_labels: vec![], marker }
+}
+
+fn linear(label: &str) -> Axis {
+    Axis { label: label.to_owned(), scale: Scale::Linear, range: None }
+}
+
+/// The curve `name` of each finest run, as one series per solver.
+fn finest_curves(finest: &[&RunRecord], name: &str, marker: Marker) -> Vec<Series> {
+    finest
+        .iter()
+        .filter_map(|record| {
+            let curve = record.outcome.as_ref().ok()?.curve(name)?;
+            Some(series(record.label(), curve.points.clone(), marker))
+        })
+        .collect()
+}
+
+/// Draws `chart` into `dir/file` at the report's plot size and returns the path.
+fn draw(chart: &Chart, dir: &Path, file: &str) -> Result<PathBuf> {
+    let path = dir.join(file);
+    draw_png(chart, &path, super::PLOT_SIZE)?;
+    Ok(path)
+}

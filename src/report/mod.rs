@@ -1,0 +1,185 @@
+//! `tamshy report`: error against run time on scenes with known answers. Each case of `cases`
+//! runs for every solver at several resolutions (and, where the time step matters, several CFL
+//! numbers); each run records its wall time, steps, particles and the case's error measures,
+//! and `output` writes report.md, results.csv and the plots.
+
+mod analytic;
+mod cases;
+pub mod metrics;
+mod output;
+mod plot;
+mod refdata;
+mod run;
+
+pub use cases::{Curve, Measurement, Metric};
+pub use output::write_report;
+
+use crate::gpu::GpuContext;
+use crate::scene::{PressureLaw, Scene};
+use anyhow::Result;
+use std::time::Instant;
+
+/// Pixel size of every plot.
+const PLOT_SIZE: (u32, u32) = (960, 640);
+
+/// How much the report runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The resolutions that finish in minutes on a software rasteriser (lavapipe).
+    Quick,
+    /// Finer resolutions and more time-step factors, meant for a GPU.
+    Full,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Quick => "quick",
+            Mode::Full => "full",
+        }
+    }
+}
+
+/// The pressure solvers the report compares: every method a scene's `solver.method` can name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SolverKind {
+    Sesph,
+    Wcsph,
+}
+
+impl SolverKind {
+    pub const ALL: [SolverKind; 2] = [SolverKind::Sesph, SolverKind::Wcsph];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverKind::Sesph => "sesph",
+            SolverKind::Wcsph => "wcsph",
+        }
+    }
+
+    /// Gives `scene` this solver at the scene's own sound speed (SESPH: k = c0²), so that both
+    /// solvers are equally stiff.
+    pub fn apply(self, scene: &mut Scene) {
+        let c0 = scene.sound_speed();
+        scene.solver.pressure = match self {
+            SolverKind::Sesph => PressureLaw::Sesph { stiffness: c0 * c0 },
+            SolverKind::Wcsph => PressureLaw::Wcsph { sound_speed: c0 },
+        };
+    }
+}
+
+/// One run: what was run, what it cost and what it measured.
+pub struct RunRecord {
+    pub case: &'static str,
+    pub solver: SolverKind,
+    pub resolution: u32,
+    pub cfl: f64,
+    pub scene: Scene,
+    pub particles: u32,
+    pub steps: u64,
+    /// Wall time spent stepping (readbacks for measuring excluded).
+    pub wall_seconds: f64,
+    /// GPU time of one step from timestamp queries, where the adapter has them.
+    pub gpu_step_seconds: Option<f64>,
+    /// |M(end) − M(0)| / M(0) over the particles still finite and inside the box.
+    pub mass_error: f64,
+    /// The measurement, or why the run did not finish.
+    pub outcome: Result<Measurement, String>,
+}
+
+impl RunRecord {
+    /// "wcsph" or, when the case runs several CFL numbers, "wcsph, CFL 0.4".
+    pub fn label(&self) -> String {
+        format!("{} n={}", self.series_label(), self.resolution)
+    }
+
+    /// The solver and CFL number: one line of an error-against-time plot.
+    pub fn series_label(&self) -> String {
+        format!("{} CFL {}", self.solver.name(), self.cfl)
+    }
+
+    pub fn error(&self) -> f64 {
+        self.outcome.as_ref().map_or(f64::NAN, |m| m.error)
+    }
+}
+
+/// Everything one `tamshy report` ran.
+pub struct Report {
+    pub adapter: String,
+    pub mode: Mode,
+    pub records: Vec<RunRecord>,
+    pub wall_seconds: f64,
+}
+
+/// Runs every case whose id contains `filter` (all when None), calling `progress` after each run.
+pub fn run_report(
+    ctx: &GpuContext,
+    mode: Mode,
+    filter: Option<&str>,
+    mut progress: impl FnMut(&RunRecord),
+) -> Result<Report> {
+    let start = Instant::now();
+    let mut records = Vec::new();
+    for case in cases::all().iter().filter(|c| filter.is_none_or(|f| c.id().contains(f))) {
+        let base = cases::base_scene(case.as_ref())?;
+        let plan = case.plan(mode);
+        for solver in SolverKind::ALL {
+            for &cfl in plan.cfls {
+                for &resolution in plan.resolutions {
+                    let scene = cases::scene_for(case.as_ref(), &base, resolution, solver, cfl)?;
+                    let record = run_one(ctx, case.as_ref(), scene, solver, resolution, cfl);
+                    progress(&record);
+                    records.push(record);
+                }
+            }
+        }
+    }
+    Ok(Report { adapter: ctx.describe(), mode, records, wall_seconds: start.elapsed().as_secs_f64() })
+}
+
+fn run_one(
+    ctx: &GpuContext,
+    case: &dyn cases::Case,
+    scene: Scene,
+    solver: SolverKind,
+    resolution: u32,
+    cfl: f64,
+) -> RunRecord {
+    let mut record = RunRecord {
+        case: case.id(),
+        solver,
+        resolution,
+        cfl,
+        particles: scene.particle_count() as u32,
+        scene,
+        steps: 0,
+        wall_seconds: 0.0,
+        gpu_step_seconds: None,
+        mass_error: f64::NAN,
+        outcome: Err(String::new()),
+    };
+    let mut run = match run::Run::new(ctx, &record.scene) {
+        Ok(run) => run,
+        Err(e) => {
+            record.outcome = Err(format!("{e:#}"));
+            return record;
+        }
+    };
+    record.outcome = case.measure(&mut run).map_err(|e| format!("{e:#}"));
+    record.steps = run.steps();
+    record.wall_seconds = run.wall_seconds();
+    let end = run.snapshot();
+    let domain = &record.scene.domain;
+    record.mass_error = 1.0 - end.intact(domain.min, domain.max) as f64 / end.position.len().max(1) as f64;
+    if record.outcome.is_ok() {
+        record.gpu_step_seconds = median_gpu_step(&run.world);
+    }
+    record
+}
+
+/// The median of three profiled steps (they advance the state, so only after measuring).
+fn median_gpu_step(world: &crate::sim::World) -> Option<f64> {
+    let mut totals: Vec<f64> = (0..3).map(|_| world.profile_step().map(|t| t.total_seconds())).collect::<Option<_>>()?;
+    totals.sort_by(f64::total_cmp);
+    Some(totals[1])
+}
