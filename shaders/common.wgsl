@@ -6,13 +6,14 @@ const WORKGROUP_SIZE: u32 = 256u;
 const MAX_FORCE_FIELDS: u32 = 4u;
 const FIELD_UNIFORM: u32 = 0u;
 const FIELD_POINT: u32 = 1u;
+const FIELD_DAMPING: u32 = 2u;
 
 struct ForceField {
-    // xyz: acceleration (uniform) or centre (point); w: strength (point)
+    // xyz: acceleration (uniform) or centre (point); w: strength (point) or rate (damping)
     vector: vec4<f32>,
-    // xyz: region min (uniform); w: radius (point)
+    // xyz: region min (uniform, damping); w: radius (point)
     region_min: vec4<f32>,
-    // xyz: region max (uniform); w: 1 when the uniform field has a region
+    // xyz: region max (uniform, damping); w: 1 when the field has a region
     region_max: vec4<f32>,
     kind: u32,
     _pad0: u32,

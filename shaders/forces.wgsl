@@ -1,11 +1,19 @@
 // Accelerations of every particle, and the maxima the adaptive time step needs.
-//   pressure (seed eq. 4 / rho_i):  a_i -= (1/rho_i) sum_j m (p_i + p_j) / (2 rho_j) grad W_ij
+//   pressure, SESPH (seed eq. 4 / rho_i, the pair's pressures summed): a_i -= (1/rho_i) sum_j m
+//                                   (p_i + p_j) / rho_j grad W_ij. The seed's mean (p_i + p_j) / 2
+//                                   gives grad p / 2, since sum_j m/rho_j grad W_ij ~ 0: the fluid
+//                                   would settle at twice the hydrostatic pressure
+//   pressure, EOS_TAIT (WCSPH, Becker & Teschner 2007): a_i -= sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij,
+//                                   the variational form: it conserves energy, where the seed's
+//                                   form slowly heats a tank at rest
 //   VISCOSITY_LAPLACIAN (eq. 6):    a_i += (mu/rho_i) sum_j m (v_j - v_i) / rho_j L(r_ij)
 //   VISCOSITY_ARTIFICIAL (Monaghan): a_i -= sum_j m Pi_ij grad W_ij, Pi_ij for approaching pairs
-//   walls (walls.wgsl):             a_i += (p_i / rho_i) sum_walls Gamma(d) n
+//   walls (walls.wgsl):             a_i += (p_i rho0 / rho_i^2) sum_walls Gamma(d) n, the
+//                                   gradient of the walls' share rho0 Phi of the density: a wall
+//                                   force that is not this gradient heats a tank at rest
 //   WALL_NO_SLIP:                   a_i -= (mu / rho_i) Lambda(d) v_i, the walls' fluid moving
 //                                   with the mirrored velocity (Morris et al. 1997)
-//   gravity, and FORCE_FIELDS: the scene's uniform and point fields
+//   gravity, and FORCE_FIELDS: the scene's uniform, point and damping (a -= rate v) fields
 // Pairs closer than 1e-6 h are skipped (their direction is undefined); they still count in density.
 // in:  params, sorted_position, sorted_velocity, sorted_key, cell_start, density, pressure,
 //      wall_table
@@ -27,6 +35,9 @@
 var<private> v_i: vec3<f32>;
 var<private> rho_i: f32;
 var<private> p_i: f32;
+#if EOS_TAIT
+var<private> p_over_rho2_i: f32;
+#endif
 var<private> pressure_sum: vec3<f32>;
 #if VISCOSITY_LAPLACIAN
 var<private> viscosity_sum: vec3<f32>;
@@ -49,7 +60,11 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
     let q = r2 * inv_r * params.inv_h;
     let grad_w = (kernel_dw(q) * inv_r) * x_ij;
     let rho_j = density[j];
+#if EOS_TAIT
+    pressure_sum += (p_over_rho2_i + pressure[j] / (rho_j * rho_j)) * grad_w;
+#else
     pressure_sum += (p_i + pressure[j]) / rho_j * grad_w;
+#endif
 #if VISCOSITY_LAPLACIAN
     viscosity_sum += (sorted_velocity[j].xyz - v_i) * (kernel_laplacian(q) / rho_j);
 #endif
@@ -65,14 +80,22 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
 }
 
 #if FORCE_FIELDS
-fn field_acceleration(x: vec3<f32>) -> vec3<f32> {
+fn in_region(field: ForceField, x: vec3<f32>) -> bool {
+    let inside = all(x >= field.region_min.xyz) && all(x <= field.region_max.xyz);
+    return field.region_max.w == 0.0 || inside;
+}
+
+fn field_acceleration(x: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
     var a = vec3<f32>(0.0);
     for (var f = 0u; f < params.field_count; f++) {
         let field = params.fields[f];
         if (field.kind == FIELD_UNIFORM) {
-            let inside = all(x >= field.region_min.xyz) && all(x <= field.region_max.xyz);
-            if (field.region_max.w == 0.0 || inside) {
+            if (in_region(field, x)) {
                 a += field.vector.xyz;
+            }
+        } else if (field.kind == FIELD_DAMPING) {
+            if (in_region(field, x)) {
+                a -= field.vector.w * v;
             }
         } else {
             let d = field.vector.xyz - x;
@@ -92,6 +115,9 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
     v_i = sorted_velocity[i].xyz;
     rho_i = density[i];
     p_i = pressure[i];
+#if EOS_TAIT
+    p_over_rho2_i = p_i / (rho_i * rho_i);
+#endif
     pressure_sum = vec3<f32>(0.0);
 #if VISCOSITY_LAPLACIAN
     viscosity_sum = vec3<f32>(0.0);
@@ -101,7 +127,12 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
 #endif
     visit_neighbours(i, x_i);
     let walls = wall_terms(x_i);
-    var a = (p_i * walls.push - 0.5 * params.mass * pressure_sum) / rho_i + params.gravity;
+    let wall_pressure = p_i * params.rest_density / (rho_i * rho_i) * walls.push;
+#if EOS_TAIT
+    var a = wall_pressure - params.mass * pressure_sum + params.gravity;
+#else
+    var a = wall_pressure - params.mass * pressure_sum / rho_i + params.gravity;
+#endif
 #if VISCOSITY_LAPLACIAN
     a += params.mass * params.dynamic_viscosity / rho_i * viscosity_sum;
 #endif
@@ -112,7 +143,7 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
     a += params.mass * params.artificial_alpha * params.sound_speed * artificial_sum;
 #endif
 #if FORCE_FIELDS
-    a += field_acceleration(x_i);
+    a += field_acceleration(x_i, v_i);
 #endif
     return a;
 }

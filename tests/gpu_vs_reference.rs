@@ -61,6 +61,11 @@ const ALL_FORCES: &str = r#"
         center = [0.3, 0.25, 0.3]
         strength = -4.0
         radius = 0.15
+        [[forces.fields]]
+        kind = "damping"
+        rate = 3.0
+        region_min = [0.0, 0.0, 0.3]
+        region_max = [0.6, 0.6, 0.6]
         "#;
 
 fn to_dvec3(v: &[[f32; 4]]) -> Vec<DVec3> {

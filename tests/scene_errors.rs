@@ -188,6 +188,19 @@ fn periodic_axes_need_a_dense_grid_a_period_over_2h_and_no_seam() {
 }
 
 #[test]
+fn damping_fields_need_a_rate_in_range_and_no_other_field_keys() {
+    let field = |body: &str| BASE.to_owned() + "[[forces.fields]]\nkind = \"damping\"\n" + body;
+    let ok = Scene::from_toml_str(&field("rate = 20.0\n"), FILE).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(ok.forces.fields, vec![tamshy::scene::ForceField::Damping { rate: 20.0, region: None }]);
+    let e = error_of(&field(""));
+    assert_error(&e, "forces.fields[0].rate", &["required", "damping"]);
+    let e = error_of(&field("rate = 2000.0\n"));
+    assert_error(&e, "forces.fields[0].rate", &["(0, 1000]", "1/s"]);
+    let e = error_of(&field("rate = 5.0\nstrength = 1.0\n"));
+    assert_error(&e, "forces.fields[0].strength", &["not allowed", "damping"]);
+}
+
+#[test]
 fn no_slip_walls_need_viscosity() {
     let e = error_of(&edited("restitution = 0.0", "no_slip = true"));
     assert_error(&e, "domain.no_slip", &["viscosity.kinematic > 0"]);

@@ -4,9 +4,9 @@
 //! mirroring the cell-centred spawn lattice), summed once per scene into a table over q = d/h:
 //! - density:   ρ_i += ρ0 Φ(d),  Φ(d) = Σ_virtual W / Σ_full lattice W (the calibrated mass
 //!   m = ρ0 / Σ_full lattice W makes each virtual particle worth m / ρ0 of volume);
-//! - pressure:  a_i += (p_i / ρ_i) Γ(d) n̂, the symmetric pressure term of seed eq. (4) with the
-//!   virtual particles at the particle's own pressure and rest density: Γ(d) = |Σ_virtual ∇W| / Σ_full W,
-//!   n̂ pointing into the fluid;
+//! - pressure:  a_i += (p_i ρ0 / ρ_i²) Γ(d) n̂ with Γ(d) = |Σ_virtual ∇W| / Σ_full W = −dΦ/dd and n̂
+//!   pointing into the fluid: the gradient of the walls' share ρ0 Φ of the density, so the walls
+//!   give back the energy they store. A push that is not this gradient heats a tank at rest;
 //! - no-slip:   a_i −= (μ / ρ_i) Λ(d) v_i, the Laplacian viscosity of seed eq. (6) with each virtual
 //!   particle moving at the particle's velocity mirrored through the wall, v_B = −(d_B / d) v_i
 //!   (Morris, Fox & Zhu 1997), so the velocity extrapolates linearly to zero on the wall plane:
@@ -15,7 +15,8 @@
 //!   extrapolation (β is 2 to 4 there) and leaves a slip that made a Poiseuille profile converge
 //!   at first order only; the floor on d bounds β just the same for a particle pressed closer.
 //!
-//! So a lattice at rest next to a wall has exactly rest density and feels no net pressure force.
+//! So a lattice at rest next to a wall has exactly rest density, and Γ is what the missing fluid's
+//! share of Σ ∇W would have been.
 //! Where walls meet, the regions beyond them overlap; treating the axes as independent, the
 //! missing fraction is 1 − Π_axes (1 − Φ_axis) and each axis' push and drag are scaled by the
 //! other axes' (1 − Φ). A periodic axis has no walls. The table is interpolated linearly, on the

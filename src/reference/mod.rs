@@ -8,12 +8,15 @@
 //! - density   ρ_i = Σ_j m W(r_ij), the particle itself included (W(0));
 //! - pressure  SESPH p = k (ρ − ρ0), WCSPH p = B((ρ/ρ0)^7 − 1) with B = ρ0 c0² / 7, optionally
 //!   clamped at 0;
-//! - pressure acceleration (seed eq. 4 / ρ_i)  a_i −= (m / ρ_i) Σ_j (p_i + p_j) / (2 ρ_j) ∇W;
+//! - pressure acceleration, SESPH (seed eq. 4 / ρ_i, the pair's pressures summed, not averaged,
+//!   so that it is ∇p)  a_i −= (m / ρ_i) Σ_j (p_i + p_j) / ρ_j ∇W;
+//!   WCSPH (Becker & Teschner 2007)  a_i −= m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇W;
 //! - Laplacian viscosity (seed eq. 6), μ = ν ρ0 c  a_i += (μ m / ρ_i) Σ_j (v_j − v_i) / ρ_j L(r), c the
 //!   scene's lattice calibration (`Scene::viscosity_calibration`);
 //! - Monaghan artificial viscosity for approaching pairs (v_ij · x_ij < 0):
 //!   μ_ij = h v_ij·x_ij / (r² + 0.01 h²), Π_ij = −α c0 μ_ij / ρ̄_ij, a_i −= m Σ_j Π_ij ∇W;
-//! - box walls (src/boundary): ρ_i += ρ0 Σ_walls Φ(d), a_i += (p_i / ρ_i) Σ_walls Γ(d) n̂, and
+//! - box walls (src/boundary): ρ_i += ρ0 Σ_walls Φ(d), a_i += (p_i ρ0 / ρ_i²) Σ_walls Γ(d) n̂ (the
+//!   gradient of the walls' density share), and
 //!   with no-slip walls a_i −= (μ / ρ_i) Σ_walls Λ(d) v_i;
 //! - periodic axes: x_ij is the separation from j's nearest image, and no walls;
 //! - gravity and force fields, then symplectic Euler, wrapping and wall reflection.
@@ -125,20 +128,45 @@ impl ReferenceParams {
         }
     }
 
+    /// The pair's pressure weight on m ∇W_ij in a_i: SESPH (seed eq. 4 / ρ_i with the pair's
+    /// pressures summed) (p_i + p_j) / (ρ_i ρ_j); WCSPH the variational p_i/ρ_i² + p_j/ρ_j² (Becker &
+    /// Teschner 2007), which conserves energy. The seed's mean (p_i + p_j) / 2 gives ∇p / 2, since
+    /// Σ_j (m/ρ_j) ∇W_ij ≈ 0: its fluid settles at twice the hydrostatic pressure.
+    pub fn pair_pressure(&self, p_i: f64, rho_i: f64, p_j: f64, rho_j: f64) -> f64 {
+        match self.pressure {
+            PressureLaw::Sesph { .. } => (p_i + p_j) / (rho_i * rho_j),
+            PressureLaw::Wcsph { .. } => p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j),
+        }
+    }
+
+    /// The factor on the walls' push Σ Γ n̂ in a_i: p_i ρ0 / ρ_i², the gradient of the walls' share
+    /// ρ0 Φ of the density. A wall force that is not this gradient does work on a fluid at rest:
+    /// p_i / ρ_i heated a hydrostatic tank until it sloshed.
+    pub fn wall_pressure_factor(&self, p_i: f64, rho_i: f64) -> f64 {
+        p_i * self.rest_density / (rho_i * rho_i)
+    }
+
     /// Gravity plus every force field acting at `x`.
-    pub fn external_acceleration(&self, x: DVec3) -> DVec3 {
-        self.fields.iter().fold(self.gravity, |a, field| a + field_acceleration(field, x))
+    pub fn external_acceleration(&self, x: DVec3, v: DVec3) -> DVec3 {
+        self.fields.iter().fold(self.gravity, |a, field| a + field_acceleration(field, x, v))
     }
 }
 
-/// The acceleration one force field gives a particle at `x`.
-pub fn field_acceleration(field: &ForceField, x: DVec3) -> DVec3 {
+/// The acceleration one force field gives a particle at `x` moving at `v`.
+pub fn field_acceleration(field: &ForceField, x: DVec3, v: DVec3) -> DVec3 {
+    // Regions are inclusive on both faces.
+    let inside = |region: Option<(DVec3, DVec3)>| region.is_none_or(|(min, max)| x.cmpge(min).all() && x.cmple(max).all());
     match *field {
         ForceField::Uniform { acceleration, region } => {
-            // The region is inclusive on both faces.
-            let inside = region.is_none_or(|(min, max)| x.cmpge(min).all() && x.cmple(max).all());
-            if inside {
+            if inside(region) {
                 acceleration
+            } else {
+                DVec3::ZERO
+            }
+        }
+        ForceField::Damping { rate, region } => {
+            if inside(region) {
+                -rate * v
             } else {
                 DVec3::ZERO
             }
@@ -224,7 +252,8 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                 let x = positions[i];
                 let walls = self.wall_terms(x);
                 let drag = if no_slip { velocities[i] * (-self.mu * walls.drag / density[i]) } else { DVec3::ZERO };
-                internal[i] + walls.push * (pressure[i] / density[i]) + drag + self.params.external_acceleration(x)
+                let push = walls.push * self.params.wall_pressure_factor(pressure[i], density[i]);
+                internal[i] + push + drag + self.params.external_acceleration(x, velocities[i])
             })
             .collect();
         let internal_force = internal.iter().map(|&a| m * a).collect();
@@ -267,7 +296,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         let (xi, vi, rho_i, p_i) = (positions[i], velocities[i], density[i], pressure[i]);
         let viscous = self.mu > 0.0;
         let artificial = self.alpha_c0 > 0.0;
-        // Σ_j (p_i + p_j) / (2 ρ_j) ∇W, Σ_j v_ij / ρ_j L(r), Σ_j Π_ij ∇W.
+        // Σ_j (pair pressure weight) ∇W, Σ_j v_ij / ρ_j L(r), Σ_j Π_ij ∇W.
         let (mut pressure_sum, mut viscous_sum, mut artificial_sum) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
         let periodic = self.params.periodic_box();
         for &j in neighbours {
@@ -280,7 +309,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
             let rho_j = density[j];
             let grad = x_ij * (self.kernel.dw(r) / r);
             let v_ij = vi - velocities[j];
-            pressure_sum += grad * ((p_i + pressure[j]) / (2.0 * rho_j));
+            pressure_sum += grad * self.params.pair_pressure(p_i, rho_i, pressure[j], rho_j);
             if viscous {
                 viscous_sum += v_ij * (self.kernel.laplacian(r) / rho_j);
             }
@@ -290,7 +319,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         }
         let m = self.params.mass;
         // v_j − v_i = −v_ij, hence the sign of the viscous term.
-        -pressure_sum * (m / rho_i) - viscous_sum * (self.mu * m / rho_i) - artificial_sum * m
+        -pressure_sum * m - viscous_sum * (self.mu * m / rho_i) - artificial_sum * m
     }
 
     /// Monaghan's Π_ij: non-zero only for approaching pairs, where it acts as a bulk viscosity

@@ -125,21 +125,24 @@ fn pressure_laws_match_hand_computed_values() {
 
 #[test]
 fn compressed_pair_repels_with_the_symmetric_pressure_force() {
-    let mut p = params(KernelKind::WendlandC2);
-    let kernel = KernelKind::WendlandC2.with_support(p.h);
-    p.mass = 2.0 * RHO0 / kernel.w(0.0); // heavy enough that even a pair exceeds ρ0
-    let r = 0.3 * p.h;
-    let points = [DVec3::ZERO, DVec3::new(r, 0.0, 0.0)];
-    let eval = evaluate(&p, &points, &[DVec3::ZERO; 2]);
-    let rho = p.mass * (kernel.w(0.0) + kernel.w(r));
-    let pressure = p.pressure_at(rho);
-    assert!(pressure > 0.0, "the pair is compressed");
-    // a_0 = −(m/ρ) (2p)/(2ρ) W'(r) x̂_01, with x̂_01 = −x̂.
-    let expected = p.mass / rho * pressure / rho * kernel.dw(r);
-    assert_eq!(eval.density, vec![rho, rho]);
-    assert!(eval.acceleration[0].x < 0.0, "particle 0 is pushed away from particle 1");
-    assert!(relative_error(eval.acceleration[0].x, expected) < 1e-14);
-    assert_eq!(eval.acceleration[0], -eval.acceleration[1]);
+    let kernel = KernelKind::WendlandC2.with_support(params(KernelKind::WendlandC2).h);
+    let r = 0.3 * params(KernelKind::WendlandC2).h;
+    // a_0 = −m (2p/ρ²) W'(r) x̂_01 with x̂_01 = −x̂, for both pair forms at equal densities.
+    for law in [PressureLaw::Sesph { stiffness: 400.0 }, PressureLaw::Wcsph { sound_speed: 20.0 }] {
+        let mut p = params(KernelKind::WendlandC2);
+        p.pressure = law;
+        p.mass = 2.0 * RHO0 / kernel.w(0.0); // heavy enough that even a pair exceeds ρ0
+        let points = [DVec3::ZERO, DVec3::new(r, 0.0, 0.0)];
+        let eval = evaluate(&p, &points, &[DVec3::ZERO; 2]);
+        let rho = p.mass * (kernel.w(0.0) + kernel.w(r));
+        let pressure = p.pressure_at(rho);
+        assert!(pressure > 0.0, "the pair is compressed");
+        let expected = 2.0 * p.mass * pressure / (rho * rho) * kernel.dw(r);
+        assert_eq!(eval.density, vec![rho, rho]);
+        assert!(eval.acceleration[0].x < 0.0, "particle 0 is pushed away from particle 1");
+        assert!(relative_error(eval.acceleration[0].x, expected) < 1e-14, "{law:?}");
+        assert_eq!(eval.acceleration[0], -eval.acceleration[1]);
+    }
 }
 
 #[test]
@@ -180,13 +183,18 @@ fn force_fields_act_where_they_should() {
         ForceField::Point { center: DVec3::new(5.0, 0.0, 0.0), strength: 2.0, radius: 1.0 },
     ];
     // The region is inclusive: its corner is inside.
-    assert_eq!(p.external_acceleration(DVec3::ONE), DVec3::new(1.0, 0.0, -9.81));
-    assert_eq!(p.external_acceleration(DVec3::new(1.0 + 1e-9, 0.5, 0.5)), p.gravity);
+    assert_eq!(p.external_acceleration(DVec3::ONE, DVec3::ZERO), DVec3::new(1.0, 0.0, -9.81));
+    assert_eq!(p.external_acceleration(DVec3::new(1.0 + 1e-9, 0.5, 0.5), DVec3::ZERO), p.gravity);
     // Half-way to the rim the pull is half the strength, toward the centre.
-    let a = p.external_acceleration(DVec3::new(4.5, 0.0, 0.0));
+    let a = p.external_acceleration(DVec3::new(4.5, 0.0, 0.0), DVec3::ZERO);
     assert!((a - DVec3::new(1.0, 0.0, -9.81)).length() < 1e-15);
-    assert_eq!(p.external_acceleration(DVec3::new(5.0, 0.0, 0.0)), p.gravity);
-    assert_eq!(p.external_acceleration(DVec3::new(6.0, 0.0, 0.0)), p.gravity);
+    assert_eq!(p.external_acceleration(DVec3::new(5.0, 0.0, 0.0), DVec3::ZERO), p.gravity);
+    assert_eq!(p.external_acceleration(DVec3::new(6.0, 0.0, 0.0), DVec3::ZERO), p.gravity);
+    // A damping field opposes the velocity, in its region only.
+    p.fields = vec![ForceField::Damping { rate: 4.0, region: Some((DVec3::ZERO, DVec3::ONE)) }];
+    let v = DVec3::new(0.5, -1.0, 0.0);
+    assert_eq!(p.external_acceleration(DVec3::splat(0.5), v), p.gravity - 4.0 * v);
+    assert_eq!(p.external_acceleration(DVec3::splat(2.0), v), p.gravity);
 }
 
 #[test]
@@ -269,4 +277,33 @@ fn lone_particle_falls_freely() {
     // Symplectic Euler: x_n = x0 + g dt² n(n+1)/2.
     let n = steps as f64;
     assert!((state.positions[0] - (x0 + g * dt * dt * n * (n + 1.0) / 2.0)).length() < 1e-12);
+}
+
+#[test]
+fn both_pair_forms_give_the_full_pressure_gradient() {
+    // A linear pressure p = p0 + b y on a rest lattice: −m Σ_j w(p_i, p_j) ∇W_ij ≈ −(b/ρ0) ŷ at an
+    // interior particle for either solver (the seed's averaged pair would give half of it).
+    let (p0, b) = (2000.0, 5000.0);
+    for law in [PressureLaw::Sesph { stiffness: 400.0 }, PressureLaw::Wcsph { sound_speed: 20.0 }] {
+        let mut p = params(KernelKind::WendlandC2);
+        p.pressure = law;
+        let kernel = KernelKind::WendlandC2.with_support(p.h);
+        let points = lattice(9, SPACING, 0.0, 1);
+        let volume_sum: f64 = points.iter().map(|x| kernel.w(x.distance(points[364]))).sum();
+        let mass = RHO0 / volume_sum;
+        let centre = points[364]; // (4, 4, 4) of the 9³ lattice
+        let pressure = |x: DVec3| p0 + b * x.y;
+        let a: DVec3 = points
+            .iter()
+            .filter(|x| **x != centre)
+            .map(|&x| {
+                let x_ij = centre - x;
+                let r = x_ij.length();
+                let grad = x_ij * (kernel.dw(r) / r);
+                -grad * (mass * p.pair_pressure(pressure(centre), RHO0, pressure(x), RHO0))
+            })
+            .sum();
+        assert!(relative_error(-a.y, b / RHO0) < 0.05, "{law:?}: {} for {}", -a.y, b / RHO0);
+        assert!(a.x.abs() < 1e-9 && a.z.abs() < 1e-9);
+    }
 }

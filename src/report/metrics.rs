@@ -118,7 +118,7 @@ mod tests {
     #[test]
     fn convergence_order_is_the_log_log_slope() {
         // error = 3 n^−2 exactly
-        let n = [10.0, 20.0, 40.0];
+        let n: [f64; 3] = [10.0, 20.0, 40.0];
         let e: Vec<f64> = n.iter().map(|n| 3.0 * n.powf(-2.0)).collect();
         assert!((convergence_order(&n, &e).unwrap() - 2.0).abs() < 1e-12);
         // Growing error: a negative order. Unusable points are dropped.

@@ -88,7 +88,7 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
-    /// "wcsph" or, when the case runs several CFL numbers, "wcsph, CFL 0.4".
+    /// The series label and the resolution, e.g. "wcsph CFL 0.4 n=16".
     pub fn label(&self) -> String {
         format!("{} n={}", self.series_label(), self.resolution)
     }
@@ -100,6 +100,12 @@ impl RunRecord {
 
     pub fn error(&self) -> f64 {
         self.outcome.as_ref().map_or(f64::NAN, |m| m.error)
+    }
+
+    /// The value of the metric `name`; NaN when the run failed or has no such metric.
+    pub fn metric(&self, name: &str) -> f64 {
+        let metrics = self.outcome.as_ref().map(|m| m.metrics.as_slice()).unwrap_or_default();
+        metrics.iter().find(|m| m.name == name).map_or(f64::NAN, |m| m.value)
     }
 }
 
@@ -135,6 +141,18 @@ pub fn run_report(
         }
     }
     Ok(Report { adapter: ctx.describe(), mode, records, wall_seconds: start.elapsed().as_secs_f64() })
+}
+
+/// One run of the case `case_id` (its scene at `resolution` with `solver` and `cfl`), as the
+/// report would make it.
+pub fn run_single(ctx: &GpuContext, case_id: &str, solver: SolverKind, resolution: u32, cfl: f64) -> Result<RunRecord> {
+    let cases = cases::all();
+    let Some(case) = cases.iter().find(|c| c.id() == case_id) else {
+        anyhow::bail!("no validation case named `{case_id}`");
+    };
+    let base = cases::base_scene(case.as_ref())?;
+    let scene = cases::scene_for(case.as_ref(), &base, resolution, solver, cfl)?;
+    Ok(run_one(ctx, case.as_ref(), scene, solver, resolution, cfl))
 }
 
 fn run_one(

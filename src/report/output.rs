@@ -56,11 +56,6 @@ fn metric_names(records: &[&RunRecord]) -> Vec<String> {
     names
 }
 
-fn metric_value(record: &RunRecord, name: &str) -> f64 {
-    let metrics = record.outcome.as_ref().map(|m| m.metrics.as_slice()).unwrap_or_default();
-    metrics.iter().find(|m| m.name == name).map_or(f64::NAN, |m| m.value)
-}
-
 fn status(record: &RunRecord) -> String {
     match &record.outcome {
         Ok(_) => "ok".into(),
@@ -95,7 +90,7 @@ fn results_csv(records: &[RunRecord]) -> String {
             r.error()
         );
         for name in &names {
-            let value = metric_value(r, name);
+            let value = r.metric(name);
             let _ = if value.is_finite() { write!(out, ",{value:e}") } else { write!(out, ",") };
         }
         out.push('\n');
@@ -254,7 +249,7 @@ fn case_section(case: &dyn Case, records: &[&RunRecord], plots: &[PathBuf]) -> S
             cell(r.mass_error)
         );
         for name in &names {
-            let _ = write!(out, " {} |", cell(metric_value(r, name)));
+            let _ = write!(out, " {} |", cell(r.metric(name)));
         }
         out.push('\n');
     }

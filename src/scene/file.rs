@@ -189,6 +189,7 @@ struct RawField {
     center: Option<Vec3>,
     strength: Option<f64>,
     radius: Option<f64>,
+    rate: Option<f64>,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -196,6 +197,7 @@ struct RawField {
 enum RawFieldKind {
     Uniform,
     Point,
+    Damping,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq)]
@@ -359,6 +361,8 @@ impl Range {
 
 /// Bound on every acceleration component (m/s²): keeps dt from collapsing and f32 sane.
 const MAX_ACCELERATION: f64 = 1e4;
+/// Fastest drag of a damping field (1/s): explicit steps stay stable while dt < 2 / rate.
+const MAX_DAMPING_RATE: f64 = 1e3;
 
 fn unit_suffix(unit: &str) -> String {
     if unit.is_empty() {
@@ -621,27 +625,37 @@ impl Checker<'_> {
 
     fn field(&self, index: usize, raw: &RawField) -> Result<ForceField, SceneError> {
         let key = |name: &str| format!("forces.fields[{index}].{name}");
+        let region = || match (raw.region_min, raw.region_max) {
+            (None, None) => Ok(None),
+            (Some(min), Some(max)) => Ok(Some(self.ordered_box(&key("region_min"), &key("region_max"), min, max, "m")?)),
+            (Some(_), None) => Err(self.error(&key("region_max"), both_or_neither(&key("region_max")))),
+            (None, Some(_)) => Err(self.error(&key("region_min"), both_or_neither(&key("region_min")))),
+        };
         match raw.kind {
             RawFieldKind::Uniform => {
                 let reason = "kind = \"uniform\"";
                 self.forbid(&key("center"), &raw.center, reason, "kind = \"point\"")?;
                 self.forbid(&key("strength"), &raw.strength, reason, "kind = \"point\"")?;
                 self.forbid(&key("radius"), &raw.radius, reason, "kind = \"point\"")?;
+                self.forbid(&key("rate"), &raw.rate, reason, "kind = \"damping\"")?;
                 let acceleration = self.require(&key("acceleration"), raw.acceleration, reason)?;
                 let acceleration =
                     self.vec3(&key("acceleration"), acceleration, Range::Magnitude(MAX_ACCELERATION), "m/s^2")?;
-                let region = match (raw.region_min, raw.region_max) {
-                    (None, None) => None,
-                    (Some(min), Some(max)) => {
-                        Some(self.ordered_box(&key("region_min"), &key("region_max"), min, max, "m")?)
-                    }
-                    (Some(_), None) => return Err(self.error(&key("region_max"), both_or_neither(&key("region_max")))),
-                    (None, Some(_)) => return Err(self.error(&key("region_min"), both_or_neither(&key("region_min")))),
-                };
-                Ok(ForceField::Uniform { acceleration, region })
+                Ok(ForceField::Uniform { acceleration, region: region()? })
+            }
+            RawFieldKind::Damping => {
+                let reason = "kind = \"damping\"";
+                self.forbid(&key("acceleration"), &raw.acceleration, reason, "kind = \"uniform\"")?;
+                self.forbid(&key("center"), &raw.center, reason, "kind = \"point\"")?;
+                self.forbid(&key("strength"), &raw.strength, reason, "kind = \"point\"")?;
+                self.forbid(&key("radius"), &raw.radius, reason, "kind = \"point\"")?;
+                let rate = self.require(&key("rate"), raw.rate, reason)?;
+                let rate = self.number(&key("rate"), rate, Range::AboveUpTo(0.0, MAX_DAMPING_RATE), "1/s")?;
+                Ok(ForceField::Damping { rate, region: region()? })
             }
             RawFieldKind::Point => {
                 let reason = "kind = \"point\"";
+                self.forbid(&key("rate"), &raw.rate, reason, "kind = \"damping\"")?;
                 self.forbid(&key("acceleration"), &raw.acceleration, reason, "kind = \"uniform\"")?;
                 self.forbid(&key("region_min"), &raw.region_min, reason, "kind = \"uniform\"")?;
                 self.forbid(&key("region_max"), &raw.region_max, reason, "kind = \"uniform\"")?;

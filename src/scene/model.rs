@@ -142,6 +142,9 @@ pub enum ForceField {
     /// Radial acceleration toward `center` (negative strength pushes away) within `radius`,
     /// falling linearly to zero at the radius.
     Point { center: DVec3, strength: f64, radius: f64 },
+    /// Linear drag a = −rate v inside an axis-aligned region (everywhere when none is given): takes
+    /// the energy out of a start-up transient, so a scene can settle to its static state fast.
+    Damping { rate: f64, region: Option<(DVec3, DVec3)> },
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -9,6 +9,7 @@ use std::f64::consts::PI;
 pub use crate::scene::MAX_FORCE_FIELDS;
 const FIELD_UNIFORM: u32 = 0;
 const FIELD_POINT: u32 = 1;
+const FIELD_DAMPING: u32 = 2;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -127,20 +128,30 @@ fn vec3(v: glam::DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
 }
 
+/// (region min, region max with w = 1) of an optional region, w = 0 without one.
+fn region_gpu(region: &Option<(glam::DVec3, glam::DVec3)>) -> ([f32; 4], [f32; 4]) {
+    let (min, max, has_region) = match region {
+        Some((min, max)) => (vec3(*min), vec3(*max), 1.0),
+        None => ([0.0; 3], [0.0; 3], 0.0),
+    };
+    ([min[0], min[1], min[2], 0.0], [max[0], max[1], max[2], has_region])
+}
+
 fn field_gpu(field: &ForceField) -> ForceFieldGpu {
     match field {
         ForceField::Uniform { acceleration, region } => {
-            let (min, max, has_region) = match region {
-                Some((min, max)) => (vec3(*min), vec3(*max), 1.0),
-                None => ([0.0; 3], [0.0; 3], 0.0),
-            };
+            let (region_min, region_max) = region_gpu(region);
             ForceFieldGpu {
                 vector: [acceleration.x as f32, acceleration.y as f32, acceleration.z as f32, 0.0],
-                region_min: [min[0], min[1], min[2], 0.0],
-                region_max: [max[0], max[1], max[2], has_region],
+                region_min,
+                region_max,
                 kind: FIELD_UNIFORM,
                 _pad: [0; 3],
             }
+        }
+        ForceField::Damping { rate, region } => {
+            let (region_min, region_max) = region_gpu(region);
+            ForceFieldGpu { vector: [0.0, 0.0, 0.0, *rate as f32], region_min, region_max, kind: FIELD_DAMPING, _pad: [0; 3] }
         }
         ForceField::Point { center, strength, radius } => ForceFieldGpu {
             vector: [center.x as f32, center.y as f32, center.z as f32, *strength as f32],

@@ -85,7 +85,7 @@ impl Case for DamBreak {
 
     fn plan(&self, mode: Mode) -> Plan {
         match mode {
-            Mode::Quick => Plan { resolutions: &[10, 16, 24], cfls: &[0.4] },
+            Mode::Quick => Plan { resolutions: &[8, 12, 16], cfls: &[0.4] },
             Mode::Full => Plan { resolutions: &[24, 48, 96, 192], cfls: &[0.2, 0.4] },
         }
     }

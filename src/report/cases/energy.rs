@@ -70,8 +70,8 @@ impl Case for Energy {
 
     fn plan(&self, mode: Mode) -> Plan {
         match mode {
-            Mode::Quick => Plan { resolutions: &[10, 15, 20], cfls: &[0.4] },
-            Mode::Full => Plan { resolutions: &[20, 40, 80], cfls: &[0.2, 0.4] },
+            Mode::Quick => Plan { resolutions: &[8, 10, 12], cfls: &[0.2, 0.4] },
+            Mode::Full => Plan { resolutions: &[16, 32, 64], cfls: &[0.1, 0.2, 0.4] },
         }
     }
 

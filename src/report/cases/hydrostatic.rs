@@ -41,8 +41,9 @@ impl Case for Hydrostatic {
 
     fn plan(&self, mode: Mode) -> Plan {
         match mode {
-            Mode::Quick => Plan { resolutions: &[10, 20, 40], cfls: &[0.2, 0.4] },
-            Mode::Full => Plan { resolutions: &[20, 40, 80, 160], cfls: &[0.2, 0.4] },
+            Mode::Quick => Plan { resolutions: &[10, 16, 24], cfls: &[0.4] },
+            // The static answer does not depend on the time step.
+            Mode::Full => Plan { resolutions: &[20, 40, 80, 160], cfls: &[0.4] },
         }
     }
 
@@ -66,6 +67,20 @@ impl Case for Hydrostatic {
         let total_mass = mass * snapshot.position.len() as f64;
         let kinetic = snapshot.kinetic_energy(mass) / (total_mass * g * depth_scale);
         let error = relative_l2(&pressure, &exact);
+        // The same away from the walls (at least h from every wall face), where the walls'
+        // equilibrium bias does not reach.
+        let inner: Vec<usize> = below
+            .iter()
+            .copied()
+            .filter(|&i| {
+                let x = snapshot.position[i];
+                (0..3).all(|k| {
+                    scene.domain.periodic[k] || (x[k] - scene.domain.min[k] >= h && scene.domain.max[k] - x[k] >= h)
+                })
+            })
+            .collect();
+        let inner_exact: Vec<f64> = inner.iter().map(|&i| hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)).collect();
+        let inner_pressure: Vec<f64> = inner.iter().map(|&i| snapshot.pressure[i]).collect();
         let profile = (0..snapshot.position.len())
             .map(|i| ((top - snapshot.position[i].y) / depth_scale, snapshot.pressure[i] / (rho0 * g * depth_scale)))
             .collect();
@@ -74,6 +89,7 @@ impl Case for Hydrostatic {
             metrics: vec![
                 metric("pressure_l2", error),
                 metric("pressure_max_rel", max_relative(&pressure, &exact)),
+                metric("pressure_l2_interior", relative_l2(&inner_pressure, &inner_exact)),
                 metric("density_error_mean", density_error),
                 metric("kinetic_residual", kinetic),
             ],

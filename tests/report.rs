@@ -1,0 +1,88 @@
+//! The validation report: small runs of the cases whose errors must stay below bounds that the
+//! current code meets with a margin (so a regression in the physics fails here), and the command
+//! writing its table, CSV and plots. The metric functions themselves are unit-tested in
+//! src/report (metrics.rs, analytic.rs, refdata.rs, cases/energy.rs).
+
+mod common;
+
+use common::{tamshy, temp_dir};
+use tamshy::report::{run_single, RunRecord, SolverKind};
+
+fn run(case: &str, solver: SolverKind, resolution: u32) -> RunRecord {
+    let record = run_single(common::gpu(), case, solver, resolution, 0.4).unwrap_or_else(|e| panic!("{e:#}"));
+    if let Err(message) = &record.outcome {
+        panic!("{case} {} n={resolution} failed: {message}", solver.name());
+    }
+    eprintln!("{case} {} n={resolution}: error {:.4e}, {} steps", solver.name(), record.error(), record.steps);
+    assert_eq!(record.mass_error, 0.0, "{case}: particles lost or not finite");
+    record
+}
+
+#[test]
+fn a_coarse_hydrostatic_tank_settles_to_the_hydrostatic_pressure_away_from_the_walls() {
+    // Measured at n = 10 (both solvers): interior 9.3 %, all 53-54 %, kinetic residual 3e-5.
+    for solver in SolverKind::ALL {
+        let record = run("hydrostatic", solver, 10);
+        assert!(record.metric("pressure_l2_interior") < 0.15, "interior {}", record.metric("pressure_l2_interior"));
+        assert!(record.error() < 0.65, "pressure L2 {}", record.error());
+        assert!(record.metric("kinetic_residual") < 1e-3, "not settled: {}", record.metric("kinetic_residual"));
+    }
+}
+
+#[test]
+fn a_coarse_dam_break_front_follows_the_experiments() {
+    // Measured at n = 8: 6.8 % (SESPH) and 7.9 % (WCSPH) RMS against Martin & Moyce.
+    let record = run("dam_break", SolverKind::Wcsph, 8);
+    assert!(record.error() < 0.12, "front RMS {}", record.error());
+    assert!(record.metric("front_rel_rms_ko") < 0.12, "against Koshizuka & Oka {}", record.metric("front_rel_rms_ko"));
+    assert!(record.metric("height_rel_rms_mm") < 0.15, "column height {}", record.metric("height_rel_rms_mm"));
+}
+
+#[test]
+fn a_coarse_poiseuille_channel_converges_at_second_order() {
+    // Measured: 2.19 % at n = 8 and 0.98 % at n = 12 (order 2.0).
+    let coarse = run("poiseuille", SolverKind::Wcsph, 8);
+    let fine = run("poiseuille", SolverKind::Wcsph, 12);
+    assert!(coarse.error() < 0.03 && fine.error() < 0.015, "{} then {}", coarse.error(), fine.error());
+    let order = (coarse.error() / fine.error()).ln() / (12.0f64 / 8.0).ln();
+    assert!(order > 1.5, "order {order}");
+}
+
+#[test]
+fn momentum_is_conserved_where_no_external_force_acts() {
+    let record = run("momentum", SolverKind::Sesph, 12);
+    assert!(record.error() < 1e-6, "momentum drift {:e}", record.error());
+}
+
+#[test]
+fn the_report_command_writes_the_table_the_csv_and_the_plots() {
+    let out = temp_dir("report");
+    let output = tamshy(&["report", "--quick", "--case", "momentum", "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", common::stderr(&output));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("validation report (quick) on "), "{stdout}");
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(rows[0].starts_with("case,solver,resolution,cfl,particles,steps,wall_s,gpu_ms_per_step,mass_error,error,status"));
+    assert_eq!(rows.len(), 1 + 2 * 3, "two solvers at three resolutions:\n{csv}");
+    assert!(rows[1..].iter().all(|r| r.starts_with("momentum,") && r.contains("\"ok\"")), "{csv}");
+    let markdown = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for needle in ["## Targets", "## Momentum in a periodic box", "Convergence order", "![error_vs_time_momentum.png]"] {
+        assert!(markdown.contains(needle), "report.md lacks {needle:?}");
+    }
+    for plot in ["error_vs_time_momentum.png", "momentum_drift.png"] {
+        let file = std::fs::File::open(out.join(plot)).unwrap_or_else(|e| panic!("{plot}: {e}"));
+        let info = png::Decoder::new(std::io::BufReader::new(file)).read_info().unwrap_or_else(|e| panic!("{plot}: {e}"));
+        assert_eq!((info.info().width, info.info().height), (960, 640), "{plot}");
+    }
+}
+
+#[test]
+fn the_report_refuses_an_unknown_case_and_needs_an_output_directory() {
+    let out = temp_dir("report-none");
+    let output = tamshy(&["report", "--case", "no_such_case", "--out", out.to_str().unwrap()]);
+    common::assert_clean_failure(&output, &["no validation case matches `no_such_case`"]);
+    let output = tamshy(&["report"]);
+    assert!(!output.status.success());
+    assert!(common::stderr(&output).contains("--out"), "{}", common::stderr(&output));
+}
