@@ -63,16 +63,19 @@ fn the_report_command_writes_the_table_the_csv_and_the_plots() {
     assert!(stdout.contains("validation report (quick) on "), "{stdout}");
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
-    assert!(rows[0].starts_with("case,solver,resolution,cfl,particles,steps,wall_s,gpu_ms_per_step,mass_error,error,status"));
+    assert!(rows[0]
+        .starts_with("case,solver,resolution,cfl,particles,steps,wall_s,gpu_ms_per_step,mass_error,error,status"));
     assert_eq!(rows.len(), 1 + 2 * 3, "two solvers at three resolutions:\n{csv}");
     assert!(rows[1..].iter().all(|r| r.starts_with("momentum,") && r.contains("\"ok\"")), "{csv}");
     let markdown = std::fs::read_to_string(out.join("report.md")).unwrap();
-    for needle in ["## Targets", "## Momentum in a periodic box", "Convergence order", "![error_vs_time_momentum.png]"] {
+    for needle in ["## Targets", "## Momentum in a periodic box", "Convergence order", "![error_vs_time_momentum.png]"]
+    {
         assert!(markdown.contains(needle), "report.md lacks {needle:?}");
     }
     for plot in ["error_vs_time_momentum.png", "momentum_drift.png"] {
         let file = std::fs::File::open(out.join(plot)).unwrap_or_else(|e| panic!("{plot}: {e}"));
-        let info = png::Decoder::new(std::io::BufReader::new(file)).read_info().unwrap_or_else(|e| panic!("{plot}: {e}"));
+        let info =
+            png::Decoder::new(std::io::BufReader::new(file)).read_info().unwrap_or_else(|e| panic!("{plot}: {e}"));
         assert_eq!((info.info().width, info.info().height), (960, 640), "{plot}");
     }
 }

@@ -155,7 +155,8 @@ impl ReferenceParams {
 /// The acceleration one force field gives a particle at `x` moving at `v`.
 pub fn field_acceleration(field: &ForceField, x: DVec3, v: DVec3) -> DVec3 {
     // Regions are inclusive on both faces.
-    let inside = |region: Option<(DVec3, DVec3)>| region.is_none_or(|(min, max)| x.cmpge(min).all() && x.cmple(max).all());
+    let inside =
+        |region: Option<(DVec3, DVec3)>| region.is_none_or(|(min, max)| x.cmpge(min).all() && x.cmple(max).all());
     match *field {
         ForceField::Uniform { acceleration, region } => {
             if inside(region) {

@@ -55,11 +55,18 @@ mod tests {
         let flow = Poiseuille { width: 1e-3, viscosity: 1e-6, force: 2e-4 };
         assert!((flow.peak_speed() - 2.5e-5).abs() < 1e-18);
         let table = morris_poiseuille();
-        let (t, y, v) = (table.column("t_s").unwrap(), table.column("y_m").unwrap(), table.column("vx_poiseuille").unwrap());
+        let (t, y, v) =
+            (table.column("t_s").unwrap(), table.column("y_m").unwrap(), table.column("vx_poiseuille").unwrap());
         for k in 0..t.len() {
             let time = if t[k] >= 1e9 { f64::INFINITY } else { t[k] };
             let ours = flow.velocity(y[k], time);
-            assert!((ours - v[k]).abs() <= 1e-4 * flow.peak_speed(), "t = {}, y = {}: {ours:e} vs {:e}", t[k], y[k], v[k]);
+            assert!(
+                (ours - v[k]).abs() <= 1e-4 * flow.peak_speed(),
+                "t = {}, y = {}: {ours:e} vs {:e}",
+                t[k],
+                y[k],
+                v[k]
+            );
         }
         // At rest at t = 0 and on the walls.
         assert!(flow.velocity(0.5e-3, 0.0).abs() < 1e-9 * flow.peak_speed());

@@ -15,12 +15,7 @@ pub fn relative_l2(values: &[f64], exact: &[f64]) -> f64 {
 /// max |value − exact| / |exact|, over points whose exact value is non-zero. NaN for none.
 pub fn max_relative(values: &[f64], exact: &[f64]) -> f64 {
     assert_eq!(values.len(), exact.len(), "one exact value per value");
-    values
-        .iter()
-        .zip(exact)
-        .filter(|(_, e)| **e != 0.0)
-        .map(|(v, e)| ((v - e) / e).abs())
-        .fold(f64::NAN, f64::max)
+    values.iter().zip(exact).filter(|(_, e)| **e != 0.0).map(|(v, e)| ((v - e) / e).abs()).fold(f64::NAN, f64::max)
 }
 
 /// √(mean (value − reference)²).

@@ -197,7 +197,8 @@ fn run_one(
 
 /// The median of three profiled steps (they advance the state, so only after measuring).
 fn median_gpu_step(world: &crate::sim::World) -> Option<f64> {
-    let mut totals: Vec<f64> = (0..3).map(|_| world.profile_step().map(|t| t.total_seconds())).collect::<Option<_>>()?;
+    let mut totals: Vec<f64> =
+        (0..3).map(|_| world.profile_step().map(|t| t.total_seconds())).collect::<Option<_>>()?;
     totals.sort_by(f64::total_cmp);
     Some(totals[1])
 }

@@ -66,9 +66,8 @@ fn status(record: &RunRecord) -> String {
 fn results_csv(records: &[RunRecord]) -> String {
     let all: Vec<&RunRecord> = records.iter().collect();
     let names = metric_names(&all);
-    let mut out = String::from(
-        "case,solver,resolution,cfl,particles,steps,wall_s,gpu_ms_per_step,mass_error,error,status",
-    );
+    let mut out =
+        String::from("case,solver,resolution,cfl,particles,steps,wall_s,gpu_ms_per_step,mass_error,error,status");
     for name in &names {
         let _ = write!(out, ",{name}");
     }
@@ -176,7 +175,9 @@ fn targets(report: &Report) -> String {
             let resolution = case.plan(Mode::Quick).resolutions.last().copied();
             let cfl = case.plan(report.mode).cfls.last().copied();
             for solver in SolverKind::ALL {
-                let run = records.iter().find(|r| r.solver == solver && Some(r.resolution) == resolution && Some(r.cfl) == cfl);
+                let run = records
+                    .iter()
+                    .find(|r| r.solver == solver && Some(r.resolution) == resolution && Some(r.cfl) == cfl);
                 let (measured, met) = match run {
                     Some(r) if r.error().is_finite() => {
                         (format!("{} at n = {}", percent(r.error()), r.resolution), yes_no(r.error() <= target.bound))
@@ -188,8 +189,7 @@ fn targets(report: &Report) -> String {
             }
         }
         for label in series_labels(&records) {
-            let errors: Vec<f64> =
-                records.iter().filter(|r| r.series_label() == label).map(|r| r.error()).collect();
+            let errors: Vec<f64> = records.iter().filter(|r| r.series_label() == label).map(|r| r.error()).collect();
             let decreasing = errors.len() >= 2 && errors.windows(2).all(|w| w[1] < w[0]);
             let shown: Vec<String> = errors.iter().map(|&e| cell(e)).collect();
             let _ = writeln!(

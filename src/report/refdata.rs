@@ -46,8 +46,11 @@ macro_rules! embedded {
     ($name:ident, $file:literal, $doc:literal) => {
         #[doc = $doc]
         pub fn $name() -> Table {
-            Table::parse(include_str!(concat!("../../assets/refdata/", $file)), $file)
-                .expect(concat!("assets/refdata/", $file, " parses (checked by the tests)"))
+            Table::parse(include_str!(concat!("../../assets/refdata/", $file)), $file).expect(concat!(
+                "assets/refdata/",
+                $file,
+                " parses (checked by the tests)"
+            ))
         }
     };
 }

@@ -627,7 +627,9 @@ impl Checker<'_> {
         let key = |name: &str| format!("forces.fields[{index}].{name}");
         let region = || match (raw.region_min, raw.region_max) {
             (None, None) => Ok(None),
-            (Some(min), Some(max)) => Ok(Some(self.ordered_box(&key("region_min"), &key("region_max"), min, max, "m")?)),
+            (Some(min), Some(max)) => {
+                Ok(Some(self.ordered_box(&key("region_min"), &key("region_max"), min, max, "m")?))
+            }
             (Some(_), None) => Err(self.error(&key("region_max"), both_or_neither(&key("region_max")))),
             (None, Some(_)) => Err(self.error(&key("region_min"), both_or_neither(&key("region_min")))),
         };

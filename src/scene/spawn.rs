@@ -583,11 +583,13 @@ mod tests {
                 let factor = s.viscosity_calibration();
                 assert!((0.8..1.25).contains(&factor), "{kernel} {support}: calibration {factor}");
                 let particles = s.spawn();
-                let velocities: Vec<DVec3> = particles.positions.iter().map(|p| DVec3::new(p.y * p.y, 0.0, 0.0)).collect();
+                let velocities: Vec<DVec3> =
+                    particles.positions.iter().map(|p| DVec3::new(p.y * p.y, 0.0, 0.0)).collect();
                 let mut params = ReferenceParams::from_scene(&s, s.smoothing_length(), s.particle_mass());
                 params.gravity = DVec3::ZERO;
                 params.viscosity.artificial = 0.0;
-                let centre = particles.positions.iter().position(|p| (*p - DVec3::splat(0.15)).length() < 0.01).unwrap();
+                let centre =
+                    particles.positions.iter().position(|p| (*p - DVec3::splat(0.15)).length() < 0.01).unwrap();
                 let a = evaluate(&params, &particles.positions, &velocities).acceleration[centre];
                 assert!((a.x / 0.02 - 1.0).abs() < 1e-9, "{kernel} {support}: ν∇²v = {} for 0.02", a.x);
             }

@@ -151,7 +151,13 @@ fn field_gpu(field: &ForceField) -> ForceFieldGpu {
         }
         ForceField::Damping { rate, region } => {
             let (region_min, region_max) = region_gpu(region);
-            ForceFieldGpu { vector: [0.0, 0.0, 0.0, *rate as f32], region_min, region_max, kind: FIELD_DAMPING, _pad: [0; 3] }
+            ForceFieldGpu {
+                vector: [0.0, 0.0, 0.0, *rate as f32],
+                region_min,
+                region_max,
+                kind: FIELD_DAMPING,
+                _pad: [0; 3],
+            }
         }
         ForceField::Point { center, strength, radius } => ForceFieldGpu {
             vector: [center.x as f32, center.y as f32, center.z as f32, *strength as f32],

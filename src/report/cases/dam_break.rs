@@ -126,7 +126,10 @@ impl Case for DamBreak {
                 metric("front_rel_rms_ko", relative_rms(&z_ko, &z_ko_ref)),
                 metric("height_rel_rms_mm", relative_rms(&h_mm, &h_ref)),
             ],
-            curves: vec![Curve { name: "front".into(), points: front }, Curve { name: "height".into(), points: height }],
+            curves: vec![
+                Curve { name: "front".into(), points: front },
+                Curve { name: "height".into(), points: height },
+            ],
         })
     }
 

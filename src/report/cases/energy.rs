@@ -122,14 +122,20 @@ mod tests {
         for law in [PressureLaw::Sesph { stiffness: 400.0 }, PressureLaw::Wcsph { sound_speed: 20.0 }] {
             let pressure = |rho: f64| match law {
                 PressureLaw::Sesph { stiffness } => stiffness * (rho - rho0),
-                PressureLaw::Wcsph { sound_speed } => rho0 * sound_speed * sound_speed / 7.0 * ((rho / rho0).powi(7) - 1.0),
+                PressureLaw::Wcsph { sound_speed } => {
+                    rho0 * sound_speed * sound_speed / 7.0 * ((rho / rho0).powi(7) - 1.0)
+                }
             };
             assert_eq!(elastic_energy(law, false, rho0, rho0), 0.0);
             for rho in [980.0, 1010.0, 1050.0] {
                 let d = 1e-3;
-                let slope = (elastic_energy(law, false, rho0, rho + d) - elastic_energy(law, false, rho0, rho - d)) / (2.0 * d);
+                let slope =
+                    (elastic_energy(law, false, rho0, rho + d) - elastic_energy(law, false, rho0, rho - d)) / (2.0 * d);
                 let expected = pressure(rho) / (rho * rho);
-                assert!((slope - expected).abs() < 1e-6 * expected.abs().max(1e-3), "{law:?} at {rho}: {slope} vs {expected}");
+                assert!(
+                    (slope - expected).abs() < 1e-6 * expected.abs().max(1e-3),
+                    "{law:?} at {rho}: {slope} vs {expected}"
+                );
                 assert!(elastic_energy(law, false, rho0, rho) > 0.0, "stored energy is positive off rest");
             }
             assert_eq!(elastic_energy(law, true, rho0, 980.0), 0.0, "no tension, no energy below rho0");

@@ -59,7 +59,8 @@ impl Case for Hydrostatic {
         let top = surface(&scene);
         let depth_scale = top - scene.domain.min.y;
         let below: Vec<usize> = (0..snapshot.position.len()).filter(|&i| top - snapshot.position[i].y >= h).collect();
-        let exact: Vec<f64> = below.iter().map(|&i| hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)).collect();
+        let exact: Vec<f64> =
+            below.iter().map(|&i| hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)).collect();
         let pressure: Vec<f64> = below.iter().map(|&i| snapshot.pressure[i]).collect();
         let density_error =
             below.iter().map(|&i| (snapshot.density[i] / rho0 - 1.0).abs()).sum::<f64>() / below.len().max(1) as f64;
@@ -79,7 +80,8 @@ impl Case for Hydrostatic {
                 })
             })
             .collect();
-        let inner_exact: Vec<f64> = inner.iter().map(|&i| hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)).collect();
+        let inner_exact: Vec<f64> =
+            inner.iter().map(|&i| hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)).collect();
         let inner_pressure: Vec<f64> = inner.iter().map(|&i| snapshot.pressure[i]).collect();
         let profile = (0..snapshot.position.len())
             .map(|i| ((top - snapshot.position[i].y) / depth_scale, snapshot.pressure[i] / (rho0 * g * depth_scale)))
