@@ -4,8 +4,8 @@
 //                                   gives grad p / 2, since sum_j m/rho_j grad W_ij ~ 0: the fluid
 //                                   would settle at twice the hydrostatic pressure
 //   pressure, EOS_TAIT (WCSPH, Becker & Teschner 2007): a_i -= sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij,
-//                                   the variational form: it conserves energy, where the seed's
-//                                   form slowly heats a tank at rest
+//                                   the variational form (the gradient of sum_k m e(rho_k)), which
+//                                   with the walls' push below conserves energy
 //   VISCOSITY_LAPLACIAN (eq. 6):    a_i += (mu/rho_i) sum_j m (v_j - v_i) / rho_j L(r_ij)
 //   VISCOSITY_ARTIFICIAL (Monaghan): a_i -= sum_j m Pi_ij grad W_ij, Pi_ij for approaching pairs
 //   walls (walls.wgsl):             a_i += (p_i rho0 / rho_i^2) sum_walls Gamma(d) n, the
