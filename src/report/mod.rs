@@ -202,3 +202,39 @@ fn median_gpu_step(world: &crate::sim::World) -> Option<f64> {
     totals.sort_by(f64::total_cmp);
     Some(totals[1])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_planned_run_has_a_valid_scene() {
+        // Both plans, so a resolution the scene checks would refuse (too many cells, a period
+        // under 2h) is caught here rather than on the GPU machine `--full` is meant for.
+        for case in cases::all() {
+            let base = cases::base_scene(case.as_ref()).unwrap_or_else(|e| panic!("{}: {e:#}", case.id()));
+            for mode in [Mode::Quick, Mode::Full] {
+                let plan = case.plan(mode);
+                assert!(plan.resolutions.len() >= 3, "{}: at least three resolutions", case.id());
+                for &n in plan.resolutions {
+                    for solver in SolverKind::ALL {
+                        let scene = cases::scene_for(case.as_ref(), &base, n, solver, plan.cfls[0])
+                            .unwrap_or_else(|e| panic!("{} n = {n}: {e:#}", case.id()));
+                        assert!((scene.fluid.spacing * n as f64 - case.length(&base)).abs() < 1e-12);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn solvers_share_the_scene_sound_speed() {
+        let mut scene = cases::base_scene(cases::all()[0].as_ref()).unwrap();
+        let c0 = scene.sound_speed();
+        SolverKind::Sesph.apply(&mut scene);
+        assert_eq!(scene.solver.pressure, PressureLaw::Sesph { stiffness: c0 * c0 });
+        assert!((scene.sound_speed() - c0).abs() < 1e-12);
+        SolverKind::Wcsph.apply(&mut scene);
+        assert_eq!(scene.solver.pressure, PressureLaw::Wcsph { sound_speed: c0 });
+    }
+}
