@@ -14,7 +14,7 @@
 const STAT_COUNT: u32 = 7u;
 const LARGEST: f32 = 3.0e38;
 
-var<workgroup> sums: array<array<f32, 7>, 256>;
+var<workgroup> sums: array<array<f32, 7>, WORKGROUP_SIZE>;
 
 fn particle_statistics(i: u32) -> array<f32, 7> {
     var s = array<f32, 7>(0.0, 0.0, 0.0, -LARGEST, 0.0, 0.0, 0.0);
