@@ -579,3 +579,12 @@ impl World {
         }
     }
 }
+
+/// A World's submitted steps finish before it goes. wgpu would keep the buffers alive for them
+/// anyway; the wait is for the process: a test binary that exits with lavapipe still executing a
+/// dropped World's work crashed in the driver's exit handlers (SIGSEGV after all tests passed).
+impl Drop for World {
+    fn drop(&mut self) {
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+}

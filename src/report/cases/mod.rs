@@ -127,11 +127,20 @@ fn respaced(base: &Scene, spacing: f64) -> Result<Scene> {
             }
         }
         scene.domain.max[axis] = new_max;
-        if layers * spacing <= 2.0 * base.solver.support * spacing {
-            bail!("{}: the periodic axis {axis} has {layers} layers, too few for a period over 2h", base.name);
-        }
     }
     scene.fluid.spacing = spacing;
+    let h = scene.smoothing_length();
+    for axis in (0..3).filter(|&axis| scene.domain.periodic[axis]) {
+        let period = scene.domain.size()[axis];
+        if period <= 2.0 * h {
+            let name = ["x", "y", "z"][axis];
+            bail!(
+                "{}: at spacing {spacing} m the periodic {name} axis ({period} m) is not over 2h = {} m",
+                base.name,
+                2.0 * h
+            );
+        }
+    }
     Ok(scene)
 }
 
