@@ -4,7 +4,7 @@
 // h^2 Lambda, 0]). A periodic axis has no walls.
 //   missing: 1 - prod_axes (1 - Phi_axis)                (density += rho0 * this)
 //   push:    Gamma_axis n scaled by the other axes' (1 - Phi)
-//                                                        (1/m, into the box; acceleration += p/rho * this)
+//                                                        (1/m, into the box; acceleration += p rho0/rho^2 * this)
 //   drag:    sum_axes Lambda_axis scaled by the other axes' (1 - Phi)
 //                                                        (1/m^2; no-slip: acceleration -= mu/rho v * this)
 

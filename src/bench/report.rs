@@ -243,7 +243,7 @@ fn reference_text(report: &SuiteReport) -> String {
 }
 
 /// Quotes a CSV field that holds a comma, quote or line break.
-fn csv_field(text: &str) -> String {
+pub fn csv_field(text: &str) -> String {
     if text.contains([',', '"', '\n']) {
         format!("\"{}\"", text.replace('"', "\"\""))
     } else {

@@ -28,7 +28,8 @@ mod neighbours;
 #[cfg(test)]
 mod tests;
 
-pub use neighbours::{NeighbourList, PeriodicBox, BRUTE_FORCE_BELOW};
+pub use crate::boundary::PeriodicBox;
+pub use neighbours::{NeighbourList, BRUTE_FORCE_BELOW};
 
 use crate::boundary::{WallTable, WallTerms};
 use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};

@@ -5,6 +5,7 @@
 //! Both searches return each particle's neighbours in ascending index order, so the sums built on
 //! them are evaluated in the same order — and give bit-identical results — whichever was used.
 
+use crate::boundary::PeriodicBox;
 use glam::DVec3;
 
 /// Below this many particles the O(N²) search is cheaper than building a grid.
@@ -108,54 +109,6 @@ impl NeighbourList {
             offsets.push(indices.len());
         }
         Self { offsets, indices }
-    }
-}
-
-/// The domain box with some axes periodic: what leaves through one face of such an axis enters
-/// through the other, and distances along it are to the nearest image.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PeriodicBox {
-    pub min: DVec3,
-    pub size: DVec3,
-    pub axes: [bool; 3],
-}
-
-impl PeriodicBox {
-    /// x_a − x_b to the nearest image of b.
-    pub fn separation(&self, a: DVec3, b: DVec3) -> DVec3 {
-        let mut d = a - b;
-        for axis in (0..3).filter(|&axis| self.axes[axis]) {
-            d[axis] -= self.size[axis] * (d[axis] / self.size[axis]).round();
-        }
-        d
-    }
-
-    /// `x` brought back into the box along the periodic axes.
-    pub fn wrap(&self, mut x: DVec3) -> DVec3 {
-        for axis in (0..3).filter(|&axis| self.axes[axis]) {
-            x[axis] -= self.size[axis] * ((x[axis] - self.min[axis]) / self.size[axis]).floor();
-        }
-        x
-    }
-
-    /// The shifts to the images of `x` that lie within `h` of the box (x itself excluded).
-    fn image_shifts(&self, x: DVec3, h: f64) -> Vec<DVec3> {
-        let mut shifts = vec![DVec3::ZERO];
-        for axis in (0..3).filter(|&axis| self.axes[axis]) {
-            let mut step = DVec3::ZERO;
-            if x[axis] - self.min[axis] < h {
-                step[axis] = self.size[axis];
-            } else if self.min[axis] + self.size[axis] - x[axis] < h {
-                step[axis] = -self.size[axis];
-            } else {
-                continue;
-            }
-            let count = shifts.len();
-            shifts.extend_from_within(..count);
-            shifts[count..].iter_mut().for_each(|shift| *shift += step);
-        }
-        shifts.remove(0);
-        shifts
     }
 }
 

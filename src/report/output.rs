@@ -5,6 +5,7 @@ use super::cases::{self, Case};
 use super::metrics::convergence_order;
 use super::plot::{draw_png, Axis, Chart, Marker, Scale, Series};
 use super::{Mode, Report, RunRecord, SolverKind, PLOT_SIZE};
+use crate::bench::report::csv_field;
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -74,10 +75,10 @@ fn results_csv(records: &[RunRecord]) -> String {
     out.push('\n');
     for r in records {
         let gpu = r.gpu_step_seconds.map_or(String::new(), |s| format!("{:.6}", 1e3 * s));
-        let status = status(r).replace(['"', '\n'], " ");
+        let status = csv_field(&status(r));
         let _ = write!(
             out,
-            "{},{},{},{},{},{},{:.3},{gpu},{:e},{:e},\"{status}\"",
+            "{},{},{},{},{},{},{:.3},{gpu},{:e},{:e},{status}",
             r.case,
             r.solver.name(),
             r.resolution,

@@ -470,7 +470,6 @@ impl Checker<'_> {
             limits: self.limits(&raw.limits.unwrap_or_default())?,
         };
         self.blocks_inside_domain(&scene)?;
-        self.periodic_axes_usable(&scene)?;
         self.no_slip_has_viscosity(&scene)?;
         self.fixed_dt_within_cfl(&scene)?;
         Ok(scene)
@@ -754,54 +753,6 @@ impl Checker<'_> {
         Ok(())
     }
 
-    /// A periodic axis needs the dense grid (whose cells it wraps) and a period longer than 2h, so
-    /// that a particle meets at most one image of each neighbour; a block filling the period must
-    /// hold a whole number of lattice layers, or the lattice would have a seam where it wraps.
-    fn periodic_axes_usable(&self, scene: &Scene) -> Result<(), SceneError> {
-        let domain = &scene.domain;
-        if !domain.has_periodic_axis() {
-            return Ok(());
-        }
-        if domain.grid != GridKind::Dense {
-            return Err(self.error(
-                "domain.periodic",
-                "periodic axes need grid = \"dense\" (the hashed grid cannot wrap its cells)",
-            ));
-        }
-        let (h, spacing) = (scene.smoothing_length(), scene.fluid.spacing);
-        let size = domain.size();
-        for axis in (0..3).filter(|&axis| domain.periodic[axis]) {
-            let name = ["x", "y", "z"][axis];
-            if size[axis] <= 2.0 * h {
-                return Err(self.error(
-                    "domain.periodic",
-                    format!(
-                        "the periodic {name} axis is {} m long, which must be more than 2h = {} m \
-                         (h = solver.support * fluid.spacing): widen the domain or make the axis a wall",
-                        size[axis],
-                        2.0 * h
-                    ),
-                ));
-            }
-            let layers = size[axis] / spacing;
-            let fills = scene.fluid.blocks.iter().any(|block| {
-                let (bmin, bmax) = block.shape.bounding_box();
-                bmin[axis] <= domain.min[axis] + 1e-9 * size[axis] && bmax[axis] >= domain.max[axis] - 1e-9 * size[axis]
-            });
-            if fills && (layers - layers.round()).abs() > 1e-6 * layers {
-                return Err(self.error(
-                    "domain.periodic",
-                    format!(
-                        "the periodic {name} axis is {} m long, {layers:.4} times fluid.spacing = {spacing} m: a \
-                         block fills it, so its length must be a whole number of spacings",
-                        size[axis]
-                    ),
-                ));
-            }
-        }
-        Ok(())
-    }
-
     /// No-slip walls act through the Laplacian viscosity; without one they would do nothing.
     fn no_slip_has_viscosity(&self, scene: &Scene) -> Result<(), SceneError> {
         if scene.domain.no_slip && scene.viscosity.kinematic <= 0.0 {
@@ -875,7 +826,8 @@ impl Shape {
 
 impl Scene {
     /// The checks that depend on the spawn as a whole: at least one particle, at most
-    /// [`MAX_PARTICLES`], and a dense grid of at most [`MAX_DENSE_CELLS`] cells. Shared by
+    /// [`MAX_PARTICLES`], a dense grid of at most [`MAX_DENSE_CELLS`] cells, and periodic axes
+    /// the grid can wrap (more than 2h, no seam). Shared by
     /// loading and [`Scene::with_particle_count`]; `file` names the scene in errors.
     pub(crate) fn check_spawn(&self, file: &str) -> Result<(), SceneError> {
         let spacing = self.fluid.spacing;
@@ -898,7 +850,45 @@ impl Scene {
                 ),
             ));
         }
-        self.check_dense_grid(file)
+        self.check_dense_grid(file)?;
+        self.check_periodic_axes(file)
+    }
+
+    /// A periodic axis needs the dense grid (whose cells it wraps) and a period longer than 2h, so
+    /// that a particle meets at most one image of each neighbour; a block filling the period must
+    /// hold a whole number of lattice layers, or the lattice would have a seam where it wraps.
+    fn check_periodic_axes(&self, file: &str) -> Result<(), SceneError> {
+        let domain = &self.domain;
+        let error = |message: String| SceneError::new(file, Some("domain.periodic"), message);
+        if !domain.has_periodic_axis() {
+            return Ok(());
+        }
+        if domain.grid != GridKind::Dense {
+            return Err(error("periodic axes need grid = \"dense\" (the hashed grid cannot wrap its cells)".into()));
+        }
+        let (h, spacing) = (self.smoothing_length(), self.fluid.spacing);
+        let size = domain.size();
+        for axis in (0..3).filter(|&axis| domain.periodic[axis]) {
+            let name = ["x", "y", "z"][axis];
+            if size[axis] <= 2.0 * h {
+                return Err(error(format!(
+                    "the periodic {name} axis is {} m long, which must be more than 2h = {} m \
+                     (h = solver.support * fluid.spacing): widen the domain or make the axis a wall",
+                    size[axis],
+                    2.0 * h
+                )));
+            }
+            let layers = size[axis] / spacing;
+            let fills = self.fluid.blocks.iter().any(|block| domain.is_filled_by(&block.shape, axis));
+            if fills && (layers - layers.round()).abs() > 1e-6 * layers {
+                return Err(error(format!(
+                    "the periodic {name} axis is {} m long, {layers:.4} times fluid.spacing = {spacing} m: a \
+                     block fills it, so its length must be a whole number of spacings",
+                    size[axis]
+                )));
+            }
+        }
+        Ok(())
     }
 
     fn check_dense_grid(&self, file: &str) -> Result<(), SceneError> {

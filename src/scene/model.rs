@@ -1,6 +1,7 @@
 //! The validated scene: what the simulation is built from. Parsing and validation live in
 //! `file.rs`; every value here has already been checked against its allowed range.
 
+use crate::boundary::PeriodicBox;
 use crate::kernel::KernelKind;
 use glam::DVec3;
 
@@ -50,17 +51,23 @@ impl Domain {
         self.max - self.min
     }
 
+    /// The box with its periodic axes.
+    pub fn periodic_box(&self) -> PeriodicBox {
+        PeriodicBox { min: self.min, size: self.size(), axes: self.periodic }
+    }
+
     /// `x` moved into the box: wrapped along periodic axes, clamped onto the walls otherwise.
-    pub fn bring_inside(&self, mut x: DVec3) -> DVec3 {
-        let size = self.size();
-        for axis in 0..3 {
-            x[axis] = if self.periodic[axis] {
-                x[axis] - size[axis] * ((x[axis] - self.min[axis]) / size[axis]).floor()
-            } else {
-                x[axis].clamp(self.min[axis], self.max[axis])
-            };
-        }
-        x
+    pub fn bring_inside(&self, x: DVec3) -> DVec3 {
+        let wrapped = self.periodic_box().wrap(x);
+        let clamped = wrapped.clamp(self.min, self.max);
+        DVec3::select(glam::BVec3::from(self.periodic), wrapped, clamped)
+    }
+
+    /// Whether `shape` spans the box along `axis` (to rounding of hand-written corners).
+    pub fn is_filled_by(&self, shape: &Shape, axis: usize) -> bool {
+        let (min, max) = shape.bounding_box();
+        let tolerance = 1e-9 * self.size()[axis];
+        min[axis] <= self.min[axis] + tolerance && max[axis] >= self.max[axis] - tolerance
     }
 
     /// Whether any axis is periodic.

@@ -240,8 +240,25 @@ impl Scene {
         search.best_spacing
     }
 
-    fn with_spacing(&self, spacing: f64) -> Scene {
+    /// A copy with the particle spacing `spacing` (h scales with it). A periodic axis that a block
+    /// fills keeps its number of lattice layers: its length, and those blocks, scale with the
+    /// spacing, so the lattice still wraps without a seam. Every other length stays as it is.
+    pub(crate) fn with_spacing(&self, spacing: f64) -> Scene {
         let mut scene = self.clone();
+        let domain = &self.domain;
+        for axis in (0..3).filter(|&axis| domain.periodic[axis]) {
+            if !self.fluid.blocks.iter().any(|block| domain.is_filled_by(&block.shape, axis)) {
+                continue;
+            }
+            let layers = (domain.size()[axis] / self.fluid.spacing).round();
+            let new_max = domain.min[axis] + layers * spacing;
+            for (block, original) in scene.fluid.blocks.iter_mut().zip(&self.fluid.blocks) {
+                if let (true, Shape::Box { max, .. }) = (domain.is_filled_by(&original.shape, axis), &mut block.shape) {
+                    max[axis] = new_max;
+                }
+            }
+            scene.domain.max[axis] = new_max;
+        }
         scene.fluid.spacing = spacing;
         scene
     }

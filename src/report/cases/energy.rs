@@ -31,11 +31,13 @@ pub fn elastic_energy(law: PressureLaw, clamped: bool, rest_density: f64, densit
     }
 }
 
+/// Σ m |g| (y − y_min): the gravitational energy above the floor.
+fn potential_energy(scene: &Scene, snapshot: &Snapshot, mass: f64) -> f64 {
+    -mass * snapshot.position.iter().map(|x| scene.forces.gravity.dot(*x - scene.domain.min)).sum::<f64>()
+}
+
 /// Σ m (v²/2 + |g| (y − y_min) + e(ρ)).
-fn total_energy(scene: &Scene, snapshot: &Snapshot) -> f64 {
-    let mass = scene.particle_mass();
-    let g = scene.forces.gravity;
-    let potential: f64 = snapshot.position.iter().map(|x| -g.dot(*x - scene.domain.min)).sum();
+fn total_energy(scene: &Scene, snapshot: &Snapshot, mass: f64) -> f64 {
     let elastic: f64 = snapshot
         .density
         .iter()
@@ -43,7 +45,7 @@ fn total_energy(scene: &Scene, snapshot: &Snapshot) -> f64 {
             elastic_energy(scene.solver.pressure, scene.solver.clamp_negative_pressure, scene.fluid.rest_density, rho)
         })
         .sum();
-    snapshot.kinetic_energy(mass) + mass * (potential + elastic)
+    snapshot.kinetic_energy(mass) + potential_energy(scene, snapshot, mass) + mass * elastic
 }
 
 impl Case for Energy {
@@ -82,15 +84,15 @@ impl Case for Energy {
 
     fn measure(&self, run: &mut Run) -> Result<Measurement> {
         let scene = run.scene().clone();
+        let mass = scene.particle_mass();
         let start = run.snapshot();
-        let initial = total_energy(&scene, &start);
-        let potential = -scene.particle_mass()
-            * start.position.iter().map(|x| scene.forces.gravity.dot(*x - scene.domain.min)).sum::<f64>();
+        let initial = total_energy(&scene, &start, mass);
+        let potential = potential_energy(&scene, &start, mass);
         let mut drift = vec![(0.0, 0.0)];
         for k in 1..=SAMPLES {
             let t = scene.end_time * k as f64 / SAMPLES as f64;
             run.advance_to(t)?;
-            drift.push((t, (total_energy(&scene, &run.snapshot()) - initial) / potential));
+            drift.push((t, (total_energy(&scene, &run.snapshot(), mass) - initial) / potential));
         }
         let error = drift.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
         let end = drift.last().map_or(f64::NAN, |p| p.1);

@@ -58,10 +58,15 @@ impl Case for Hydrostatic {
         let (rho0, g, h) = (scene.fluid.rest_density, -scene.forces.gravity.y, scene.smoothing_length());
         let top = surface(&scene);
         let depth_scale = top - scene.domain.min.y;
+        // (simulated, exact) pressures of the particles `indices`.
+        let pressures = |indices: &[usize]| -> (Vec<f64>, Vec<f64>) {
+            indices
+                .iter()
+                .map(|&i| (snapshot.pressure[i], hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)))
+                .unzip()
+        };
         let below: Vec<usize> = (0..snapshot.position.len()).filter(|&i| top - snapshot.position[i].y >= h).collect();
-        let exact: Vec<f64> =
-            below.iter().map(|&i| hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)).collect();
-        let pressure: Vec<f64> = below.iter().map(|&i| snapshot.pressure[i]).collect();
+        let (pressure, exact) = pressures(&below);
         let density_error =
             below.iter().map(|&i| (snapshot.density[i] / rho0 - 1.0).abs()).sum::<f64>() / below.len().max(1) as f64;
         let mass = scene.particle_mass();
@@ -80,9 +85,7 @@ impl Case for Hydrostatic {
                 })
             })
             .collect();
-        let inner_exact: Vec<f64> =
-            inner.iter().map(|&i| hydrostatic_pressure(rho0, g, top, snapshot.position[i].y)).collect();
-        let inner_pressure: Vec<f64> = inner.iter().map(|&i| snapshot.pressure[i]).collect();
+        let (inner_pressure, inner_exact) = pressures(&inner);
         let profile = (0..snapshot.position.len())
             .map(|i| ((top - snapshot.position[i].y) / depth_scale, snapshot.pressure[i] / (rho0 * g * depth_scale)))
             .collect();

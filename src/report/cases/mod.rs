@@ -11,8 +11,8 @@ use super::plot::{draw_png, Axis, Chart, Marker, Scale, Series};
 use super::run::Run;
 use super::{Mode, RunRecord, SolverKind};
 use crate::cli::resolve_scene;
-use crate::scene::{Scene, Shape};
-use anyhow::{bail, Result};
+use crate::scene::Scene;
+use anyhow::Result;
 use std::path::{Path, PathBuf};
 
 /// The resolutions and time-step factors a case runs at.
@@ -97,50 +97,10 @@ pub fn base_scene(case: &dyn Case) -> Result<Scene> {
 /// The base scene at `resolution` (spacing = length / resolution), with `solver` at the scene's
 /// sound speed and the CFL number `cfl`.
 pub fn scene_for(case: &dyn Case, base: &Scene, resolution: u32, solver: SolverKind, cfl: f64) -> Result<Scene> {
-    let mut scene = respaced(base, case.length(base) / resolution as f64)?;
+    let mut scene = base.with_spacing(case.length(base) / resolution as f64);
     solver.apply(&mut scene);
     scene.time.cfl = cfl;
     scene.check_spawn(&format!("validation/{}.toml", case.id()))?;
-    Ok(scene)
-}
-
-/// `base` with the particle spacing `spacing`. A periodic axis that a block fills keeps its
-/// number of lattice layers (its length scales with the spacing), so the lattice still wraps
-/// without a seam; every other length stays as it is.
-fn respaced(base: &Scene, spacing: f64) -> Result<Scene> {
-    let mut scene = base.clone();
-    let size = base.domain.size();
-    for axis in (0..3).filter(|&axis| base.domain.periodic[axis]) {
-        let tolerance = 1e-9 * size[axis];
-        let fills = |shape: &Shape| {
-            let (min, max) = shape.bounding_box();
-            min[axis] <= base.domain.min[axis] + tolerance && max[axis] >= base.domain.max[axis] - tolerance
-        };
-        if !base.fluid.blocks.iter().any(|block| fills(&block.shape)) {
-            continue;
-        }
-        let layers = (size[axis] / base.fluid.spacing).round();
-        let new_max = base.domain.min[axis] + layers * spacing;
-        for block in scene.fluid.blocks.iter_mut().filter(|block| fills(&block.shape)) {
-            if let Shape::Box { max, .. } = &mut block.shape {
-                max[axis] = new_max;
-            }
-        }
-        scene.domain.max[axis] = new_max;
-    }
-    scene.fluid.spacing = spacing;
-    let h = scene.smoothing_length();
-    for axis in (0..3).filter(|&axis| scene.domain.periodic[axis]) {
-        let period = scene.domain.size()[axis];
-        if period <= 2.0 * h {
-            let name = ["x", "y", "z"][axis];
-            bail!(
-                "{}: at spacing {spacing} m the periodic {name} axis ({period} m) is not over 2h = {} m",
-                base.name,
-                2.0 * h
-            );
-        }
-    }
     Ok(scene)
 }
 
