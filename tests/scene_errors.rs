@@ -201,6 +201,17 @@ fn damping_fields_need_a_rate_in_range_and_no_other_field_keys() {
 }
 
 #[test]
+fn respacing_keeps_the_layers_of_a_filled_periodic_axis() {
+    // The Poiseuille channel: 8 x 20 x 6 layers, periodic in x and z, walls in y.
+    let channel = Scene::load(&scenes_dir().join("validation/poiseuille.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let respaced = channel.with_particle_count(3000).unwrap_or_else(|e| panic!("{e}"));
+    let layers = respaced.domain.size() / respaced.fluid.spacing;
+    assert!((layers.x - 8.0).abs() < 1e-9 && (layers.z - 6.0).abs() < 1e-9, "{layers}");
+    assert_eq!(respaced.domain.size().y, channel.domain.size().y, "the wall axis keeps its length");
+    assert_eq!(respaced.spawn().positions.len(), respaced.particle_count());
+}
+
+#[test]
 fn no_slip_walls_need_viscosity() {
     let e = error_of(&edited("restitution = 0.0", "no_slip = true"));
     assert_error(&e, "domain.no_slip", &["viscosity.kinematic > 0"]);
