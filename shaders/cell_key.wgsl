@@ -1,12 +1,11 @@
 // Grid hashing: the cell key of every particle, the sort key of the counting sort.
 // in:  params, position (current order)
-// out: sort_key[i] = key of the cell holding particle i, sort_value[i] = i
+// out: sort_key[i] = key of the cell holding particle i
 // Composed after common and grid.
 
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> position: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> sort_key: array<u32>;
-@group(0) @binding(3) var<storage, read_write> sort_value: array<u32>;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -16,5 +15,4 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         return;
     }
     sort_key[i] = cell_key(cell_of(position[i].xyz));
-    sort_value[i] = i;
 }

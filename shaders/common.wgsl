@@ -130,12 +130,12 @@ fn is_finite3(v: vec3<f32>) -> bool {
     return is_finite(v.x) && is_finite(v.y) && is_finite(v.z);
 }
 
-// One digit pass of the counting sort (radix_histogram, radix_scatter).
+// The counting sort by cell (sort_count, sort_place).
 struct SortConfig {
     n: u32,
-    shift: u32,
-    num_blocks: u32,
-    _pad: u32,
+    key_count: u32,
+    _pad0: u32,
+    _pad1: u32,
 }
 
 // One level of the prefix scan.

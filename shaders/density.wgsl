@@ -5,18 +5,17 @@
 //   otherwise: p = k (rho - rho0)           (the seed's SESPH law)
 //   CLAMP_NEGATIVE_PRESSURE: p = max(p, 0)  (no tensile attraction at the free surface)
 // A non-finite position, density or pressure is recorded as the run's fault (guards.wgsl).
-// in:  params, sorted_position, sorted_key, cell_start, wall_table
+// in:  params, sorted_position, cell_start, wall_table
 // out: density, pressure (sorted order); state.max_density_error_bits (atomicMax of the
 //      non-negative compression's f32 bits), state.fault
 
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> sorted_position: array<vec4<f32>>;
-@group(0) @binding(2) var<storage, read> sorted_key: array<u32>;
-@group(0) @binding(3) var<storage, read> cell_start: array<u32>;
-@group(0) @binding(4) var<storage, read_write> density: array<f32>;
-@group(0) @binding(5) var<storage, read_write> pressure: array<f32>;
-@group(0) @binding(6) var<storage, read> wall_table: array<vec4<f32>>;
-@group(0) @binding(7) var<storage, read_write> state: StepState;
+@group(0) @binding(2) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(3) var<storage, read_write> density: array<f32>;
+@group(0) @binding(4) var<storage, read_write> pressure: array<f32>;
+@group(0) @binding(5) var<storage, read> wall_table: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> state: StepState;
 
 var<private> kernel_sum: f32;
 var<workgroup> workgroup_max_density_error: atomic<u32>;

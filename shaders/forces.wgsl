@@ -15,7 +15,7 @@
 //                                   with the mirrored velocity (Morris et al. 1997)
 //   gravity, and FORCE_FIELDS: the scene's uniform, point and damping (a -= rate v) fields
 // Pairs closer than 1e-6 h are skipped (their direction is undefined); they still count in density.
-// in:  params, sorted_position, sorted_velocity, sorted_key, cell_start, density, pressure,
+// in:  params, sorted_position, sorted_velocity, cell_start, density, pressure,
 //      wall_table
 // out: acceleration (sorted order); state.max_speed_bits, state.max_acceleration_bits (atomicMax
 //      of non-negative f32 bit patterns, which order like the floats); state.fault for a
@@ -24,13 +24,12 @@
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> sorted_position: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> sorted_velocity: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read> sorted_key: array<u32>;
-@group(0) @binding(4) var<storage, read> cell_start: array<u32>;
-@group(0) @binding(5) var<storage, read> density: array<f32>;
-@group(0) @binding(6) var<storage, read> pressure: array<f32>;
-@group(0) @binding(7) var<storage, read_write> acceleration: array<vec4<f32>>;
-@group(0) @binding(8) var<storage, read_write> state: StepState;
-@group(0) @binding(9) var<storage, read> wall_table: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(4) var<storage, read> density: array<f32>;
+@group(0) @binding(5) var<storage, read> pressure: array<f32>;
+@group(0) @binding(6) var<storage, read_write> acceleration: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> state: StepState;
+@group(0) @binding(8) var<storage, read> wall_table: array<vec4<f32>>;
 
 var<private> v_i: vec3<f32>;
 var<private> rho_i: f32;

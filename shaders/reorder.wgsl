@@ -1,23 +1,16 @@
-// Reorders every particle attribute into cell order (coherent memory for the neighbour passes)
-// and records where each occupied cell starts in that order. The cell key travels in
-// sorted_position.w (as its bits), so the neighbour loop reads a candidate's position and key in
-// one load.
-// in:  params, sorted_key, sorted_order (old index of the particle now at i), position, velocity,
+// Reorders every particle attribute into cell order (coherent memory for the neighbour passes).
+// in:  params, sorted_order (old index of the particle now at i), position, velocity,
 //      particle_id (all in the old order)
-// out: sorted_position (w: the key's bits), sorted_velocity, sorted_id, cell_start[key] for every
-//      occupied cell
-//      (entries of empty cells are left stale; the neighbour loop rejects them)
+// out: sorted_position, sorted_velocity, sorted_id
 
 @group(0) @binding(0) var<uniform> params: SimParams;
-@group(0) @binding(1) var<storage, read> sorted_key: array<u32>;
-@group(0) @binding(2) var<storage, read> sorted_order: array<u32>;
-@group(0) @binding(3) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> velocity: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> particle_id: array<u32>;
-@group(0) @binding(6) var<storage, read_write> sorted_position: array<vec4<f32>>;
-@group(0) @binding(7) var<storage, read_write> sorted_velocity: array<vec4<f32>>;
-@group(0) @binding(8) var<storage, read_write> sorted_id: array<u32>;
-@group(0) @binding(9) var<storage, read_write> cell_start: array<u32>;
+@group(0) @binding(1) var<storage, read> sorted_order: array<u32>;
+@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> particle_id: array<u32>;
+@group(0) @binding(5) var<storage, read_write> sorted_position: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> sorted_velocity: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> sorted_id: array<u32>;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -27,11 +20,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         return;
     }
     let source = sorted_order[i];
-    let key = sorted_key[i];
-    sorted_position[i] = vec4<f32>(position[source].xyz, bitcast<f32>(key));
+    sorted_position[i] = position[source];
     sorted_velocity[i] = velocity[source];
     sorted_id[i] = particle_id[source];
-    if (i == 0u || sorted_key[i - 1u] != key) {
-        cell_start[key] = i;
-    }
 }

@@ -6,26 +6,37 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use tamshy::sim::sort::{scan_on_gpu, sort_on_gpu};
 
-/// The CPU truth: a stable sort of indices by key.
-fn cpu_stable_sort(keys: &[u32]) -> (Vec<u32>, Vec<u32>) {
-    let mut order: Vec<u32> = (0..keys.len() as u32).collect();
-    order.sort_by_key(|&i| keys[i as usize]);
-    (order.iter().map(|&i| keys[i as usize]).collect(), order)
-}
+/// Cells of at most this many particles keep their input order (shaders/sort_place.wgsl).
+const MAX_STABLE_CELL: usize = 256;
 
+/// Checks the GPU sort against the CPU truth: every cell's start, and each cell's particles in
+/// input order (a stable sort), or for a cell over MAX_STABLE_CELL in some order.
 fn check(keys: &[u32], key_count: u32) {
-    let (gpu_keys, gpu_order) = sort_on_gpu(common::gpu(), keys, key_count);
-    let (cpu_keys, cpu_order) = cpu_stable_sort(keys);
-    assert_eq!(gpu_keys.len(), keys.len());
-    if let Some(p) = (0..keys.len()).find(|&p| gpu_keys[p] != cpu_keys[p] || gpu_order[p] != cpu_order[p]) {
-        panic!(
-            "n={} key_count={key_count}: first difference at {p}: gpu (key {}, index {}) vs cpu (key {}, index {})",
-            keys.len(),
-            gpu_keys[p],
-            gpu_order[p],
-            cpu_keys[p],
-            cpu_order[p]
-        );
+    let (order, cell_start) = sort_on_gpu(common::gpu(), keys, key_count);
+    let n = keys.len();
+    let mut counts = vec![0u32; key_count as usize + 1];
+    for &k in keys {
+        counts[k as usize] += 1;
+    }
+    let mut expected_start = 0u32;
+    for (k, (&count, &start)) in counts.iter().zip(&cell_start).enumerate() {
+        assert_eq!(start, expected_start, "n={n} key_count={key_count}: cell_start[{k}]");
+        expected_start += count;
+    }
+    let mut stable: Vec<u32> = (0..n as u32).collect();
+    stable.sort_by_key(|&i| keys[i as usize]);
+    for (k, &count) in counts.iter().enumerate().filter(|(_, &c)| c > 0) {
+        let cell = cell_start[k] as usize..cell_start[k] as usize + count as usize;
+        let (gpu, cpu) = (&order[cell.clone()], &stable[cell]);
+        if count as usize <= MAX_STABLE_CELL {
+            assert_eq!(gpu, cpu, "n={n} key_count={key_count}: cell {k} is not in input order");
+        } else {
+            let mut gpu = gpu.to_vec();
+            gpu.sort();
+            let mut cpu = cpu.to_vec();
+            cpu.sort();
+            assert_eq!(gpu, cpu, "n={n} key_count={key_count}: cell {k} holds the wrong particles");
+        }
     }
 }
 
@@ -36,7 +47,7 @@ fn random_keys(n: usize, key_count: u32, seed: u64) -> Vec<u32> {
 
 #[test]
 fn random_keys_match_a_stable_cpu_sort() {
-    for (n, key_count) in [(1000, 50), (4096, 4096), (10_007, 1 << 18), (65_536, 1 << 24), (30_001, u32::MAX)] {
+    for (n, key_count) in [(1000, 50), (4096, 4096), (10_007, 1 << 18), (65_536, 1 << 24)] {
         check(&random_keys(n, key_count, n as u64), key_count);
     }
 }
@@ -53,6 +64,16 @@ fn sorted_and_reversed_inputs() {
 fn all_particles_in_one_cell() {
     check(&vec![777; 50_000], 1 << 20);
     check(&vec![0; 3000], 1);
+}
+
+#[test]
+fn crowded_cells_at_and_past_the_stable_bound() {
+    // Cells of exactly MAX_STABLE_CELL particles are stable; one more and the cell may be in
+    // arrival order, but its particles and every start are still right.
+    let mut keys: Vec<u32> = (0..MAX_STABLE_CELL as u32 * 3).map(|i| i % 3).collect();
+    keys.extend(std::iter::repeat_n(9, MAX_STABLE_CELL + 1));
+    keys.extend(std::iter::repeat_n(4, MAX_STABLE_CELL - 1));
+    check(&keys, 10);
 }
 
 #[test]

@@ -1,14 +1,14 @@
 //! GPU memory a scene needs, checked against the adapter before anything is allocated.
 
 use super::params::key_count;
+use super::sort::SORT_BYTES_PER_PARTICLE;
 use crate::scene::Scene;
 use std::fmt;
 
 /// Bytes per particle of every per-particle buffer: position, velocity, sorted copies and
-/// acceleration (vec4 f32 each), density, pressure, id and sorted id, the sort's two key and two
-/// value buffers, its digit histogram (one u32 per particle, rounded to blocks) and the
-/// statistics partials.
-pub const BYTES_PER_PARTICLE: u64 = 5 * 16 + 4 * 4 + 4 * 4 + 4 + 1;
+/// acceleration (vec4 f32 each), density, pressure, id and sorted id, the sort's keys, arrival
+/// ranks, slots and sorted order, and the statistics partials.
+pub const BYTES_PER_PARTICLE: u64 = 5 * 16 + 4 * 4 + SORT_BYTES_PER_PARTICLE + 1;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct MemoryEstimate {
@@ -23,7 +23,8 @@ pub struct MemoryEstimate {
 impl MemoryEstimate {
     pub fn new(scene: &Scene, particles: u32) -> Self {
         let n = particles as u64;
-        let grid_bytes = key_count(scene, particles) as u64 * 4;
+        // cell_start has one entry per key and one past the last.
+        let grid_bytes = (key_count(scene, particles) as u64 + 1) * 4;
         let vec4_bytes = n * 16;
         let largest_binding =
             if grid_bytes > vec4_bytes { ("cell_start", grid_bytes) } else { ("position", vec4_bytes) };

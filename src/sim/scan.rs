@@ -1,13 +1,14 @@
 //! Exclusive prefix sum over a u32 buffer of any length on the GPU (shaders/prefix_scan.wgsl):
-//! tiles of 512 are scanned in workgroup memory, their totals scanned as the next level, and the
-//! offsets added back. Three levels cover 2^27 elements; the level count grows as needed.
+//! tiles of 2048 are scanned by one workgroup each, their totals scanned as the next level, and
+//! the offsets added back. Two levels cover 2^22 elements, three 2^33; the level count grows as
+//! needed.
 
 use crate::gpu::compute::{storage_buffer, uniform_buffer};
 use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, Workgroups};
 use bytemuck::{Pod, Zeroable};
 
-const TILE: u32 = 512;
+const TILE: u32 = 2048;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]

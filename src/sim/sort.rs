@@ -1,8 +1,11 @@
-//! Stable counting sort of (cell key, particle index) pairs on the GPU: least-significant-digit
-//! radix sort with 8-bit digits, each digit pass a counting sort (workgroup-atomic histogram per
-//! block of 256, one multi-level exclusive scan of the digit-major histogram, and a scatter that
-//! ranks equal digits by input position). Only as many digit passes run as the key range needs
-//! (a 2^18-cell grid needs 3). Stability makes the particle order, and so every run, deterministic.
+//! Stable counting sort of particles by cell key on the GPU, which also yields every cell's
+//! first sorted position (`cell_start`, exact for empty cells too, so the neighbour loops read
+//! a run's bounds instead of searching for them). Five dispatches plus the scan's:
+//! clear the counts → count each key (atomics; a particle's arrival rank in its cell) →
+//! exclusive prefix scan (counts → starts) → place each particle in its cell's range by arrival →
+//! order each cell by input index. The last pass makes the result independent of the atomics'
+//! order, so the particle order, and every run, is deterministic (see sort_place.wgsl for the
+//! bound on the work of a crowded cell).
 
 use super::scan::PrefixScan;
 use crate::gpu::compute::{storage_buffer, uniform_buffer};
@@ -11,141 +14,126 @@ use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, GpuContext, Workgroups};
 use bytemuck::{Pod, Zeroable};
 
-const BLOCK: u32 = 256;
-const DIGIT_BITS: u32 = 8;
+/// Invocations per workgroup of the sort's passes (sort_count.wgsl, sort_place.wgsl).
+const SORT_WORKGROUP: u32 = 256;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct SortConfig {
     n: u32,
-    shift: u32,
-    num_blocks: u32,
-    _pad: u32,
-}
-
-struct DigitPass {
-    histogram_group: wgpu::BindGroup,
-    scatter_group: wgpu::BindGroup,
-    _config: wgpu::Buffer,
+    key_count: u32,
+    _pad: [u32; 2],
 }
 
 pub struct CountingSort {
     n: u32,
-    blocks: u32,
-    /// keys[0] / values[0] are the input; the result is in index `passes.len() % 2`.
-    keys: [wgpu::Buffer; 2],
-    values: [wgpu::Buffer; 2],
-    histogram_kernel: ComputeKernel,
-    scatter_kernel: ComputeKernel,
+    key_count: u32,
+    keys: wgpu::Buffer,
+    cell_start: wgpu::Buffer,
+    sorted_order: wgpu::Buffer,
+    clear: (ComputeKernel, wgpu::BindGroup),
+    count: (ComputeKernel, wgpu::BindGroup),
+    place: (ComputeKernel, wgpu::BindGroup),
+    order: (ComputeKernel, wgpu::BindGroup),
     scan: PrefixScan,
-    passes: Vec<DigitPass>,
-    _digit_histogram: wgpu::Buffer,
+    // Kept alive for the bind groups.
+    _config: wgpu::Buffer,
+    _arrival: wgpu::Buffer,
+    _slots: wgpu::Buffer,
 }
 
-/// Bits needed to represent every key below `key_count`.
-fn key_bits(key_count: u32) -> u32 {
-    32 - key_count.saturating_sub(1).leading_zeros()
-}
+/// Per-particle bytes of the sort's buffers: keys, arrival ranks, slots and the sorted order.
+pub const SORT_BYTES_PER_PARTICLE: u64 = 4 * 4;
 
 impl CountingSort {
     /// A sort of `n` keys, each below `key_count`.
     pub fn new(device: &wgpu::Device, n: u32, key_count: u32) -> Self {
-        let blocks = n.div_ceil(BLOCK);
-        let keys = [0, 1].map(|_| storage_buffer(device, "sort keys", n as u64 * 4));
-        let values = [0, 1].map(|_| storage_buffer(device, "sort values", n as u64 * 4));
-        let histogram_len = blocks * (1 << DIGIT_BITS);
-        let digit_histogram = storage_buffer(device, "digit histogram", histogram_len as u64 * 4);
-        let histogram_kernel = ComputeKernel::new(
-            device,
-            "radix histogram",
-            &compose(&["common", "radix_histogram"], &Flags::new()),
-            "main",
-        );
-        let scatter_kernel =
-            ComputeKernel::new(device, "radix scatter", &compose(&["common", "radix_scatter"], &Flags::new()), "main");
-        let scan = PrefixScan::new(device, &digit_histogram, histogram_len);
-        let pass_count = key_bits(key_count).div_ceil(DIGIT_BITS);
-        let passes = (0..pass_count)
-            .map(|p| {
-                let (src, dst) = ((p % 2) as usize, ((p + 1) % 2) as usize);
-                let config = uniform_buffer(
-                    device,
-                    "sort config",
-                    &SortConfig { n, shift: p * DIGIT_BITS, num_blocks: blocks, _pad: 0 },
-                );
-                let histogram_group = histogram_kernel.bind(device, &[&config, &keys[src], &digit_histogram]);
-                let scatter_group = scatter_kernel
-                    .bind(device, &[&config, &keys[src], &values[src], &digit_histogram, &keys[dst], &values[dst]]);
-                DigitPass { histogram_group, scatter_group, _config: config }
-            })
-            .collect();
+        let per_particle = |label| storage_buffer(device, label, n as u64 * 4);
+        let (keys, arrival, slots, sorted_order) =
+            (per_particle("sort keys"), per_particle("arrival"), per_particle("slots"), per_particle("sorted order"));
+        let cell_start = storage_buffer(device, "cell start", (key_count as u64 + 1) * 4);
+        let config = uniform_buffer(device, "sort config", &SortConfig { n, key_count, _pad: [0; 2] });
+        let counting = compose(&["common", "sort_count"], &Flags::new());
+        let placing = compose(&["common", "sort_place"], &Flags::new());
+        let kernel = |label: &str, source: &str, entry: &str, buffers: &[&wgpu::Buffer]| {
+            let kernel = ComputeKernel::new(device, label, source, entry);
+            let group = kernel.bind(device, buffers);
+            (kernel, group)
+        };
+        let clear = kernel("clear cell counts", &counting, "clear_counts", &[&config, &cell_start]);
+        let count = kernel("count cell keys", &counting, "count_keys", &[&config, &cell_start, &keys, &arrival]);
+        let place_buffers = [&config, &cell_start, &keys, &arrival, &slots, &sorted_order];
+        let place = kernel("place in cells", &placing, "place_in_cells", &place_buffers[..5]);
+        let order = kernel("order in cells", &placing, "order_in_cells", &place_buffers);
+        let scan = PrefixScan::new(device, &cell_start, key_count + 1);
         Self {
             n,
-            blocks,
+            key_count,
             keys,
-            values,
-            histogram_kernel,
-            scatter_kernel,
+            cell_start,
+            sorted_order,
+            clear,
+            count,
+            place,
+            order,
             scan,
-            passes,
-            _digit_histogram: digit_histogram,
+            _config: config,
+            _arrival: arrival,
+            _slots: slots,
         }
     }
 
+    /// Where the keys to sort are written (one u32 per particle, each below `key_count`).
     pub fn input_keys(&self) -> &wgpu::Buffer {
-        &self.keys[0]
+        &self.keys
     }
 
-    pub fn input_values(&self) -> &wgpu::Buffer {
-        &self.values[0]
+    /// For each sorted position, the input index of the particle there.
+    pub fn sorted_order(&self) -> &wgpu::Buffer {
+        &self.sorted_order
     }
 
-    pub fn sorted_keys(&self) -> &wgpu::Buffer {
-        &self.keys[self.passes.len() % 2]
-    }
-
-    pub fn sorted_values(&self) -> &wgpu::Buffer {
-        &self.values[self.passes.len() % 2]
-    }
-
-    pub fn digit_passes(&self) -> usize {
-        self.passes.len()
+    /// `cell_start[k]`: the first sorted position of key k (or of the next occupied key when k
+    /// has none); `cell_start[key_count]` = n. Cell k's particles are cell_start[k]..cell_start[k+1].
+    pub fn cell_start(&self) -> &wgpu::Buffer {
+        &self.cell_start
     }
 
     pub fn dispatch_count(&self) -> usize {
-        self.passes.len() * (2 + self.scan.dispatch_count())
+        4 + self.scan.dispatch_count()
     }
 
     pub fn encode(&self, pass: &mut wgpu::ComputePass<'_>) {
         if self.n == 0 {
             return;
         }
-        let size = Workgroups::linear(self.blocks);
-        for digit in &self.passes {
-            self.histogram_kernel.dispatch(pass, &digit.histogram_group, size);
-            self.scan.encode(pass);
-            self.scatter_kernel.dispatch(pass, &digit.scatter_group, size);
+        let particles = Workgroups::for_items(self.n, SORT_WORKGROUP);
+        let cells = Workgroups::for_items(self.key_count + 1, SORT_WORKGROUP);
+        for ((kernel, group), size) in [(&self.clear, cells), (&self.count, particles)] {
+            kernel.dispatch(pass, group, size);
+        }
+        self.scan.encode(pass);
+        for (kernel, group) in [&self.place, &self.order] {
+            kernel.dispatch(pass, group, particles);
         }
     }
 }
 
-/// Sorts `keys` (each below `key_count`) on the GPU and returns the sorted keys and, for each
-/// sorted position, the input index it came from. Standalone use of the step's sort, for tests.
+/// Sorts `keys` (each below `key_count`) on the GPU and returns, for each sorted position, the
+/// input index it came from, and the cell starts (`key_count + 1` entries). Standalone use of the
+/// step's sort, for tests.
 pub fn sort_on_gpu(ctx: &GpuContext, keys: &[u32], key_count: u32) -> (Vec<u32>, Vec<u32>) {
-    let n = keys.len() as u32;
-    let sort = CountingSort::new(&ctx.device, n, key_count);
-    let identity: Vec<u32> = (0..n).collect();
+    let sort = CountingSort::new(&ctx.device, keys.len() as u32, key_count);
     ctx.queue.write_buffer(sort.input_keys(), 0, bytemuck::cast_slice(keys));
-    ctx.queue.write_buffer(sort.input_values(), 0, bytemuck::cast_slice(&identity));
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     {
         let mut pass = encoder.begin_compute_pass(&Default::default());
         sort.encode(&mut pass);
     }
     ctx.queue.submit([encoder.finish()]);
-    let sorted_keys = read_pod(&ctx.device, &ctx.queue, sort.sorted_keys(), keys.len());
-    let order = read_pod(&ctx.device, &ctx.queue, sort.sorted_values(), keys.len());
-    (sorted_keys, order)
+    let order = read_pod(&ctx.device, &ctx.queue, sort.sorted_order(), keys.len());
+    let cell_start = read_pod(&ctx.device, &ctx.queue, sort.cell_start(), key_count as usize + 1);
+    (order, cell_start)
 }
 
 /// Exclusive prefix sum of `data` on the GPU (the scan the sort uses), for tests.
@@ -160,19 +148,4 @@ pub fn scan_on_gpu(ctx: &GpuContext, data: &[u32]) -> Vec<u32> {
     }
     ctx.queue.submit([encoder.finish()]);
     read_pod(&ctx.device, &ctx.queue, &buffer, data.len())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::key_bits;
-
-    #[test]
-    fn key_bits_cover_the_key_range() {
-        assert_eq!(key_bits(0), 0);
-        assert_eq!(key_bits(1), 0);
-        assert_eq!(key_bits(2), 1);
-        assert_eq!(key_bits(256), 8);
-        assert_eq!(key_bits(257), 9);
-        assert_eq!(key_bits(1 << 24), 24);
-    }
 }

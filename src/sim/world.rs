@@ -38,7 +38,6 @@ struct ParticleBuffers {
     density: wgpu::Buffer,
     pressure: wgpu::Buffer,
     acceleration: wgpu::Buffer,
-    cell_start: wgpu::Buffer,
     wall_table: wgpu::Buffer,
     statistics_partials: wgpu::Buffer,
 }
@@ -136,36 +135,24 @@ impl World {
             let group = kernel.bind(&device, bindings);
             BoundPass { kernel, group, size }
         };
-        let cell_key =
-            pass("cell_key", &[&b.params, &b.position, sort.input_keys(), sort.input_values()], per_particle);
+        let cell_key = pass("cell_key", &[&b.params, &b.position, sort.input_keys()], per_particle);
         let reorder = pass(
             "reorder",
             &[
                 &b.params,
-                sort.sorted_keys(),
-                sort.sorted_values(),
+                sort.sorted_order(),
                 &b.position,
                 &b.velocity,
                 &b.particle_id,
                 &b.sorted_position,
                 &b.sorted_velocity,
                 &b.sorted_id,
-                &b.cell_start,
             ],
             per_particle,
         );
         let density = pass(
             "density",
-            &[
-                &b.params,
-                &b.sorted_position,
-                sort.sorted_keys(),
-                &b.cell_start,
-                &b.density,
-                &b.pressure,
-                &b.wall_table,
-                &b.state,
-            ],
+            &[&b.params, &b.sorted_position, sort.cell_start(), &b.density, &b.pressure, &b.wall_table, &b.state],
             per_particle,
         );
         let forces = pass(
@@ -174,8 +161,7 @@ impl World {
                 &b.params,
                 &b.sorted_position,
                 &b.sorted_velocity,
-                sort.sorted_keys(),
-                &b.cell_start,
+                sort.cell_start(),
                 &b.density,
                 &b.pressure,
                 &b.acceleration,
@@ -255,7 +241,6 @@ impl World {
             density: per_particle("density", 4),
             pressure: per_particle("pressure", 4),
             acceleration: per_particle("acceleration", 16),
-            cell_start: storage_buffer(device, "cell start", key_count(scene, n as u32) as u64 * 4),
             wall_table: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("wall table"),
                 contents: bytemuck::cast_slice(
