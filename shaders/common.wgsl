@@ -2,7 +2,9 @@
 // state (`StepState`: dt, time and the reductions the time step needs), and index helpers for
 // dispatches split over two dimensions. Mirrors src/sim/params.rs field by field.
 
-const WORKGROUP_SIZE: u32 = 256u;
+// Invocations per workgroup of the particle passes, chosen per adapter by the host
+// (GpuContext::workgroup_size) as a pipeline constant.
+override WORKGROUP_SIZE: u32 = 256u;
 const MAX_FORCE_FIELDS: u32 = 4u;
 const FIELD_UNIFORM: u32 = 0u;
 const FIELD_POINT: u32 = 1u;

@@ -31,11 +31,15 @@ pub struct GpuArgs {
     /// Use the adapter with this index in `tamshy adapters` (after --backend filtering).
     #[arg(long, global = true)]
     pub adapter: Option<usize>,
+    /// Invocations per workgroup of the particle passes: 32, 64, 128, 256 or 512 (default 256;
+    /// `bench-step --workgroup-sweep` finds the fastest for an adapter).
+    #[arg(long, global = true)]
+    pub workgroup_size: Option<u32>,
 }
 
 impl GpuArgs {
     pub fn choice(&self) -> AdapterChoice {
-        AdapterChoice { backend: self.backend, index: self.adapter }
+        AdapterChoice { backend: self.backend, index: self.adapter, workgroup_size: self.workgroup_size }
     }
 }
 
@@ -94,6 +98,10 @@ pub struct BenchStepArgs {
     /// Also write the figures to this JSON file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Instead, compare these workgroup sizes of the particle passes (comma-separated, e.g.
+    /// 64,128,256), their batches interleaved, and name the fastest.
+    #[arg(long, value_delimiter = ',')]
+    pub workgroup_sweep: Vec<u32>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -276,9 +284,15 @@ fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
         bail!("--steps and --batches must be at least 1");
     }
     let scene = Scene::load(&resolve_scene(&args.scene))?;
-    let ctx = GpuContext::headless(&gpu.choice())?;
+    let mut ctx = GpuContext::headless(&gpu.choice())?;
     let machine = Machine::describe(&ctx);
-    println!("bench-step on {} ({}, {} threads)", machine.adapter, machine.cpu, machine.cpu_threads);
+    println!(
+        "bench-step on {} ({}, {} threads), workgroup size {}",
+        machine.adapter, machine.cpu, machine.cpu_threads, machine.workgroup_size
+    );
+    if !args.workgroup_sweep.is_empty() {
+        return workgroup_sweep(&mut ctx, &scene, args);
+    }
     let step = StepTimingPlan {
         warmup_steps: args.warmup,
         steps_per_batch: Some(args.steps),
@@ -293,6 +307,19 @@ fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
     print!("{}", report::measurement_text(&measurement));
     if let Some(path) = &args.json {
         std::fs::write(path, report::measurement_json(&machine, &measurement))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn workgroup_sweep(ctx: &mut GpuContext, scene: &Scene, args: &BenchStepArgs) -> Result<()> {
+    use crate::bench::workgroup_sweep::sweep_workgroup_sizes;
+    let plan = (args.warmup, args.steps, args.batches);
+    let sweep = sweep_workgroup_sizes(ctx, scene, args.particles, &args.workgroup_sweep, plan)?;
+    print!("{}", sweep.text());
+    if let Some(path) = &args.json {
+        std::fs::write(path, serde_json::to_string_pretty(&sweep)?)
             .with_context(|| format!("cannot write {}", path.display()))?;
         println!("wrote {}", path.display());
     }
@@ -434,7 +461,7 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
 }
 
 fn adapters(gpu: &GpuArgs) -> Result<()> {
-    let choice = AdapterChoice { backend: gpu.backend, index: None };
+    let choice = AdapterChoice { backend: gpu.backend, ..AdapterChoice::default() };
     let (_instance, adapters) = list_adapters(&choice);
     if adapters.is_empty() {
         bail!(crate::gpu::GpuError::NoAdapter { backends: backend_names(&choice) });

@@ -15,17 +15,33 @@ pub struct ReferenceTiming {
     pub ms_per_step: f64,
 }
 
-/// Steps the reference `steps` times from `initial` (the scene's spawned particles) and times
-/// each step on its own.
-pub fn time_reference_steps(scene: &Scene, initial: &InitialParticles, steps: u32) -> ReferenceTiming {
-    let params = ReferenceParams::from_scene(scene, scene.smoothing_length(), scene.particle_mass());
-    let mut state = ReferenceState::new(initial.positions.clone(), initial.velocities.clone());
-    let step_ms: Vec<f64> = (0..steps)
-        .map(|_| {
-            let started = Instant::now();
-            state.step(&params);
-            1e3 * started.elapsed().as_secs_f64()
-        })
-        .collect();
-    ReferenceTiming { ms_per_step: median(&step_ms), step_ms }
+/// The reference stepped from the scene's spawned particles, one timed step at a time, so that
+/// its steps can be interleaved with the GPU's batches (a shared machine's load then falls on
+/// both alike).
+pub struct ReferenceTimer {
+    params: ReferenceParams,
+    state: ReferenceState,
+    step_ms: Vec<f64>,
+}
+
+impl ReferenceTimer {
+    pub fn new(scene: &Scene, initial: &InitialParticles) -> Self {
+        let params = ReferenceParams::from_scene(scene, scene.smoothing_length(), scene.particle_mass());
+        let state = ReferenceState::new(initial.positions.clone(), initial.velocities.clone());
+        Self { params, state, step_ms: Vec::new() }
+    }
+
+    pub fn steps_taken(&self) -> u32 {
+        self.step_ms.len() as u32
+    }
+
+    pub fn step(&mut self) {
+        let started = Instant::now();
+        self.state.step(&self.params);
+        self.step_ms.push(1e3 * started.elapsed().as_secs_f64());
+    }
+
+    pub fn timing(self) -> ReferenceTiming {
+        ReferenceTiming { ms_per_step: median(&self.step_ms), step_ms: self.step_ms }
+    }
 }

@@ -47,7 +47,7 @@ pub struct GpuStepTiming {
 
 /// Submits `steps` steps and waits for them; fails if they did not all advance time (a fault, or
 /// a target time reached), since steps that do nothing would time as impossibly fast.
-fn run_steps(world: &mut World, steps: u32) -> Result<f64> {
+pub(crate) fn run_steps(world: &mut World, steps: u32) -> Result<f64> {
     let before = world.read_state().steps;
     let started = Instant::now();
     world.step(steps);
@@ -63,8 +63,13 @@ fn run_steps(world: &mut World, steps: u32) -> Result<f64> {
     Ok(seconds)
 }
 
-/// Times `world`'s step as `plan` says. The world advances by every step taken.
-pub fn time_gpu_steps(world: &mut World, plan: &StepTimingPlan) -> Result<GpuStepTiming> {
+/// Times `world`'s step as `plan` says, calling `after_batch` after each timed batch (outside
+/// its timing). The world advances by every step taken.
+pub fn time_gpu_steps(
+    world: &mut World,
+    plan: &StepTimingPlan,
+    mut after_batch: impl FnMut(),
+) -> Result<GpuStepTiming> {
     world.clear_target_time();
     let warmup: Vec<f64> = (0..plan.warmup_steps).map(|_| run_steps(world, 1)).collect::<Result<_>>()?;
     let steps_per_batch = plan.steps_per_batch.unwrap_or_else(|| {
@@ -77,7 +82,11 @@ pub fn time_gpu_steps(world: &mut World, plan: &StepTimingPlan) -> Result<GpuSte
         }
     });
     let batch_ms_per_step: Vec<f64> = (0..plan.batches)
-        .map(|_| run_steps(world, steps_per_batch).map(|s| 1e3 * s / steps_per_batch as f64))
+        .map(|_| {
+            let seconds = run_steps(world, steps_per_batch)?;
+            after_batch();
+            Ok(1e3 * seconds / steps_per_batch as f64)
+        })
         .collect::<Result<_>>()?;
     let profiles: Vec<PassTimings> = (0..plan.profiled_steps).map_while(|_| world.profile_step()).collect();
     Ok(GpuStepTiming {

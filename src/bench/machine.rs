@@ -15,6 +15,8 @@ pub struct Machine {
     pub device_type: String,
     pub driver: String,
     pub timestamps: bool,
+    /// Invocations per workgroup of the particle passes.
+    pub workgroup_size: u32,
     pub cpu: String,
     /// Threads the CPU offers this process.
     pub cpu_threads: usize,
@@ -38,6 +40,7 @@ impl Machine {
             device_type: format!("{:?}", info.device_type),
             driver,
             timestamps: ctx.has_timestamps(),
+            workgroup_size: ctx.workgroup_size,
             cpu: cpu_model(),
             cpu_threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
             date: utc_date(SystemTime::now()),

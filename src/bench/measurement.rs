@@ -2,7 +2,7 @@
 //! pass), the neighbour interactions counted, and optionally the CPU reference and the renderer
 //! timed at the same count. A count the scene or the adapter refuses is skipped with the reason.
 
-use super::cpu_reference::{time_reference_steps, ReferenceTiming};
+use super::cpu_reference::{ReferenceTimer, ReferenceTiming};
 use super::gpu_step::{time_gpu_steps, GpuStepTiming, StepTimingPlan};
 use super::render_fps::{time_frames, RenderTiming};
 use crate::gpu::GpuContext;
@@ -114,10 +114,21 @@ pub fn measure(ctx: &GpuContext, scene: &Scene, requested: usize, plan: &Measure
     // either side of it; a hair's shorter radius leaves them all out (their weight is zero anyway).
     let h = scene.smoothing_length() * (1.0 - SUPPORT_EDGE);
     let neighbour_pairs = NeighbourList::build(&initial.positions, h).pair_count() as u64;
-    let gpu = time_gpu_steps(&mut world, &plan.step)?;
+    // The reference's steps run between the GPU's batches (the rest after them), so both see the
+    // same stretch of a shared machine's load.
+    let mut reference = (plan.reference_steps > 0).then(|| ReferenceTimer::new(&scene, &initial));
+    let mut reference_step = || {
+        if let Some(timer) = reference.as_mut().filter(|t| t.steps_taken() < plan.reference_steps) {
+            timer.step();
+        }
+    };
+    let gpu = time_gpu_steps(&mut world, &plan.step, &mut reference_step)?;
+    for _ in 0..plan.reference_steps {
+        reference_step();
+    }
     let particle_steps_per_second = particles as f64 * 1e3 / gpu.ms_per_step;
-    let reference = (plan.reference_steps > 0).then(|| {
-        let timing = time_reference_steps(&scene, &initial, plan.reference_steps);
+    let reference = reference.map(|timer| {
+        let timing = timer.timing();
         let reference_rate = particles as f64 * 1e3 / timing.ms_per_step;
         ReferenceComparison {
             timing,

@@ -1,7 +1,7 @@
 //! Measuring the step: ms per step, particle-steps and neighbour interactions per second, GPU time
 //! per pass from timestamp queries, memory per particle, the CPU reference at the same particle
 //! count, and the renderer's frame rate. `cargo bench` (benches/step.rs) runs it over several
-//! counts; `tamshy bench-step` measures one.
+//! counts; `tamshy bench-step` measures one, or compares workgroup sizes at one.
 
 pub mod cpu_reference;
 pub mod gpu_step;
@@ -12,6 +12,7 @@ pub mod report;
 pub mod sizes;
 pub mod statistics;
 pub mod suite;
+pub mod workgroup_sweep;
 
 pub use gpu_step::{StepTimingPlan, PROFILED_STEPS};
 pub use machine::Machine;

@@ -32,7 +32,9 @@ pub struct RenderTiming {
 /// Draws `scene`'s initial state `frames` times (after one untimed frame) with the default camera,
 /// on a new device of `ctx`'s adapter.
 pub fn time_frames(ctx: &GpuContext, scene: &Scene, frames: u32) -> Result<RenderTiming> {
-    let ctx = GpuContext::from_adapter(ctx.instance.clone(), ctx.adapter.clone())?;
+    let mut own = GpuContext::from_adapter(ctx.instance.clone(), ctx.adapter.clone())?;
+    own.set_workgroup_size(ctx.workgroup_size)?;
+    let ctx = own;
     let world = World::new(&ctx, scene)?;
     let FrameSize { width, height } = RENDER_SIZE;
     let mut renderer = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);

@@ -129,6 +129,7 @@ pub fn suite_markdown(report: &SuiteReport) -> String {
     let _ = writeln!(out, "| GPU | {} ({}, {}) |", machine.gpu_name, machine.backend, machine.device_type);
     let _ = writeln!(out, "| Driver | {} |", machine.driver);
     let _ = writeln!(out, "| Timestamp queries | {} |", if machine.timestamps { "yes" } else { "no" });
+    let _ = writeln!(out, "| Workgroup size (particle passes) | {} |", machine.workgroup_size);
     let _ = writeln!(out, "| CPU | {}, {} threads |", machine.cpu, machine.cpu_threads);
     let _ = writeln!(out, "| Date | {} |", machine.date);
     let _ = writeln!(out, "| Scene | {} |\n", report.scene);

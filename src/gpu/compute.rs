@@ -31,6 +31,11 @@ impl Workgroups {
     }
 }
 
+/// The pipeline constant that sets the particle passes' workgroup size (common.wgsl).
+pub fn workgroup_size_constant(size: u32) -> [(&'static str, f64); 1] {
+    [("WORKGROUP_SIZE", size as f64)]
+}
+
 /// A pipeline with its bind group and dispatch size: one dispatch of a step.
 pub struct BoundPass {
     pub kernel: ComputeKernel,
@@ -52,6 +57,17 @@ pub struct ComputeKernel {
 
 impl ComputeKernel {
     pub fn new(device: &wgpu::Device, label: &str, source: &str, entry_point: &str) -> Self {
+        Self::with_constants(device, label, source, entry_point, &[])
+    }
+
+    /// Like `new`, with values for the WGSL `override` constants named in `constants`.
+    pub fn with_constants(
+        device: &wgpu::Device,
+        label: &str,
+        source: &str,
+        entry_point: &str,
+        constants: &[(&str, f64)],
+    ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(label),
             source: wgpu::ShaderSource::Wgsl(source.into()),
@@ -61,7 +77,7 @@ impl ComputeKernel {
             layout: None,
             module: &module,
             entry_point: Some(entry_point),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             cache: None,
         });
         Self { label: label.to_string(), pipeline }

@@ -30,12 +30,25 @@ pub struct AdapterChoice {
     pub backend: Option<BackendChoice>,
     /// Index into the list `tamshy adapters` prints (after backend filtering).
     pub index: Option<usize>,
+    /// Invocations per workgroup of the particle passes, instead of `DEFAULT_WORKGROUP_SIZE`.
+    pub workgroup_size: Option<u32>,
 }
+
+/// Workgroup sizes the particle passes can be built with (powers of two, for the statistics
+/// pass's tree reduction; 512 × 28 B of reduction storage fits WebGPU's 16 KiB minimum).
+pub const WORKGROUP_SIZES: [u32; 5] = [32, 64, 128, 256, 512];
+
+/// The particle passes' workgroup size unless `--workgroup-size` says otherwise. On lavapipe an
+/// interleaved sweep of 32-512 (BENCHMARKS.md) found no size faster than the machine's noise,
+/// and 256 fastest at two of three counts; other adapters keep it until their own sweep
+/// (`tamshy bench-step --workgroup-sweep`) shows a better one.
+pub const DEFAULT_WORKGROUP_SIZE: u32 = 256;
 
 #[derive(Debug)]
 pub enum GpuError {
     NoAdapter { backends: String },
     BadIndex { index: usize, available: usize },
+    WorkgroupSize { size: u32, adapter_max: u32 },
     Device(String),
 }
 
@@ -51,6 +64,11 @@ impl fmt::Display for GpuError {
             GpuError::BadIndex { index, available } => {
                 write!(f, "--adapter {index} does not exist: {available} adapter(s) found (see `tamshy adapters`)")
             }
+            GpuError::WorkgroupSize { size, adapter_max } => write!(
+                f,
+                "--workgroup-size {size} is not allowed: use one of {WORKGROUP_SIZES:?}, at most \
+                 {adapter_max} on this adapter"
+            ),
             GpuError::Device(message) => write!(f, "could not create a GPU device: {message}"),
         }
     }
@@ -67,6 +85,8 @@ pub struct GpuContext {
     pub info: wgpu::AdapterInfo,
     pub limits: wgpu::Limits,
     pub features: wgpu::Features,
+    /// Invocations per workgroup of the particle passes (`DEFAULT_WORKGROUP_SIZE` unless chosen).
+    pub workgroup_size: u32,
 }
 
 /// The backends a choice covers, named for messages.
@@ -154,7 +174,22 @@ impl GpuContext {
                 adapters.into_iter().next().ok_or_else(|| GpuError::NoAdapter { backends: backend_names(choice) })?
             }
         };
-        Self::from_adapter(instance, adapter)
+        let mut ctx = Self::from_adapter(instance, adapter)?;
+        if let Some(size) = choice.workgroup_size {
+            ctx.set_workgroup_size(size)?;
+        }
+        Ok(ctx)
+    }
+
+    /// Builds later Worlds' particle passes with `size` invocations per workgroup.
+    pub fn set_workgroup_size(&mut self, size: u32) -> Result<(), GpuError> {
+        let adapter_max =
+            self.limits.max_compute_invocations_per_workgroup.min(self.limits.max_compute_workgroup_size_x);
+        if !WORKGROUP_SIZES.contains(&size) || size > adapter_max {
+            return Err(GpuError::WorkgroupSize { size, adapter_max });
+        }
+        self.workgroup_size = size;
+        Ok(())
     }
 
     pub fn from_adapter(instance: wgpu::Instance, adapter: wgpu::Adapter) -> Result<Self, GpuError> {
@@ -173,7 +208,7 @@ impl GpuContext {
             trace: wgpu::Trace::Off,
         }))
         .map_err(|e| GpuError::Device(e.to_string()))?;
-        Ok(Self { instance, adapter, device, queue, info, limits, features })
+        Ok(Self { instance, adapter, device, queue, info, limits, features, workgroup_size: DEFAULT_WORKGROUP_SIZE })
     }
 
     /// One line naming the adapter, for logs and reports.

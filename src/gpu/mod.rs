@@ -8,4 +8,4 @@ pub mod shader;
 pub mod timestamps;
 
 pub use compute::{ComputeKernel, Workgroups};
-pub use context::{AdapterChoice, BackendChoice, GpuContext, GpuError};
+pub use context::{AdapterChoice, BackendChoice, GpuContext, GpuError, DEFAULT_WORKGROUP_SIZE, WORKGROUP_SIZES};

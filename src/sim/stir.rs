@@ -1,7 +1,7 @@
 //! The stir pass (shaders/stir.wgsl): built the first time a stir becomes active, recorded between
 //! the forces and the time step only while it is active.
 
-use crate::gpu::compute::{uniform_buffer, BoundPass};
+use crate::gpu::compute::{uniform_buffer, workgroup_size_constant, BoundPass};
 use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, Workgroups};
 use crate::interaction::Stir;
@@ -42,10 +42,14 @@ pub struct StirPass {
 }
 
 impl StirPass {
-    /// `bindings`: sim params, sorted position, sorted velocity, acceleration, step state.
-    pub fn new(device: &wgpu::Device, bindings: [&wgpu::Buffer; 5], size: Workgroups) -> Self {
+    /// `bindings`: sim params, sorted position, sorted velocity, acceleration, step state; one
+    /// invocation per particle in workgroups of `workgroup_size`.
+    pub fn new(device: &wgpu::Device, bindings: [&wgpu::Buffer; 5], particles: u32, workgroup_size: u32) -> Self {
         let uniform = uniform_buffer(device, "stir params", &StirParams::default());
-        let kernel = ComputeKernel::new(device, "stir", &compose(STIR_MODULES, &Flags::new()), "main");
+        let source = compose(STIR_MODULES, &Flags::new());
+        let kernel =
+            ComputeKernel::with_constants(device, "stir", &source, "main", &workgroup_size_constant(workgroup_size));
+        let size = Workgroups::for_items(particles, workgroup_size);
         let [params, position, velocity, acceleration, state] = bindings;
         let group = kernel.bind(device, &[params, &uniform, position, velocity, acceleration, state]);
         Self { uniform, pass: BoundPass { kernel, group, size } }

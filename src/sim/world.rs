@@ -14,7 +14,7 @@ use super::sort::CountingSort;
 use super::stats::{FrameStats, PARTIAL_STRIDE};
 use super::stir::{StirParams, StirPass};
 use crate::boundary::WallTable;
-use crate::gpu::compute::{storage_buffer, uniform_buffer, BoundPass};
+use crate::gpu::compute::{storage_buffer, uniform_buffer, workgroup_size_constant, BoundPass};
 use crate::gpu::readback::{read_pod, AsyncReadback};
 use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, GpuContext, Workgroups};
@@ -22,7 +22,6 @@ use crate::interaction::Stir;
 use crate::scene::{InitialParticles, Scene};
 use wgpu::util::DeviceExt;
 
-const WORKGROUP_SIZE: u32 = 256;
 /// Most steps recorded into one submission by `advance_to`.
 const MAX_STEPS_PER_SUBMIT: u32 = 256;
 
@@ -73,6 +72,8 @@ pub struct World {
     scene: Scene,
     params: SimParams,
     particle_count: u32,
+    /// Invocations per workgroup of the particle passes.
+    workgroup_size: u32,
     memory: MemoryEstimate,
     buffers: ParticleBuffers,
     sort: CountingSort,
@@ -114,7 +115,7 @@ impl World {
         let device = ctx.device.clone();
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let params = SimParams::new(scene, particle_count);
-        let buffers = Self::create_buffers(&device, &params, scene, particle_count);
+        let buffers = Self::create_buffers(&device, &params, scene, particle_count, ctx.workgroup_size);
         let upload = |buffer: &wgpu::Buffer, bytes: &[u8]| ctx.queue.write_buffer(buffer, 0, bytes);
         upload(&buffers.position, bytemuck::cast_slice(&vec4s(&initial.positions, 1.0)));
         upload(&buffers.velocity, bytemuck::cast_slice(&vec4s(&initial.velocities, 0.0)));
@@ -128,10 +129,12 @@ impl World {
         }
         let sources = step_sources(scene);
         let source = |name: &str| &sources.iter().find(|(n, _)| *n == name).expect("pass in plan").1;
-        let per_particle = Workgroups::for_items(particle_count, WORKGROUP_SIZE);
+        let workgroup_size = ctx.workgroup_size;
+        let constants = workgroup_size_constant(workgroup_size);
+        let per_particle = Workgroups::for_items(particle_count, workgroup_size);
         let b = &buffers;
         let pass = |name: &str, bindings: &[&wgpu::Buffer], size: Workgroups| {
-            let kernel = ComputeKernel::new(&device, name, source(name), "main");
+            let kernel = ComputeKernel::with_constants(&device, name, source(name), "main", &constants);
             let group = kernel.bind(&device, bindings);
             BoundPass { kernel, group, size }
         };
@@ -186,8 +189,13 @@ impl World {
             ],
             per_particle,
         );
-        let statistics_kernel =
-            ComputeKernel::new(&device, "statistics", &compose(STATISTICS_MODULES, &Flags::new()), "main");
+        let statistics_kernel = ComputeKernel::with_constants(
+            &device,
+            "statistics",
+            &compose(STATISTICS_MODULES, &Flags::new()),
+            "main",
+            &constants,
+        );
         let statistics_group =
             statistics_kernel.bind(&device, &[&b.params, &b.position, &b.velocity, &b.density, &b.statistics_partials]);
         let statistics = BoundPass { kernel: statistics_kernel, group: statistics_group, size: per_particle };
@@ -197,6 +205,7 @@ impl World {
             scene: scene.clone(),
             params,
             particle_count,
+            workgroup_size,
             memory,
             buffers,
             sort,
@@ -219,11 +228,17 @@ impl World {
         Ok(world)
     }
 
-    fn create_buffers(device: &wgpu::Device, params: &SimParams, scene: &Scene, n: u32) -> ParticleBuffers {
+    fn create_buffers(
+        device: &wgpu::Device,
+        params: &SimParams,
+        scene: &Scene,
+        n: u32,
+        workgroup_size: u32,
+    ) -> ParticleBuffers {
         let n = n as u64;
         let per_particle = |label: &str, bytes: u64| storage_buffer(device, label, n * bytes);
         // Surplus workgroups of a two-dimensional dispatch write partials too: size for all of them.
-        let size = Workgroups::for_items(n as u32, WORKGROUP_SIZE);
+        let size = Workgroups::for_items(n as u32, workgroup_size);
         let partial_bytes = (size.x as u64 * size.y as u64) * PARTIAL_STRIDE as u64 * 4;
         ParticleBuffers {
             params: uniform_buffer(device, "sim params", params),
@@ -258,6 +273,11 @@ impl World {
 
     pub fn particle_count(&self) -> u32 {
         self.particle_count
+    }
+
+    /// Invocations per workgroup of the particle passes (from the context it was built on).
+    pub fn workgroup_size(&self) -> u32 {
+        self.workgroup_size
     }
 
     pub fn memory(&self) -> &MemoryEstimate {
@@ -370,8 +390,7 @@ impl World {
         if self.stir.is_none() {
             let b = &self.buffers;
             let bindings = [&b.params, &b.sorted_position, &b.sorted_velocity, &b.acceleration, &b.state];
-            let size = Workgroups::for_items(self.particle_count, WORKGROUP_SIZE);
-            self.stir = Some(StirPass::new(&self.device, bindings, size));
+            self.stir = Some(StirPass::new(&self.device, bindings, self.particle_count, self.workgroup_size));
         }
         let uniform = &self.stir.as_ref().expect("built above").uniform;
         self.queue.write_buffer(uniform, 0, bytemuck::bytes_of(&StirParams::from(stir)));
@@ -469,7 +488,7 @@ impl World {
     fn decode_statistics(&mut self, bytes: &[u8]) -> FrameStats {
         let state_bytes = std::mem::size_of::<StepState>();
         let state: StepState = bytemuck::pod_read_unaligned(&bytes[..state_bytes]);
-        let workgroups = self.particle_count.div_ceil(WORKGROUP_SIZE) as usize;
+        let workgroups = self.particle_count.div_ceil(self.workgroup_size) as usize;
         let partials: Vec<f32> = bytemuck::pod_collect_to_vec(&bytes[state_bytes..]);
         let partials = &partials[..workgroups * PARTIAL_STRIDE];
         let stats = FrameStats::from_gpu(&state, self.last_stats.as_ref(), partials, self.particle_count);
