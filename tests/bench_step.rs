@@ -55,7 +55,8 @@ fn the_profile_times_every_stage_of_the_step() {
 fn small_plan() -> MeasurementPlan {
     MeasurementPlan {
         step: StepTimingPlan { warmup_steps: 1, steps_per_batch: None, batches: 3, profiled_steps: 2 },
-        reference_steps: 2,
+        // More reference steps than batches: some run between the batches, the rest after them.
+        reference_steps: 4,
         render_frames: 1,
     }
 }
@@ -80,7 +81,7 @@ fn a_measurement_and_its_report_hang_together() {
     assert!((m.particle_steps_per_second - rate).abs() <= 1e-9 * rate);
     assert!(m.memory.bytes_per_particle <= 150.0, "{} B per particle", m.memory.bytes_per_particle);
     let reference = m.reference.as_ref().expect("the reference was asked for");
-    assert_eq!(reference.timing.step_ms.len(), 2);
+    assert_eq!(reference.timing.step_ms.len(), 4);
     let speedup = m.particle_steps_per_second / reference.particle_steps_per_second;
     assert!((reference.gpu_speedup - speedup).abs() <= 1e-9 * speedup);
     let render = m.render.as_ref().expect("the renderer was asked for");

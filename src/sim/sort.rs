@@ -8,7 +8,7 @@
 //! bound on the work of a crowded cell).
 
 use super::scan::PrefixScan;
-use crate::gpu::compute::{storage_buffer, uniform_buffer};
+use crate::gpu::compute::{storage_buffer, uniform_buffer, BoundPass};
 use crate::gpu::readback::read_pod;
 use crate::gpu::shader::{compose, Flags};
 use crate::gpu::{ComputeKernel, GpuContext, Workgroups};
@@ -27,14 +27,13 @@ struct SortConfig {
 
 pub struct CountingSort {
     n: u32,
-    key_count: u32,
     keys: wgpu::Buffer,
     cell_start: wgpu::Buffer,
     sorted_order: wgpu::Buffer,
-    clear: (ComputeKernel, wgpu::BindGroup),
-    count: (ComputeKernel, wgpu::BindGroup),
-    place: (ComputeKernel, wgpu::BindGroup),
-    order: (ComputeKernel, wgpu::BindGroup),
+    clear: BoundPass,
+    count: BoundPass,
+    place: BoundPass,
+    order: BoundPass,
     scan: PrefixScan,
     // Kept alive for the bind groups.
     _config: wgpu::Buffer,
@@ -55,20 +54,22 @@ impl CountingSort {
         let config = uniform_buffer(device, "sort config", &SortConfig { n, key_count, _pad: [0; 2] });
         let counting = compose(&["common", "sort_count"], &Flags::new());
         let placing = compose(&["common", "sort_place"], &Flags::new());
-        let kernel = |label: &str, source: &str, entry: &str, buffers: &[&wgpu::Buffer]| {
+        let particles = Workgroups::for_items(n, SORT_WORKGROUP);
+        let cells = Workgroups::for_items(key_count + 1, SORT_WORKGROUP);
+        let pass = |label: &str, source: &str, entry: &str, buffers: &[&wgpu::Buffer], size| {
             let kernel = ComputeKernel::new(device, label, source, entry);
             let group = kernel.bind(device, buffers);
-            (kernel, group)
+            BoundPass { kernel, group, size }
         };
-        let clear = kernel("clear cell counts", &counting, "clear_counts", &[&config, &cell_start]);
-        let count = kernel("count cell keys", &counting, "count_keys", &[&config, &cell_start, &keys, &arrival]);
+        let clear = pass("clear cell counts", &counting, "clear_counts", &[&config, &cell_start], cells);
+        let count_buffers = [&config, &cell_start, &keys, &arrival];
+        let count = pass("count cell keys", &counting, "count_keys", &count_buffers, particles);
         let place_buffers = [&config, &cell_start, &keys, &arrival, &slots, &sorted_order];
-        let place = kernel("place in cells", &placing, "place_in_cells", &place_buffers[..5]);
-        let order = kernel("order in cells", &placing, "order_in_cells", &place_buffers);
+        let place = pass("place in cells", &placing, "place_in_cells", &place_buffers[..5], particles);
+        let order = pass("order in cells", &placing, "order_in_cells", &place_buffers, particles);
         let scan = PrefixScan::new(device, &cell_start, key_count + 1);
         Self {
             n,
-            key_count,
             keys,
             cell_start,
             sorted_order,
@@ -107,15 +108,11 @@ impl CountingSort {
         if self.n == 0 {
             return;
         }
-        let particles = Workgroups::for_items(self.n, SORT_WORKGROUP);
-        let cells = Workgroups::for_items(self.key_count + 1, SORT_WORKGROUP);
-        for ((kernel, group), size) in [(&self.clear, cells), (&self.count, particles)] {
-            kernel.dispatch(pass, group, size);
-        }
+        self.clear.encode(pass);
+        self.count.encode(pass);
         self.scan.encode(pass);
-        for (kernel, group) in [&self.place, &self.order] {
-            kernel.dispatch(pass, group, particles);
-        }
+        self.place.encode(pass);
+        self.order.encode(pass);
     }
 }
 
