@@ -13,14 +13,15 @@ use clap::Parser;
 use std::path::PathBuf;
 use tamshy::bench::report::{grouped, measurement_text, passes_csv, step_csv, suite_markdown};
 use tamshy::bench::sizes::{not_selected, parse_sizes, DEFAULT_SIZES, QUICK_SIZES};
-use tamshy::bench::{measure, Machine, MeasurementPlan, Outcome, Skipped, StepTimingPlan, SuiteReport, PROFILED_STEPS};
+use tamshy::bench::{
+    measure, Machine, MeasurementPlan, Outcome, Skipped, StepTimingPlan, SuiteReport, PROFILED_STEPS, RENDER_FRAMES,
+};
 use tamshy::gpu::{AdapterChoice, GpuContext};
 use tamshy::scene::Scene;
 
 /// The CPU reference is timed for about this many particle-steps at each count (at least 2 steps,
 /// at most 8): a 1M-particle reference step takes seconds.
 const REFERENCE_PARTICLE_STEPS: usize = 1 << 17;
-const RENDER_FRAMES: u32 = 3;
 
 #[derive(Parser, Debug)]
 #[command(about = "Benchmark the SPH step over several particle counts")]

@@ -98,6 +98,9 @@ pub struct BenchStepArgs {
     /// Also write the figures to this JSON file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Also time the renderer at 1280x720 offscreen (3 frames of the initial state).
+    #[arg(long)]
+    pub render: bool,
     /// Instead, compare these workgroup sizes of the particle passes (comma-separated, e.g.
     /// 64,128,256), their batches interleaved, and name the fastest.
     #[arg(long, value_delimiter = ',')]
@@ -279,7 +282,9 @@ pub fn main_with(cli: Cli) -> Result<()> {
 }
 
 fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
-    use crate::bench::{measure, report, Machine, MeasurementPlan, Outcome, StepTimingPlan, PROFILED_STEPS};
+    use crate::bench::{
+        measure, report, Machine, MeasurementPlan, Outcome, StepTimingPlan, PROFILED_STEPS, RENDER_FRAMES,
+    };
     if args.steps == 0 || args.batches == 0 {
         bail!("--steps and --batches must be at least 1");
     }
@@ -299,7 +304,8 @@ fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
         batches: args.batches,
         profiled_steps: PROFILED_STEPS,
     };
-    let plan = MeasurementPlan { step, reference_steps: 0, render_frames: 0 };
+    let render_frames = if args.render { RENDER_FRAMES } else { 0 };
+    let plan = MeasurementPlan { step, reference_steps: 0, render_frames };
     let measurement = match measure(&ctx, &scene, args.particles, &plan)? {
         Outcome::Measured(measurement) => measurement,
         Outcome::Skipped(skipped) => bail!("{} particles were not measured: {}", args.particles, skipped.reason),

@@ -133,13 +133,15 @@ fn bench_step_prints_the_table_and_writes_json() {
         "2000",
         "--steps",
         "5",
+        "--render",
         "--json",
         json_path.to_str().unwrap(),
     ]);
     assert!(output.status.success(), "bench-step failed: {}", common::stderr(&output));
     let stdout = String::from_utf8_lossy(&output.stdout);
-    for text in ["ms (median of 5 batches of 5 steps", "particle-steps/s", "neighbour interactions/s", "B per particle"]
-    {
+    let texts =
+        ["ms (median of 5 batches of 5 steps", "particle-steps/s", "neighbour interactions/s", "B per particle"];
+    for text in texts.into_iter().chain(["frames/s at 1280x720 (median of 3 frames)"]) {
         assert!(stdout.contains(text), "no `{text}` in:\n{stdout}");
     }
     for stage in ["cell_key", "counting sort", "reorder", "density", "forces", "timestep", "integrate"] {
@@ -160,6 +162,8 @@ fn bench_step_prints_the_table_and_writes_json() {
     assert!(json["machine"]["adapter"].is_string() && json["memory"]["bytes_per_particle"].is_number());
     assert_eq!(json["gpu"]["batch_ms_per_step"].as_array().unwrap().len(), 5);
     assert_eq!(json["gpu"]["passes"]["stages"][0]["stage"], "cell_key");
+    assert_eq!(json["render"]["frame_ms"].as_array().unwrap().len(), 3);
+    assert!(json["machine"]["workgroup_size"].is_number());
     let _ = std::fs::remove_file(json_path);
 }
 
@@ -167,4 +171,30 @@ fn bench_step_prints_the_table_and_writes_json() {
 fn bench_step_refuses_bad_counts_with_a_message() {
     common::assert_clean_failure(&common::tamshy(&["bench-step", "--particles", "0"]), &["particle count"]);
     common::assert_clean_failure(&common::tamshy(&["bench-step", "--particles", "100", "--steps", "0"]), &["--steps"]);
+}
+
+#[test]
+fn the_gpu_session_script_writes_every_measurement() {
+    let out = common::fresh_path("gpu-session");
+    let status = std::process::Command::new("bash")
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/benches/gpu_session.sh"))
+        .env("TAMSHY", env!("CARGO_BIN_EXE_tamshy"))
+        .env("OUT", &out)
+        .env("SIZES", "1500 2500")
+        .env("SWEEP", "64,256")
+        .env("STEPS", "2")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("bash runs");
+    assert!(status.status.success(), "the script failed: {}", common::stderr(&status));
+    for file in ["adapters.txt", "step_1500.json", "step_2500.txt", "sweep_1500.json"] {
+        assert!(out.join(file).is_file(), "no {file} in {}", out.display());
+    }
+    let step: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("step_2500.json")).unwrap()).unwrap();
+    assert!(step["render"]["frames_per_second"].as_f64().unwrap() > 0.0);
+    let sweep: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep_1500.json")).unwrap()).unwrap();
+    assert_eq!(sweep["rows"].as_array().unwrap().len(), 2);
+    let _ = std::fs::remove_dir_all(&out);
 }

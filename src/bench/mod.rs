@@ -17,4 +17,5 @@ pub mod workgroup_sweep;
 pub use gpu_step::{StepTimingPlan, PROFILED_STEPS};
 pub use machine::Machine;
 pub use measurement::{measure, Measurement, MeasurementPlan, Outcome, Skipped};
+pub use render_fps::RENDER_FRAMES;
 pub use suite::SuiteReport;

@@ -18,6 +18,8 @@ use std::time::Instant;
 
 /// The frame size the renderer is benchmarked at: the window's default.
 pub const RENDER_SIZE: FrameSize = FrameSize { width: 1280, height: 720 };
+/// Frames timed (after one untimed frame) where the renderer is measured.
+pub const RENDER_FRAMES: u32 = 3;
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RenderTiming {
