@@ -7,10 +7,10 @@ use crate::gpu::{AdapterChoice, BackendChoice, GpuContext};
 use crate::interaction::{ScriptedStir, StirScript, StirSettings};
 use crate::render::{ColourMode, FrameSize};
 use crate::runner::{self, Duration, RunOptions};
-use crate::scene::Scene;
+use crate::scene::{catalogue, Scene};
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 pub const DEFAULT_SCENE: &str = "dam_break";
 
@@ -129,7 +129,7 @@ pub struct SceneArgs {
 
 impl SceneArgs {
     pub fn load(&self) -> Result<Scene> {
-        let scene = Scene::load(&resolve_scene(&self.scene))?;
+        let scene = Scene::load(&catalogue::resolve(&self.scene))?;
         Ok(match self.particles {
             Some(n) => scene.with_particle_count(n)?,
             None => scene,
@@ -236,38 +236,6 @@ impl ViewArgs {
     }
 }
 
-/// The scenes under assets/scenes, alphabetical: what the number keys open.
-pub fn scene_catalogue() -> Vec<PathBuf> {
-    let Some(directory) = scene_directories().find(|dir| dir.is_dir()) else {
-        return vec![];
-    };
-    let mut scenes: Vec<PathBuf> = std::fs::read_dir(directory)
-        .into_iter()
-        .flatten()
-        .flatten()
-        .map(|entry| entry.path())
-        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    scenes.sort();
-    scenes
-}
-
-/// A scene argument is a path if one exists there, else a name under assets/scenes.
-pub fn resolve_scene(arg: &str) -> PathBuf {
-    let direct = Path::new(arg);
-    if direct.exists() {
-        return direct.to_path_buf();
-    }
-    let file = if arg.ends_with(".toml") { arg.to_string() } else { format!("{arg}.toml") };
-    scene_directories().map(|dir| dir.join(&file)).find(|candidate| candidate.exists()).unwrap_or(direct.to_path_buf())
-}
-
-/// Where scene names are looked up, in order: assets/scenes under the current directory, then
-/// under the crate directory the binary was built from.
-fn scene_directories() -> impl Iterator<Item = PathBuf> {
-    [Path::new("."), Path::new(env!("CARGO_MANIFEST_DIR"))].into_iter().map(|root| root.join("assets/scenes"))
-}
-
 pub fn main_with(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Adapters) => adapters(&cli.gpu),
@@ -288,7 +256,7 @@ fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
     if args.steps == 0 || args.batches == 0 {
         bail!("--steps and --batches must be at least 1");
     }
-    let scene = Scene::load(&resolve_scene(&args.scene))?;
+    let scene = Scene::load(&catalogue::resolve(&args.scene))?;
     let mut ctx = GpuContext::headless(&gpu.choice())?;
     let machine = Machine::describe(&ctx);
     println!(
@@ -401,7 +369,7 @@ fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
         size: (args.size.width, args.size.height),
         colour: args.color,
         max_substeps: args.max_substeps.max(1),
-        catalogue: scene_catalogue(),
+        catalogue: catalogue::catalogue(),
         script,
         frames: args.frames,
         screenshot: args.screenshot.clone(),

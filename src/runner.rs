@@ -213,10 +213,5 @@ fn dump_frame(world: &World, options: &RunOptions, frame: u32) -> Result<()> {
 }
 
 pub fn describe_solver(scene: &Scene) -> String {
-    use crate::scene::PressureLaw;
-    let law = match scene.solver.pressure {
-        PressureLaw::Sesph { stiffness } => format!("SESPH k = {stiffness}"),
-        PressureLaw::Wcsph { sound_speed } => format!("WCSPH c0 = {sound_speed} m/s"),
-    };
-    format!("{law}, {} kernel", scene.solver.kernel.name())
+    format!("{}, {} kernel", scene.solver.method.describe(), scene.solver.kernel.name())
 }

@@ -46,7 +46,7 @@ fn the_profile_times_every_stage_of_the_step() {
 
     // A stir adds its pass to the step, and so to the profile.
     let stir = StirSettings::for_scene(&scene).along(Ray { origin: Vec3::new(0.15, 0.3, -1.0), direction: Vec3::Z });
-    world.set_stir(Some(&stir));
+    world.set_stir(Some(&stir.force()));
     let stirred = world.profile_step().unwrap();
     assert_well_formed(&stirred, &world);
     assert!(stirred.seconds_of("stir").is_some(), "{stirred:?}");

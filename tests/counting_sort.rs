@@ -4,7 +4,7 @@ mod common;
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use tamshy::sim::sort::{scan_on_gpu, sort_on_gpu};
+use tamshy::sim::neighbours::sort::{scan_on_gpu, sort_on_gpu};
 
 /// Cells of at most this many particles keep their input order (shaders/sort_place.wgsl).
 const MAX_STABLE_CELL: usize = 256;

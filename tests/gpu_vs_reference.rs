@@ -11,62 +11,78 @@ mod common;
 use glam::DVec3;
 use tamshy::kernel::KernelKind;
 use tamshy::reference::{evaluate, ReferenceParams, ReferenceState};
-use tamshy::scene::Scene;
+use tamshy::scene::text::entry;
+use tamshy::scene::{Scene, SceneText};
 use tamshy::sim::{GpuEvaluation, World};
 
 const TOLERANCE: f64 = 1e-4;
 
-fn block_scene(kernel: KernelKind, law: &str, extra: &str) -> Scene {
-    common::scene_from(&format!(
-        r#"
-        end_time = 1.0
-        [domain]
-        min = [0.0, 0.0, 0.0]
-        max = [0.6, 0.6, 0.6]
-        [fluid]
-        spacing = 0.022
-        jitter = 0.15
-        seed = 3
-        [[fluid.blocks]]
-        shape = "box"
-        min = [0.05, 0.0, 0.05]
-        max = [0.55, 0.5, 0.55]
-        velocity = [0.3, 0.0, -0.2]
-        [solver]
-        {law}
-        kernel = "{}"
-        support = 2.1
-        clamp_negative_pressure = false
-        {extra}
-        "#,
-        kernel.name()
-    ))
+/// A jittered block of more than 10 000 particles, moving, in a 0.6 m box.
+fn block_scene(kernel: KernelKind, law: Law, extra: fn(SceneText) -> SceneText) -> Scene {
+    let text = SceneText::new()
+        .set("domain.max", [0.6, 0.6, 0.6])
+        .set("fluid.spacing", 0.022)
+        .set("fluid.jitter", 0.15)
+        .set("fluid.seed", 3)
+        .clear_blocks()
+        .add_block(vec![
+            entry("shape", "box"),
+            entry("min", [0.05, 0.0, 0.05]),
+            entry("max", [0.55, 0.5, 0.55]),
+            entry("velocity", [0.3, 0.0, -0.2]),
+        ])
+        .set("solver.kernel", kernel.name())
+        .set("solver.support", 2.1)
+        .set("solver.clamp_negative_pressure", false);
+    extra(law.apply(text)).scene().unwrap_or_else(|e| panic!("{e}"))
 }
 
-const SESPH: &str = "method = \"sesph\"\nstiffness = 800.0";
-const WCSPH: &str = "method = \"wcsph\"\nsound_speed = 30.0";
-const ALL_FORCES: &str = r#"
-        [viscosity]
-        kinematic = 2e-3
-        artificial = 0.1
-        [forces]
-        gravity = [0.0, -9.81, 0.0]
-        [[forces.fields]]
-        kind = "uniform"
-        acceleration = [1.5, 0.0, 0.0]
-        region_min = [0.0, 0.2, 0.0]
-        region_max = [0.6, 0.6, 0.3]
-        [[forces.fields]]
-        kind = "point"
-        center = [0.3, 0.25, 0.3]
-        strength = -4.0
-        radius = 0.15
-        [[forces.fields]]
-        kind = "damping"
-        rate = 3.0
-        region_min = [0.0, 0.0, 0.3]
-        region_max = [0.6, 0.6, 0.6]
-        "#;
+#[derive(Clone, Copy, Debug)]
+enum Law {
+    Sesph,
+    Wcsph,
+}
+
+impl Law {
+    fn apply(self, text: SceneText) -> SceneText {
+        match self {
+            Law::Sesph => {
+                text.set("solver.method", "sesph").remove("solver.sound_speed").set("solver.stiffness", 800.0)
+            }
+            Law::Wcsph => text.set("solver.method", "wcsph").set("solver.sound_speed", 30.0),
+        }
+    }
+}
+
+/// Every force term: both viscosities, gravity, and a uniform, a point and a damping field.
+fn all_forces(text: SceneText) -> SceneText {
+    text.set("viscosity.kinematic", 2e-3)
+        .set("viscosity.artificial", 0.1)
+        .set("forces.gravity", [0.0, -9.81, 0.0])
+        .add_field(vec![
+            entry("kind", "uniform"),
+            entry("acceleration", [1.5, 0.0, 0.0]),
+            entry("region_min", [0.0, 0.2, 0.0]),
+            entry("region_max", [0.6, 0.6, 0.3]),
+        ])
+        .add_field(vec![
+            entry("kind", "point"),
+            entry("center", [0.3, 0.25, 0.3]),
+            entry("strength", -4.0),
+            entry("radius", 0.15),
+        ])
+        .add_field(vec![
+            entry("kind", "damping"),
+            entry("rate", 3.0),
+            entry("region_min", [0.0, 0.0, 0.3]),
+            entry("region_max", [0.6, 0.6, 0.6]),
+        ])
+}
+
+/// Viscosity but no external force.
+fn no_external(text: SceneText) -> SceneText {
+    text.set("viscosity.kinematic", 2e-3).set("viscosity.artificial", 0.1).set("forces.gravity", [0.0, 0.0, 0.0])
+}
 
 fn to_dvec3(v: &[[f32; 4]]) -> Vec<DVec3> {
     v.iter().map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect()
@@ -96,12 +112,12 @@ fn gpu_evaluation(scene: &Scene, warmup_steps: u32) -> (World, GpuEvaluation) {
     (world, evaluation)
 }
 
-fn check_against_reference(kernel: KernelKind, law: &str, extra: &str) {
-    let scene = block_scene(kernel, law, extra);
+fn check_against_reference(kernel: KernelKind, law: Law) {
+    let scene = block_scene(kernel, law, all_forces);
     let (_world, gpu) = gpu_evaluation(&scene, 3);
     let params = reference_for(&scene);
     let cpu = evaluate(&params, &to_dvec3(&gpu.position), &to_dvec3(&gpu.velocity));
-    let label = format!("{} / {}", kernel.name(), law.lines().next().unwrap_or(law));
+    let label = format!("{} / {law:?}", kernel.name());
     let density_error =
         gpu.density.iter().zip(&cpu.density).map(|(&g, &c)| (g as f64 - c).abs() / c).fold(0.0, f64::max);
     assert!(density_error <= TOLERANCE, "{label}: density relative error {density_error:e}");
@@ -116,27 +132,25 @@ fn check_against_reference(kernel: KernelKind, law: &str, extra: &str) {
 
 #[test]
 fn muller_kernels_match_the_reference_for_both_pressure_laws() {
-    check_against_reference(KernelKind::Muller, SESPH, ALL_FORCES);
-    check_against_reference(KernelKind::Muller, WCSPH, ALL_FORCES);
+    check_against_reference(KernelKind::Muller, Law::Sesph);
+    check_against_reference(KernelKind::Muller, Law::Wcsph);
 }
 
 #[test]
 fn cubic_spline_matches_the_reference_for_both_pressure_laws() {
-    check_against_reference(KernelKind::CubicSpline, SESPH, ALL_FORCES);
-    check_against_reference(KernelKind::CubicSpline, WCSPH, ALL_FORCES);
+    check_against_reference(KernelKind::CubicSpline, Law::Sesph);
+    check_against_reference(KernelKind::CubicSpline, Law::Wcsph);
 }
 
 #[test]
 fn wendland_c2_matches_the_reference_for_both_pressure_laws() {
-    check_against_reference(KernelKind::WendlandC2, SESPH, ALL_FORCES);
-    check_against_reference(KernelKind::WendlandC2, WCSPH, ALL_FORCES);
+    check_against_reference(KernelKind::WendlandC2, Law::Sesph);
+    check_against_reference(KernelKind::WendlandC2, Law::Wcsph);
 }
 
 #[test]
 fn clamped_pressure_and_the_hashed_grid_match_the_reference() {
-    let extra = format!("{ALL_FORCES}\n");
-    let text_scene = block_scene(KernelKind::Muller, WCSPH, &extra);
-    let mut scene = text_scene.clone();
+    let mut scene = block_scene(KernelKind::Muller, Law::Wcsph, all_forces);
     scene.solver.clamp_negative_pressure = true;
     scene.domain.grid = tamshy::scene::GridKind::Hash;
     let (world, gpu) = gpu_evaluation(&scene, 3);
@@ -164,9 +178,8 @@ fn hash_collisions(positions: &[[f32; 4]], inv_h: f32, mask: u32) -> usize {
 
 #[test]
 fn internal_forces_conserve_momentum() {
-    let no_external = "[viscosity]\nkinematic = 2e-3\nartificial = 0.1\n[forces]\ngravity = [0.0, 0.0, 0.0]";
     for kernel in KernelKind::ALL {
-        let mut scene = block_scene(kernel, WCSPH, no_external);
+        let mut scene = block_scene(kernel, Law::Wcsph, no_external);
         // Far from every wall: the walls' push is an external force.
         scene.domain.min = glam::DVec3::splat(-0.5);
         scene.domain.max = glam::DVec3::splat(1.1);
@@ -182,7 +195,7 @@ fn internal_forces_conserve_momentum() {
 
 #[test]
 fn one_step_integrates_like_the_reference() {
-    let scene = block_scene(KernelKind::Muller, WCSPH, ALL_FORCES);
+    let scene = block_scene(KernelKind::Muller, Law::Wcsph, all_forces);
     let (mut world, gpu) = gpu_evaluation(&scene, 3);
     world.step(1);
     let dt = world.read_state().last_step_dt as f64;
@@ -206,36 +219,29 @@ fn one_step_integrates_like_the_reference() {
 /// A slab periodic along x and z between no-slip walls in y, filled across both periods and
 /// sheared, so that pairs meet across the periodic faces and the walls drag.
 fn periodic_channel_scene(depth: f64) -> Scene {
-    common::scene_from(&format!(
-        r#"
-        end_time = 1.0
-        [domain]
-        min = [0.0, 0.0, 0.0]
-        max = [0.55, 0.5, {depth}]
-        periodic = ["x", "z"]
-        no_slip = true
-        [fluid]
-        spacing = 0.022
-        jitter = 0.15
-        seed = 5
-        [[fluid.blocks]]
-        shape = "box"
-        min = [0.0, 0.0, 0.0]
-        max = [0.55, 0.396, {depth}]
-        velocity = [0.4, 0.0, 0.25]
-        [solver]
-        method = "wcsph"
-        sound_speed = 30.0
-        kernel = "wendland_c2"
-        support = 2.1
-        clamp_negative_pressure = false
-        [viscosity]
-        kinematic = 2e-3
-        artificial = 0.1
-        [forces]
-        gravity = [0.5, -9.81, 0.0]
-        "#
-    ))
+    SceneText::new()
+        .set("domain.max", [0.55, 0.5, depth])
+        .set("domain.periodic", ["x", "z"])
+        .set("domain.no_slip", true)
+        .set("fluid.spacing", 0.022)
+        .set("fluid.jitter", 0.15)
+        .set("fluid.seed", 5)
+        .clear_blocks()
+        .add_block(vec![
+            entry("shape", "box"),
+            entry("min", [0.0, 0.0, 0.0]),
+            entry("max", [0.55, 0.396, depth]),
+            entry("velocity", [0.4, 0.0, 0.25]),
+        ])
+        .set("solver.sound_speed", 30.0)
+        .set("solver.kernel", "wendland_c2")
+        .set("solver.support", 2.1)
+        .set("solver.clamp_negative_pressure", false)
+        .set("viscosity.kinematic", 2e-3)
+        .set("viscosity.artificial", 0.1)
+        .set("forces.gravity", [0.5, -9.81, 0.0])
+        .scene()
+        .unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]

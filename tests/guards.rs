@@ -4,20 +4,23 @@
 
 mod common;
 
-use common::{gpu, scene_from};
+use common::gpu;
+use tamshy::scene::SceneText;
 use tamshy::sim::{DtLimit, FaultKind, World};
 
-fn column(extra: &str) -> String {
-    format!(
-        "end_time = 1.0\n[domain]\nmin = [0.0, 0.0, 0.0]\nmax = [0.4, 0.25, 0.1]\n[fluid]\nspacing = 0.0125\n\
-         [[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.1, 0.2, 0.1]\n\
-         [solver]\nmethod = \"wcsph\"\nsound_speed = 20.0\n[viscosity]\nartificial = 0.05\n{extra}"
-    )
+/// A 0.1 × 0.2 × 0.1 m column in a 0.4 m box, 1 280 particles.
+fn column() -> SceneText {
+    SceneText::new()
+        .set("domain.max", [0.4, 0.25, 0.1])
+        .set("fluid.spacing", 0.0125)
+        .clear_blocks()
+        .add_box([0.0, 0.0, 0.0], [0.1, 0.2, 0.1])
+        .set("viscosity.artificial", 0.05)
 }
 
 #[test]
 fn a_nan_is_caught_with_its_particle_and_the_state_stays_the_last_good_one() {
-    let scene = scene_from(&column(""));
+    let scene = column().scene().unwrap();
     let mut world = World::new(gpu(), &scene).unwrap();
     world.advance_to(0.01);
     let before = world.read_particles();
@@ -52,7 +55,7 @@ fn a_nan_is_caught_with_its_particle_and_the_state_stays_the_last_good_one() {
 #[test]
 fn a_stable_dt_below_dt_min_stops_with_the_condition() {
     // CFL bound at rest: 0.3 * 0.025 / 20 = 3.75e-4 s, below dt_min.
-    let scene = scene_from(&column("[time]\ndt_min = 1e-3\ndt_max = 2e-3"));
+    let scene = column().set("time.dt_min", 1e-3).set("time.dt_max", 2e-3).scene().unwrap();
     let mut world = World::new(gpu(), &scene).unwrap();
     world.advance_to(0.1);
     let stats = world.statistics();
@@ -65,7 +68,7 @@ fn a_stable_dt_below_dt_min_stops_with_the_condition() {
 
 #[test]
 fn exceeding_the_density_limit_halves_dt_until_the_run_stops() {
-    let scene = scene_from(&column("[limits]\nmax_density_error = 1e-6"));
+    let scene = column().set("limits.max_density_error", 1e-6).scene().unwrap();
     let mut world = World::new(gpu(), &scene).unwrap();
     world.advance_to(0.05);
     let stats = world.statistics();
@@ -77,7 +80,7 @@ fn exceeding_the_density_limit_halves_dt_until_the_run_stops() {
 
 #[test]
 fn the_velocity_cap_holds() {
-    let scene = scene_from(&column("[limits]\nvelocity_cap = 0.5"));
+    let scene = column().set("limits.velocity_cap", 0.5).scene().unwrap();
     let mut world = World::new(gpu(), &scene).unwrap();
     world.advance_to(0.3);
     let stats = world.statistics();
@@ -90,7 +93,7 @@ fn the_velocity_cap_holds() {
 fn tamshy_run_stops_with_the_diagnostic_and_dumps_the_last_good_state() {
     let dir = common::temp_dir("guards");
     let scene = dir.join("too_small_dt_min.toml");
-    std::fs::write(&scene, column("[time]\ndt_min = 1e-3\ndt_max = 2e-3")).unwrap();
+    std::fs::write(&scene, column().set("time.dt_min", 1e-3).set("time.dt_max", 2e-3).to_string()).unwrap();
     let output = std::process::Command::new(env!("CARGO_BIN_EXE_tamshy"))
         .args(["run", scene.to_str().unwrap(), "--time", "0.05", "--dump", dir.join("dump").to_str().unwrap()])
         .output()

@@ -10,12 +10,12 @@ use tamshy::sim::{MemoryEstimate, SimError, World};
 fn the_estimate_refuses_buffers_over_the_binding_limit() {
     let scene = common::load_scene("dam_break.toml");
     let limits = wgpu::Limits { max_storage_buffer_binding_size: 64 << 20, ..wgpu::Limits::default() };
-    let estimate = MemoryEstimate::new(&scene, 5_000_000);
+    let estimate = MemoryEstimate::new(&scene, 5_000_000).unwrap();
     let error = estimate.check(&limits).unwrap_err();
     let message = error.to_string();
     assert!(message.contains("5000000 particles") && message.contains("76.3 MiB"), "{message}");
     assert!(message.contains("at most 64.0 MiB") && message.contains("--particles"), "{message}");
-    assert!(MemoryEstimate::new(&scene, 1_000_000).check(&limits).is_ok());
+    assert!(MemoryEstimate::new(&scene, 1_000_000).unwrap().check(&limits).is_ok());
     assert!(estimate.per_particle_bytes <= 150, "memory per particle {} B", estimate.per_particle_bytes);
 }
 

@@ -1,9 +1,11 @@
 //! The step is assembled from the scene: terms a scene does not use are not in the WGSL that is
-//! compiled, so they cost nothing.
+//! compiled, so they cost nothing. The program is plain data, so this needs no GPU; that the
+//! World compiles exactly these sources is checked in `the_world_runs_the_program_it_was_given`.
 
 mod common;
 
 use tamshy::scene::Scene;
+use tamshy::sim::program::StepProgram;
 use tamshy::sim::World;
 
 fn with_viscosity(kinematic: f64, artificial: f64) -> Scene {
@@ -14,53 +16,83 @@ fn with_viscosity(kinematic: f64, artificial: f64) -> Scene {
     scene
 }
 
+fn program(scene: &Scene) -> StepProgram {
+    StepProgram::for_scene(scene, scene.particle_count() as u32, 256).unwrap()
+}
+
+fn source<'a>(program: &'a StepProgram, entry: &str) -> &'a str {
+    &program.entry(entry).unwrap_or_else(|| panic!("no entry {entry}")).stages[0].source
+}
+
 #[test]
 fn an_inviscid_scene_compiles_and_dispatches_no_viscosity_work() {
-    let world = World::new(common::gpu(), &with_viscosity(0.0, 0.0)).unwrap();
-    let forces = world.shader_source("forces").unwrap();
+    let program = program(&with_viscosity(0.0, 0.0));
+    let forces = source(&program, "forces");
     for term in ["viscosity_sum", "artificial_sum", "fn kernel_laplacian", "dynamic_viscosity /"] {
         assert!(!forces.contains(term), "inviscid forces pass contains `{term}`");
     }
-    assert!(world.step_dispatches().iter().all(|label| !label.contains("viscosity")));
-    assert!(!forces.contains("field_acceleration"), "no force fields, no field code");
+    assert!(program.stages().iter().all(|(_, stage)| !stage.label.contains("viscosity")));
+    assert!(!forces.contains("fn field_acceleration"), "no force fields, no field code");
 }
 
 #[test]
 fn each_viscosity_model_brings_only_its_own_term() {
-    let laplacian = World::new(common::gpu(), &with_viscosity(1e-3, 0.0)).unwrap();
-    let source = laplacian.shader_source("forces").unwrap();
-    assert!(source.contains("viscosity_sum") && !source.contains("artificial_sum"));
-    let artificial = World::new(common::gpu(), &with_viscosity(0.0, 0.1)).unwrap();
-    let source = artificial.shader_source("forces").unwrap();
-    assert!(source.contains("artificial_sum") && !source.contains("viscosity_sum"));
+    let laplacian = program(&with_viscosity(1e-3, 0.0));
+    let source_l = source(&laplacian, "forces");
+    assert!(source_l.contains("viscosity_sum") && !source_l.contains("artificial_sum"));
+    let artificial = program(&with_viscosity(0.0, 0.1));
+    let source_a = source(&artificial, "forces");
+    assert!(source_a.contains("artificial_sum") && !source_a.contains("viscosity_sum"));
 }
 
 #[test]
 fn pressure_law_and_clamping_follow_the_scene() {
     let mut scene = with_viscosity(0.0, 0.0);
     scene.solver.clamp_negative_pressure = false;
-    let world = World::new(common::gpu(), &scene).unwrap();
-    let density = world.shader_source("density").unwrap();
+    let unclamped = program(&scene);
+    let density = source(&unclamped, "density");
     assert!(!density.contains("max(p, 0.0)"), "unclamped scene clamps");
     assert!(!density.contains("x3 * x3 * x"), "SESPH scene compiled the Tait law");
-    let dam = World::new(common::gpu(), &common::load_scene("dam_break.toml")).unwrap();
-    let density = dam.shader_source("density").unwrap();
+    let dam = program(&common::load_scene("dam_break.toml"));
+    let density = source(&dam, "density");
     assert!(density.contains("x3 * x3 * x") && density.contains("max(p, 0.0)"));
 }
 
 #[test]
 fn periodic_wrapping_and_no_slip_drag_are_compiled_only_when_asked_for() {
-    let walled = World::new(common::gpu(), &with_viscosity(1e-3, 0.0)).unwrap();
-    for pass in ["density", "forces"] {
-        assert!(!walled.shader_source(pass).unwrap().contains("inv_period)"), "{pass}: minimum image in a box");
+    let walled = program(&with_viscosity(1e-3, 0.0));
+    for entry in ["density", "forces", "integrate"] {
+        let wgsl = source(&walled, entry);
+        assert!(
+            !wgsl.contains("fn nearest_image") && !wgsl.contains("periodic_correct"),
+            "{entry}: periodic code in a box"
+        );
     }
-    assert!(!walled.shader_source("integrate").unwrap().contains("wrap_periodic"));
-    assert!(!walled.shader_source("forces").unwrap().contains("walls.drag"));
+    assert!(!source(&walled, "forces").contains("fn box_walls_drag"));
     let mut scene = with_viscosity(1e-3, 0.0);
     scene.domain.periodic = [true, false, false];
     scene.domain.no_slip = true;
-    let channel = World::new(common::gpu(), &scene).unwrap();
-    assert!(channel.shader_source("density").unwrap().contains("round(x_ij * params.inv_period)"));
-    assert!(channel.shader_source("integrate").unwrap().contains("wrap_periodic(x)"));
-    assert!(channel.shader_source("forces").unwrap().contains("walls.drag * v_i"));
+    let channel = program(&scene);
+    assert!(source(&channel, "density").contains("round(x_ij * params.inv_period)"));
+    assert!(source(&channel, "integrate").contains("if (periodic_correct(x, v))"));
+    assert!(source(&channel, "forces").contains("return box_walls_drag(x, v, rho);"));
+    assert!(source(&channel, "forces").contains("a -= boundary_drag(x_i, v_i, rho_i);"));
+    let mut all_periodic = with_viscosity(0.0, 0.0);
+    all_periodic.domain.periodic = [true; 3];
+    let wgsl = program(&all_periodic);
+    assert!(!source(&wgsl, "density").contains("wall_table"), "no walls, no wall table");
+    assert!(wgsl.buffer("wall_table").is_none());
+}
+
+#[test]
+fn the_world_runs_the_program_it_was_given() {
+    let scene = common::load_scene("dam_break.toml").with_particle_count(1000).unwrap();
+    let world = World::new(common::gpu(), &scene).unwrap();
+    let expected = StepProgram::for_scene(&scene, world.particle_count(), world.workgroup_size()).unwrap();
+    assert_eq!(world.program(), &expected);
+    assert_eq!(world.shader_source("forces"), Some(source(&expected, "forces")));
+    let mut labels = world.step_dispatches();
+    labels.dedup();
+    let entries: Vec<&str> = expected.entries.iter().filter(|e| !e.switchable).map(|e| e.name.as_str()).collect();
+    assert_eq!(labels, entries, "the World records the program's entries, in order");
 }

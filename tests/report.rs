@@ -6,14 +6,15 @@
 mod common;
 
 use common::{tamshy, temp_dir};
-use tamshy::report::{run_single, RunRecord, SolverKind};
+use tamshy::report::{run_single, RunRecord};
+use tamshy::scene::SolverMethod;
 
-fn run(case: &str, solver: SolverKind, resolution: u32) -> RunRecord {
+fn run(case: &str, solver: &str, resolution: u32) -> RunRecord {
     let record = run_single(common::gpu(), case, solver, resolution, 0.4).unwrap_or_else(|e| panic!("{e:#}"));
     if let Err(message) = &record.outcome {
-        panic!("{case} {} n={resolution} failed: {message}", solver.name());
+        panic!("{case} {solver} n={resolution} failed: {message}");
     }
-    eprintln!("{case} {} n={resolution}: error {:.4e}, {} steps", solver.name(), record.error(), record.steps);
+    eprintln!("{case} {solver} n={resolution}: error {:.4e}, {} steps", record.error(), record.steps);
     assert_eq!(record.mass_error, 0.0, "{case}: particles lost or not finite");
     record
 }
@@ -21,7 +22,7 @@ fn run(case: &str, solver: SolverKind, resolution: u32) -> RunRecord {
 #[test]
 fn a_coarse_hydrostatic_tank_settles_to_the_hydrostatic_pressure_away_from_the_walls() {
     // Measured at n = 10 (both solvers): interior 9.3 %, all 53-54 %, kinetic residual 3e-5.
-    for solver in SolverKind::ALL {
+    for solver in SolverMethod::NAMES {
         let record = run("hydrostatic", solver, 10);
         assert!(record.metric("pressure_l2_interior") < 0.15, "interior {}", record.metric("pressure_l2_interior"));
         assert!(record.error() < 0.65, "pressure L2 {}", record.error());
@@ -32,7 +33,7 @@ fn a_coarse_hydrostatic_tank_settles_to_the_hydrostatic_pressure_away_from_the_w
 #[test]
 fn a_coarse_dam_break_front_follows_the_experiments() {
     // Measured at n = 8: 6.8 % (SESPH) and 7.9 % (WCSPH) RMS against Martin & Moyce.
-    let record = run("dam_break", SolverKind::Wcsph, 8);
+    let record = run("dam_break", "wcsph", 8);
     assert!(record.error() < 0.12, "front RMS {}", record.error());
     assert!(record.metric("front_rel_rms_ko") < 0.12, "against Koshizuka & Oka {}", record.metric("front_rel_rms_ko"));
     assert!(record.metric("height_rel_rms_mm") < 0.15, "column height {}", record.metric("height_rel_rms_mm"));
@@ -41,8 +42,8 @@ fn a_coarse_dam_break_front_follows_the_experiments() {
 #[test]
 fn a_coarse_poiseuille_channel_converges_at_second_order() {
     // Measured: 2.19 % at n = 8 and 0.98 % at n = 12 (order 2.0).
-    let coarse = run("poiseuille", SolverKind::Wcsph, 8);
-    let fine = run("poiseuille", SolverKind::Wcsph, 12);
+    let coarse = run("poiseuille", "wcsph", 8);
+    let fine = run("poiseuille", "wcsph", 12);
     assert!(coarse.error() < 0.03 && fine.error() < 0.015, "{} then {}", coarse.error(), fine.error());
     let order = (coarse.error() / fine.error()).ln() / (12.0f64 / 8.0).ln();
     assert!(order > 1.5, "order {order}");
@@ -50,7 +51,7 @@ fn a_coarse_poiseuille_channel_converges_at_second_order() {
 
 #[test]
 fn momentum_is_conserved_where_no_external_force_acts() {
-    let record = run("momentum", SolverKind::Sesph, 12);
+    let record = run("momentum", "sesph", 12);
     assert!(record.error() < 1e-6, "momentum drift {:e}", record.error());
 }
 

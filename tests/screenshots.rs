@@ -23,14 +23,14 @@ mod common;
 
 use common::{gpu, load_scene};
 use std::path::{Path, PathBuf};
+use tamshy::gpu::binding::{BufferKind, BufferShape, DataLayout, NamedBuffer};
 use tamshy::gpu::compute::storage_buffer;
 use tamshy::gpu::readback::read_pod;
-use tamshy::gpu::shader::{compose, Flags};
+use tamshy::gpu::shader::{compose_texts, module_source, Flags, ModuleText};
 use tamshy::gpu::ComputeKernel;
 use tamshy::render::colour::{cool_warm, viridis};
 use tamshy::render::{
-    camera_for, read_png, render_frame, write_png, CameraOrbit, ColourMode, OffscreenTarget, OrbitCamera,
-    ParticleRenderer,
+    camera_for, read_png, render_frame, write_png, CameraOrbit, ColourMode, OffscreenTarget, OrbitCamera, SceneRenderer,
 };
 use tamshy::scene::Scene;
 use tamshy::sim::World;
@@ -66,7 +66,7 @@ fn shot(scene: &Scene, time: f64, camera: OrbitCamera, mode: ColourMode, size: (
     if time > 0.0 {
         world.advance_to(time);
     }
-    let mut renderer = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
     let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
     render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, mode)
 }
@@ -171,11 +171,11 @@ fn rendering_the_same_state_twice_gives_identical_bytes() {
     let world = World::new(ctx, &scene).unwrap();
     let camera = default_camera(&scene);
     let target = OffscreenTarget::new(&ctx.device, SIZE.0, SIZE.1);
-    let mut renderer = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
     let first = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Water);
     // A different mode in between must leave nothing behind.
     render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Pressure);
-    let mut other = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let mut other = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
     let second = render_frame(&ctx.device, &ctx.queue, &world, &mut other, &target, &camera, ColourMode::Water);
     assert!(first == second, "two renders of one state differ");
 }
@@ -237,7 +237,7 @@ fn wgsl_colour_maps_equal_their_cpu_mirror() {
     const SAMPLES: u32 = 101;
     let ctx = gpu();
     let probe = "
-@group(0) @binding(0) var<storage, read_write> colours: array<vec4<f32>>;
+@group(0) @binding(auto) var<storage, read_write> colours: array<vec4<f32>>;
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if (id.x >= 101u) { return; }
@@ -246,10 +246,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     colours[2u * id.x + 1u] = vec4<f32>(cool_warm(t), 0.0);
 }
 ";
-    let source = compose(&["colour_maps"], &Flags::new()) + probe;
-    let kernel = ComputeKernel::new(&ctx.device, "colour map probe", &source, "main");
+    let colour_maps = module_source("render/colour_maps").unwrap();
+    let modules =
+        [ModuleText { name: "render/colour_maps", text: colour_maps }, ModuleText { name: "probe", text: probe }];
+    let source = compose_texts(&modules, &Flags::new()).unwrap();
+    let kernel = ComputeKernel::new(&ctx.device, "colour map probe", &source, "main", 64).unwrap();
     let buffer = storage_buffer(&ctx.device, "colours", SAMPLES as u64 * 2 * 16);
-    let group = kernel.bind(&ctx.device, &[&buffer]);
+    let shape = BufferShape { kind: BufferKind::Storage, layout: DataLayout::Array { stride: 16 } };
+    let group =
+        kernel.bind(&ctx.device, |name| (name == "colours").then_some(NamedBuffer { buffer: &buffer, shape })).unwrap();
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     {
         let mut pass = encoder.begin_compute_pass(&Default::default());

@@ -4,36 +4,29 @@
 
 mod common;
 
-use common::{gpu, scene_from};
+use common::gpu;
 use glam::{Vec2, Vec3};
 use tamshy::interaction::{StirMode, StirScript, StirSettings};
 use tamshy::render::OrbitCamera;
+use tamshy::scene::{Scene, SceneText};
 use tamshy::sim::{ParticleSnapshot, World};
 
 /// A resting layer without gravity: nothing moves unless the stir moves it. Fixed dt, so the stir
 /// cannot change the time step of particles far from it.
-const LAYER: &str = r#"
-end_time = 1.0
-[domain]
-min = [0.0, 0.0, 0.0]
-max = [1.2, 0.3, 0.3]
-[fluid]
-spacing = 0.02
-[[fluid.blocks]]
-shape = "box"
-min = [0.0, 0.0, 0.0]
-max = [1.2, 0.2, 0.3]
-[solver]
-method = "wcsph"
-sound_speed = 35.0
-[viscosity]
-artificial = 0.05
-[forces]
-gravity = [0.0, 0.0, 0.0]
-[time]
-mode = "fixed"
-dt = 2e-4
-"#;
+fn layer() -> Scene {
+    SceneText::new()
+        .set("domain.max", [1.2, 0.3, 0.3])
+        .set("fluid.spacing", 0.02)
+        .clear_blocks()
+        .add_box([0.0, 0.0, 0.0], [1.2, 0.2, 0.3])
+        .set("solver.sound_speed", 35.0)
+        .set("viscosity.artificial", 0.05)
+        .set("forces.gravity", [0.0, 0.0, 0.0])
+        .set("time.mode", "fixed")
+        .set("time.dt", 2e-4)
+        .scene()
+        .unwrap()
+}
 
 const STEPS: u32 = 5;
 const VIEWPORT: Vec2 = Vec2::new(320.0, 240.0);
@@ -52,14 +45,14 @@ fn by_id(snapshot: &ParticleSnapshot) -> Vec<Vec3> {
 }
 
 fn run(script: Option<&StirScript>) -> (Vec<Vec3>, Vec<Vec3>) {
-    let scene = scene_from(LAYER);
+    let scene = layer();
     let mut world = World::new(gpu(), &scene).unwrap();
     let start = by_id(&world.read_particles());
     let mut settings = StirSettings::for_scene(&scene);
     if let Some(script) = script {
         let stir = script.stir_at(0.0, &camera(), VIEWPORT, &mut settings);
         assert!(stir.is_some(), "the script presses the button at t = 0");
-        world.set_stir(stir.as_ref());
+        world.set_stir(stir.map(|s| s.force()).as_ref());
         assert!(world.step_dispatches().iter().any(|d| d == "stir"));
     }
     world.step(STEPS);
@@ -87,7 +80,7 @@ fn a_scripted_stir_moves_near_particles_and_leaves_far_ones_untouched() {
     let (start, control) = run(None);
     let (_, stirred) = run(Some(&script));
     let ray = camera().ray_through_pixel(0.5 * VIEWPORT, VIEWPORT);
-    let scene = scene_from(LAYER);
+    let scene = layer();
     let h = scene.smoothing_length() as f32;
     let settings = StirSettings::for_scene(&scene);
     // Within a step, density reaches one h and forces another: the stir's influence spreads at
@@ -118,12 +111,12 @@ fn a_scripted_stir_moves_near_particles_and_leaves_far_ones_untouched() {
 
 #[test]
 fn releasing_the_button_removes_the_stir_pass() {
-    let scene = scene_from(LAYER);
+    let scene = layer();
     let mut world = World::new(gpu(), &scene).unwrap();
     let mut settings = StirSettings::for_scene(&scene);
     settings.mode = StirMode::Swirl;
     let stir = settings.along(camera().ray_through_pixel(0.5 * VIEWPORT, VIEWPORT));
-    world.set_stir(Some(&stir));
+    world.set_stir(Some(&stir.force()));
     assert!(world.is_stirring());
     world.set_stir(None);
     assert!(!world.is_stirring());

@@ -9,7 +9,7 @@ use crate::gpu::GpuContext;
 use crate::interaction::StirSettings;
 use crate::render::{
     camera_for, read_texture_rgba8, render_frame, write_png, ColourMode, DepthTarget, OffscreenTarget, OrbitCamera,
-    ParticleRenderer,
+    SceneRenderer,
 };
 use crate::scene::Scene;
 use crate::sim::{FrameStats, World};
@@ -36,14 +36,14 @@ pub struct Pointer {
 struct Simulation {
     scene: Scene,
     world: World,
-    renderer: ParticleRenderer,
+    renderer: SceneRenderer,
     stir: StirSettings,
 }
 
 impl Simulation {
     fn new(ctx: &GpuContext, format: wgpu::TextureFormat, scene: Scene) -> Result<Self> {
         let world = World::new(ctx, &interactive(scene.clone()))?;
-        let renderer = ParticleRenderer::new(&ctx.device, format, &world);
+        let renderer = SceneRenderer::new(&ctx.device, format, &world);
         let stir = StirSettings::for_scene(&scene);
         Ok(Self { scene, world, renderer, stir })
     }
@@ -257,7 +257,7 @@ impl Viewer {
                 _ => None,
             },
         };
-        self.sim.world.set_stir(stir.as_ref());
+        self.sim.world.set_stir(stir.map(|s| s.force()).as_ref());
     }
 
     fn advance(&mut self) {
@@ -297,7 +297,9 @@ impl Viewer {
             _ => return Ok(true),
         };
         let view = frame.texture.create_view(&Default::default());
-        self.sim.renderer.update(&self.ctx.queue, &self.camera, (self.config.width, self.config.height), self.colour);
+        let size = (self.config.width, self.config.height);
+        self.sim.renderer.resize(&self.ctx.device, size);
+        self.sim.renderer.update(&self.ctx.queue, &self.camera, size, self.colour);
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
         self.sim.renderer.draw(&mut encoder, &view, &self.depth.view);
         self.ctx.queue.submit([encoder.finish()]);
@@ -325,7 +327,7 @@ impl Viewer {
             read_texture_rgba8(&self.ctx.device, &self.ctx.queue, texture)
         } else {
             let target = OffscreenTarget::new(&self.ctx.device, width, height);
-            let mut renderer = ParticleRenderer::new(&self.ctx.device, OffscreenTarget::FORMAT, &self.sim.world);
+            let mut renderer = SceneRenderer::new(&self.ctx.device, OffscreenTarget::FORMAT, &self.sim.world);
             let (device, queue) = (&self.ctx.device, &self.ctx.queue);
             render_frame(device, queue, &self.sim.world, &mut renderer, &target, &self.camera, self.colour)
         };

@@ -9,7 +9,7 @@
 
 use super::statistics::median;
 use crate::gpu::GpuContext;
-use crate::render::{camera_for, ColourMode, FrameSize, OffscreenTarget, ParticleRenderer};
+use crate::render::{camera_for, ColourMode, FrameSize, OffscreenTarget, SceneRenderer};
 use crate::scene::Scene;
 use crate::sim::World;
 use anyhow::Result;
@@ -39,7 +39,7 @@ pub fn time_frames(ctx: &GpuContext, scene: &Scene, frames: u32) -> Result<Rende
     let ctx = own;
     let world = World::new(&ctx, scene)?;
     let FrameSize { width, height } = RENDER_SIZE;
-    let mut renderer = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
     let target = OffscreenTarget::new(&ctx.device, width, height);
     let camera = camera_for(scene, None, None);
     let mut frame = || {

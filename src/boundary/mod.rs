@@ -1,11 +1,293 @@
-//! Boundary models. The domain box's walls act on the fluid as a virtual continuation of the
-//! particle lattice beyond each wall plane (`wall.rs`): the density a particle near a wall is
-//! missing is restored, and its pressure pushes it away from the wall, so fluid rests on the floor
-//! at rest density instead of sinking into it. Along a periodic axis there are no walls: the two
-//! faces are joined (`periodic.rs`).
+//! Boundary models: what the fluid meets at the edge of its domain, behind one seam. A model owns
+//! its host tables (uploaded once, bound by name), its WGSL, and its f64 CPU half (which the
+//! reference in src/reference uses). The step calls the models at three sites, through hook
+//! functions that this module generates from the models a scene has (`BoundarySet::hooks`):
+//!
+//! | hook | WGSL the model defines | called by |
+//! |---|---|---|
+//! | `Density` | `fn {name}_density(x: vec3<f32>) -> f32`: the density it adds at x | the density pass: `boundary_density(x)` |
+//! | `PressureAcceleration` | `fn {name}_pressure_acceleration(x: vec3<f32>, p: f32, rho: f32) -> vec3<f32>` | the forces pass: `boundary_pressure_acceleration` |
+//! | `Drag` | `fn {name}_drag(x: vec3<f32>, v: vec3<f32>, rho: f32) -> vec3<f32>`, subtracted | the forces pass under `BOUNDARY_DRAG`: `boundary_drag` |
+//! | `Correct` | `fn {name}_correct(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool`: true when it had to move the particle | integration: `boundary_correct` |
+//!
+//! Several models' density, acceleration and drag add up; their corrections run in registration
+//! order. Today's models:
+//! - `periodic.rs`: periodic axes, whose two faces are joined (minimum-image distances for the
+//!   neighbour search, wrapping at integration);
+//! - `box_walls.rs`: the domain box's other faces, as a continuation of the particle lattice
+//!   beyond each wall plane (the density a particle near a wall is missing is restored, and its
+//!   pressure pushes it away from the wall, so fluid rests on the floor at rest density instead of
+//!   sinking into it), with optional no-slip drag.
+//!
+//! Adding a model: its file here implementing `BoundaryModel`, its WGSL under shaders/boundary/,
+//! one line in `models`, and its scene keys.
 
+mod box_walls;
 mod periodic;
-mod wall;
 
-pub use periodic::PeriodicBox;
-pub use wall::{WallTable, WallTerms, WALL_TABLE_SIZE};
+pub use box_walls::{BoxWallParams, BoxWalls, WallTable, WallTerms, WALL_TABLE_SIZE};
+pub use periodic::{Periodic, PeriodicBox};
+
+use crate::gpu::binding::{BufferKind, DataLayout};
+use crate::gpu::shader::Flags;
+use crate::kernel::KernelKind;
+use std::fmt::Write;
+
+/// Where in the step a boundary is called.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HookSite {
+    Density,
+    Forces,
+    Integrate,
+}
+
+/// A function a boundary model provides to the step (see the table above).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hook {
+    Density,
+    PressureAcceleration,
+    Drag,
+    Correct,
+}
+
+impl Hook {
+    pub const ALL: [Hook; 4] = [Hook::Density, Hook::PressureAcceleration, Hook::Drag, Hook::Correct];
+
+    pub fn site(self) -> HookSite {
+        match self {
+            Hook::Density => HookSite::Density,
+            Hook::PressureAcceleration | Hook::Drag => HookSite::Forces,
+            Hook::Correct => HookSite::Integrate,
+        }
+    }
+
+    /// The suffix of the model's function and the name of the generated one.
+    fn suffix(self) -> &'static str {
+        match self {
+            Hook::Density => "density",
+            Hook::PressureAcceleration => "pressure_acceleration",
+            Hook::Drag => "drag",
+            Hook::Correct => "correct",
+        }
+    }
+
+    /// The generated function's parameters and result type.
+    fn signature(self) -> (&'static str, &'static str) {
+        match self {
+            Hook::Density => ("x: vec3<f32>", "f32"),
+            Hook::PressureAcceleration => ("x: vec3<f32>, p: f32, rho: f32", "vec3<f32>"),
+            Hook::Drag => ("x: vec3<f32>, v: vec3<f32>, rho: f32", "vec3<f32>"),
+            Hook::Correct => ("x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>", "bool"),
+        }
+    }
+
+    fn arguments(self) -> &'static str {
+        match self {
+            Hook::Density => "x",
+            Hook::PressureAcceleration => "x, p, rho",
+            Hook::Drag => "x, v, rho",
+            Hook::Correct => "x, v",
+        }
+    }
+
+    /// The result when no model provides the hook.
+    fn identity(self) -> &'static str {
+        match self {
+            Hook::Density => "0.0",
+            Hook::PressureAcceleration | Hook::Drag => "vec3<f32>(0.0)",
+            Hook::Correct => "false",
+        }
+    }
+}
+
+/// A host table a model uploads once: its binding name, how it is bound, and its bytes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundaryTable {
+    pub name: &'static str,
+    pub kind: BufferKind,
+    pub layout: DataLayout,
+    pub contents: Vec<u8>,
+}
+
+/// One boundary model.
+pub trait BoundaryModel {
+    /// The prefix of its WGSL hook functions (`{name}_density`, …).
+    fn name(&self) -> &'static str;
+    /// The hooks it provides.
+    fn hooks(&self) -> Vec<Hook>;
+    /// The WGSL modules (under shaders/) a shader composed for `site` needs from it: its hooks
+    /// there, and what shared modules call under its flags.
+    fn modules(&self, site: HookSite) -> Vec<&'static str>;
+    /// The flags its WGSL tests, each declared on or off.
+    fn flags(&self, flags: &mut Flags);
+    /// Its host tables and parameter blocks.
+    fn tables(&self) -> Vec<BoundaryTable>;
+}
+
+/// What the boundary models are built from: the scene values they use (the box itself is a core
+/// constant of the step, `SimParams::domain_min` / `domain_max`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DomainBoundary {
+    pub periodic: [bool; 3],
+    pub kernel: KernelKind,
+    /// Support radius h (m).
+    pub h: f64,
+    /// Particle spacing (m): the lattice the walls continue.
+    pub spacing: f64,
+    pub restitution: f64,
+    pub friction: f64,
+    /// The walls hold the fluid at rest through the Laplacian viscosity.
+    pub no_slip: bool,
+}
+
+/// Every flag a model can declare (`BoundaryModel::flags`): declared off in a scene without it.
+const MODEL_FLAGS: [&str; 1] = ["PERIODIC"];
+
+/// The registry: the models a domain has, in the order their corrections run.
+pub fn models(domain: &DomainBoundary) -> Vec<Box<dyn BoundaryModel>> {
+    let mut models: Vec<Box<dyn BoundaryModel>> = Vec::new();
+    if domain.periodic.contains(&true) {
+        models.push(Box::new(Periodic));
+    }
+    if domain.periodic.contains(&false) {
+        models.push(Box::new(BoxWalls::new(domain)));
+    }
+    models
+}
+
+/// A scene's boundary models, and the WGSL that calls them.
+pub struct BoundarySet {
+    models: Vec<Box<dyn BoundaryModel>>,
+}
+
+impl BoundarySet {
+    pub fn new(domain: &DomainBoundary) -> Self {
+        Self { models: models(domain) }
+    }
+
+    /// No models: for programs that call no boundary (the sort alone, tests).
+    pub fn empty() -> Self {
+        Self { models: Vec::new() }
+    }
+
+    pub fn names(&self) -> Vec<&'static str> {
+        self.models.iter().map(|m| m.name()).collect()
+    }
+
+    fn provides(&self, hook: Hook) -> bool {
+        self.models.iter().any(|m| m.hooks().contains(&hook))
+    }
+
+    /// Every model's flags (each declared off unless its model is here), and BOUNDARY_DRAG
+    /// when any model drags.
+    pub fn flags(&self, flags: &mut Flags) {
+        for flag in MODEL_FLAGS {
+            flags.set(flag, false);
+        }
+        for model in &self.models {
+            model.flags(flags);
+        }
+        flags.set("BOUNDARY_DRAG", self.provides(Hook::Drag));
+    }
+
+    /// The models' modules a shader composed for `site` needs.
+    pub fn modules(&self, site: HookSite) -> Vec<&'static str> {
+        self.models.iter().flat_map(|m| m.modules(site)).collect()
+    }
+
+    /// Every model's host tables.
+    pub fn tables(&self) -> Vec<BoundaryTable> {
+        self.models.iter().flat_map(|m| m.tables()).collect()
+    }
+
+    /// The generated WGSL of `site`'s hooks: for each, `boundary_{hook}` summing (or, for
+    /// corrections, running in order) the models' own functions. A hook no model provides gives
+    /// its identity (no density, no force, no correction); `Drag` is generated only when some
+    /// model drags, since the forces pass calls it only under BOUNDARY_DRAG.
+    pub fn hooks(&self, site: HookSite) -> String {
+        let mut out = format!("// The boundary hooks of this shader, generated for: {:?}.\n", self.names());
+        for hook in Hook::ALL.into_iter().filter(|h| h.site() == site) {
+            if hook == Hook::Drag && !self.provides(hook) {
+                continue;
+            }
+            let providers: Vec<&str> =
+                self.models.iter().filter(|m| m.hooks().contains(&hook)).map(|m| m.name()).collect();
+            let (parameters, result) = hook.signature();
+            let _ = writeln!(out, "\nfn boundary_{}({parameters}) -> {result} {{", hook.suffix());
+            let call = |model: &str| format!("{model}_{}({})", hook.suffix(), hook.arguments());
+            match (hook, providers.as_slice()) {
+                (_, []) => {
+                    let _ = writeln!(out, "    return {};", hook.identity());
+                }
+                (Hook::Correct, _) => {
+                    out.push_str("    var corrected = false;\n");
+                    for model in &providers {
+                        let _ = writeln!(out, "    if ({}) {{\n        corrected = true;\n    }}", call(model));
+                    }
+                    out.push_str("    return corrected;\n");
+                }
+                (_, _) => {
+                    let sum: Vec<String> = providers.iter().map(|model| call(model)).collect();
+                    let _ = writeln!(out, "    return {};", sum.join(" + "));
+                }
+            }
+            out.push_str("}\n");
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn domain(periodic: [bool; 3], no_slip: bool) -> DomainBoundary {
+        DomainBoundary {
+            periodic,
+            kernel: KernelKind::WendlandC2,
+            h: 0.1,
+            spacing: 0.05,
+            restitution: 0.0,
+            friction: 0.0,
+            no_slip,
+        }
+    }
+
+    #[test]
+    fn the_registry_picks_models_from_the_domain() {
+        assert_eq!(BoundarySet::new(&domain([false; 3], false)).names(), ["box_walls"]);
+        assert_eq!(BoundarySet::new(&domain([true, false, false], false)).names(), ["periodic", "box_walls"]);
+        assert_eq!(BoundarySet::new(&domain([true; 3], false)).names(), ["periodic"]);
+    }
+
+    #[test]
+    fn hooks_call_each_model_once_in_order() {
+        let set = BoundarySet::new(&domain([true, false, false], true));
+        let density = set.hooks(HookSite::Density);
+        assert!(density.contains("fn boundary_density(x: vec3<f32>) -> f32 {\n    return box_walls_density(x);\n}"));
+        let forces = set.hooks(HookSite::Forces);
+        assert!(forces.contains("return box_walls_pressure_acceleration(x, p, rho);"), "{forces}");
+        assert!(forces.contains("return box_walls_drag(x, v, rho);"), "{forces}");
+        let integrate = set.hooks(HookSite::Integrate);
+        let periodic = integrate.find("periodic_correct(x, v)").unwrap();
+        let walls = integrate.find("box_walls_correct(x, v)").unwrap();
+        assert!(periodic < walls, "{integrate}");
+        let mut flags = Flags::new();
+        set.flags(&mut flags);
+        assert!(flags.contains("PERIODIC") && flags.contains("BOUNDARY_DRAG"));
+    }
+
+    #[test]
+    fn without_a_model_a_hook_is_its_identity() {
+        let set = BoundarySet::new(&domain([true; 3], false));
+        assert!(set.hooks(HookSite::Density).contains("return 0.0;"));
+        assert!(set.hooks(HookSite::Forces).contains("return vec3<f32>(0.0);"));
+        assert!(!set.hooks(HookSite::Forces).contains("boundary_drag"), "no model drags");
+        let mut flags = Flags::new();
+        set.flags(&mut flags);
+        assert!(!flags.contains("BOUNDARY_DRAG"));
+        let mut walled = Flags::new();
+        BoundarySet::new(&domain([false; 3], false)).flags(&mut walled);
+        assert_eq!(walled.declared().collect::<Vec<_>>(), ["BOUNDARY_DRAG", "PERIODIC"], "declared off, not left out");
+    }
+}

@@ -1,8 +1,39 @@
-//! Periodic axes: the two faces of such an axis are joined, so what leaves through one enters
-//! through the other and distances along it are to the nearest image. The GPU does the same in
-//! shaders/neighbours.wgsl (minimum image) and shaders/integrate.wgsl (wrapping).
+//! The periodic boundary model: along a periodic axis the two faces of the box are joined, so
+//! what leaves through one enters through the other and distances along it are to the nearest
+//! image. Its GPU half is shaders/boundary/periodic.wgsl (`nearest_image`, which the neighbour
+//! visit calls under PERIODIC, and the integration hook that wraps positions); the dense grid
+//! wraps its cell ranges along these axes (shaders/neighbours/visit.wgsl). It has no tables: the
+//! periods are core constants (`SimParams::inv_period`). `PeriodicBox` is its f64 half.
 
+use super::{BoundaryModel, BoundaryTable, Hook, HookSite};
+use crate::gpu::shader::Flags;
 use glam::DVec3;
+
+/// The model, present when any axis is periodic.
+pub struct Periodic;
+
+impl BoundaryModel for Periodic {
+    fn name(&self) -> &'static str {
+        "periodic"
+    }
+
+    fn hooks(&self) -> Vec<Hook> {
+        vec![Hook::Correct]
+    }
+
+    fn modules(&self, _site: HookSite) -> Vec<&'static str> {
+        // Every site: the neighbour visit of the density and forces passes needs nearest_image.
+        vec!["boundary/periodic"]
+    }
+
+    fn flags(&self, flags: &mut Flags) {
+        flags.set("PERIODIC", true);
+    }
+
+    fn tables(&self) -> Vec<BoundaryTable> {
+        Vec::new()
+    }
+}
 
 /// The domain box and which of its axes are periodic.
 #[derive(Clone, Copy, Debug, PartialEq)]

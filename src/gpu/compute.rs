@@ -1,8 +1,13 @@
-//! Compute pipelines with layouts derived from their WGSL, bind groups by binding order, and
-//! workgroup counts that respect the 65 535-per-dimension dispatch limit.
+//! Compute pipelines with layouts read from their WGSL (src/gpu/binding.rs), bind groups by
+//! binding name, and workgroup counts that respect the 65 535-per-dimension dispatch limit.
+
+use super::binding::{bind_by_name, pipeline_layout, BindingError, NamedBuffer, Reflection, ShaderBinding};
 
 /// Workgroups per dimension a dispatch may use (the WebGPU minimum, which every adapter allows).
 const MAX_WORKGROUPS_PER_DIMENSION: u32 = 65_535;
+
+/// The pipeline constant that sets the particle passes' workgroup size (core/common.wgsl).
+pub const WORKGROUP_SIZE_CONSTANT: &str = "WORKGROUP_SIZE";
 
 /// A dispatch size: `x * y` workgroups cover at least the requested count. Shaders recover the
 /// linear workgroup index as `wid.x + wid.y * num_workgroups.x` and ignore the surplus.
@@ -31,11 +36,6 @@ impl Workgroups {
     }
 }
 
-/// The pipeline constant that sets the particle passes' workgroup size (common.wgsl).
-pub fn workgroup_size_constant(size: u32) -> [(&'static str, f64); 1] {
-    [("WORKGROUP_SIZE", size as f64)]
-}
-
 /// A pipeline with its bind group and dispatch size: one dispatch of a step.
 pub struct BoundPass {
     pub kernel: ComputeKernel,
@@ -49,52 +49,77 @@ impl BoundPass {
     }
 }
 
-/// One compute entry point and its pipeline.
+/// One compute entry point, its pipeline and the bindings it uses.
 pub struct ComputeKernel {
     pub label: String,
     pipeline: wgpu::ComputePipeline,
+    group_layout: wgpu::BindGroupLayout,
+    bindings: Vec<ShaderBinding>,
+    workgroup_size: u32,
 }
 
 impl ComputeKernel {
-    pub fn new(device: &wgpu::Device, label: &str, source: &str, entry_point: &str) -> Self {
-        Self::with_constants(device, label, source, entry_point, &[])
-    }
-
-    /// Like `new`, with values for the WGSL `override` constants named in `constants`.
-    pub fn with_constants(
+    /// Builds `entry_point` of `source`. Where the source declares the WORKGROUP_SIZE pipeline
+    /// constant it is set to `workgroup_size`; the layout holds exactly the bindings the entry
+    /// point uses.
+    pub fn new(
         device: &wgpu::Device,
         label: &str,
         source: &str,
         entry_point: &str,
-        constants: &[(&str, f64)],
-    ) -> Self {
+        workgroup_size: u32,
+    ) -> Result<Self, BindingError> {
+        let reflection = Reflection::of(label, source)?;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(label),
             source: wgpu::ShaderSource::Wgsl(source.into()),
         });
+        Self::from_module(device, label, &reflection, &module, entry_point, workgroup_size)
+    }
+
+    /// As `new`, for a module already reflected and created (several entry points of one source).
+    pub fn from_module(
+        device: &wgpu::Device,
+        label: &str,
+        reflection: &Reflection,
+        module: &wgpu::ShaderModule,
+        entry_point: &str,
+        workgroup_size: u32,
+    ) -> Result<Self, BindingError> {
+        let bindings = reflection.bindings_used_by(&[entry_point])?;
+        let size = reflection.workgroup_size(entry_point, (WORKGROUP_SIZE_CONSTANT, workgroup_size))?;
+        let (group_layout, layout) = pipeline_layout(device, label, &bindings);
+        let constants = [(WORKGROUP_SIZE_CONSTANT, workgroup_size as f64)];
+        let constants: &[(&str, f64)] =
+            if reflection.declares_override(WORKGROUP_SIZE_CONSTANT) { &constants } else { &[] };
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(label),
-            layout: None,
-            module: &module,
+            layout: Some(&layout),
+            module,
             entry_point: Some(entry_point),
             compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             cache: None,
         });
-        Self { label: label.to_string(), pipeline }
+        Ok(Self { label: label.to_string(), pipeline, group_layout, bindings, workgroup_size: size })
     }
 
-    /// A bind group for group 0 with `buffers[i]` at binding `i`.
-    pub fn bind(&self, device: &wgpu::Device, buffers: &[&wgpu::Buffer]) -> wgpu::BindGroup {
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .enumerate()
-            .map(|(i, buffer)| wgpu::BindGroupEntry { binding: i as u32, resource: buffer.as_entire_binding() })
-            .collect();
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(&self.label),
-            layout: &self.pipeline.get_bind_group_layout(0),
-            entries: &entries,
-        })
+    /// The bindings the entry point uses, by binding number.
+    pub fn bindings(&self) -> &[ShaderBinding] {
+        &self.bindings
+    }
+
+    /// Invocations per workgroup.
+    pub fn workgroup_size(&self) -> u32 {
+        self.workgroup_size
+    }
+
+    /// A bind group with every binding bound to the buffer `lookup` gives for its name.
+    pub fn bind<'a>(
+        &self,
+        device: &wgpu::Device,
+        lookup: impl Fn(&str) -> Option<NamedBuffer<'a>>,
+    ) -> Result<wgpu::BindGroup, BindingError> {
+        bind_by_name(device, &self.label, &self.group_layout, &self.bindings, lookup)
     }
 
     pub fn dispatch(&self, pass: &mut wgpu::ComputePass<'_>, bind_group: &wgpu::BindGroup, size: Workgroups) {
@@ -105,9 +130,22 @@ impl ComputeKernel {
         pass.set_bind_group(0, bind_group, &[]);
         pass.dispatch_workgroups(size.x, size.y, 1);
     }
+
+    /// A dispatch whose workgroup counts are read on the GPU from `arguments` at `offset`.
+    pub fn dispatch_indirect(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        bind_group: &wgpu::BindGroup,
+        arguments: &wgpu::Buffer,
+        offset: u64,
+    ) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        pass.dispatch_workgroups_indirect(arguments, offset);
+    }
 }
 
-/// A storage buffer of `size` bytes (at least 4, so empty scenes still bind).
+/// A storage buffer of `size` bytes (at least 16, so empty arrays still bind).
 pub fn storage_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),

@@ -196,8 +196,8 @@ impl GpuContext {
         let info = adapter.get_info();
         let features = wanted_features(&adapter);
         // The adapter's own limits, not the conservative WebGPU defaults (128 MiB bindings, 8
-        // storage buffers per stage): the step binds up to 9 storage buffers and large N needs
-        // large bindings.
+        // storage buffers per stage): the forces and integration passes already bind 8 storage
+        // buffers, solvers to come bind more, and large N needs large bindings.
         let limits = adapter.limits();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("tamshy device"),

@@ -1,6 +1,7 @@
 //! GPU plumbing shared by the simulation and the renderer: device creation, WGSL assembly,
-//! compute-kernel helpers and buffer readback.
+//! bindings by name, compute-kernel helpers and buffer readback.
 
+pub mod binding;
 pub mod compute;
 pub mod context;
 pub mod readback;

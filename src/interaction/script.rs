@@ -165,12 +165,12 @@ impl FrameHook for ScriptedStir {
     fn before_frame(&mut self, world: &mut World, view: &mut FrameView, frame: FrameTime) -> anyhow::Result<()> {
         while self.time < frame.time {
             let stir = self.script.stir_at(self.time, &view.camera, self.viewport, &mut self.settings);
-            world.set_stir(stir.as_ref());
+            world.set_stir(stir.map(|s| s.force()).as_ref());
             self.time = (self.time + CURSOR_INTERVAL).min(frame.time);
             world.advance_to(self.time);
         }
         let stir = self.script.stir_at(frame.time, &view.camera, self.viewport, &mut self.settings);
-        world.set_stir(stir.as_ref());
+        world.set_stir(stir.map(|s| s.force()).as_ref());
         Ok(())
     }
 }

@@ -1,11 +1,12 @@
 //! What the stir does, in the scene's units: particles within `radius` of the ray are driven
-//! towards `speed` along the mode's direction (shaders/stir.wgsl). The speed is capped at a
+//! towards `speed` along the mode's direction (the simulation's stir pass, `sim::StirForce`). The speed is capped at a
 //! fraction of the sound speed so that a weakly compressible scene stays weakly compressible, and
 //! the response time is the time to cross the stir radius, so the acceleration is bounded by
 //! speed² / radius whatever the scene's scale.
 
 use crate::render::Ray;
 use crate::scene::Scene;
+use crate::sim::{StirForce, StirPattern};
 use serde::Deserialize;
 
 /// Largest stir speed as a fraction of the scene's sound speed (Mach 0.3: density errors stay
@@ -44,12 +45,12 @@ impl StirMode {
         }
     }
 
-    /// The code shaders/stir.wgsl switches on.
-    pub fn gpu_code(self) -> u32 {
+    /// The direction pattern of the simulation's stir pass.
+    pub fn pattern(self) -> StirPattern {
         match self {
-            StirMode::Push => 0,
-            StirMode::Pull => 1,
-            StirMode::Swirl => 2,
+            StirMode::Push => StirPattern::Outward,
+            StirMode::Pull => StirPattern::Inward,
+            StirMode::Swirl => StirPattern::Around,
         }
     }
 }
@@ -128,6 +129,18 @@ impl Stir {
     pub fn max_acceleration(&self) -> f32 {
         self.speed / self.response_time()
     }
+
+    /// The stir as the simulation takes it (`World::set_stir`).
+    pub fn force(&self) -> StirForce {
+        StirForce {
+            origin: self.ray.origin,
+            direction: self.ray.direction,
+            radius: self.radius,
+            speed: self.speed,
+            pattern: self.mode.pattern(),
+            response_time: self.response_time(),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -155,11 +168,10 @@ mod tests {
         let mut mode = StirMode::Push;
         let mut seen = vec![];
         for _ in 0..3 {
-            seen.push(mode.gpu_code());
+            seen.push(mode.pattern());
             mode = mode.next();
         }
         assert_eq!(mode, StirMode::Push);
-        seen.sort();
-        assert_eq!(seen, [0, 1, 2]);
+        assert_eq!(seen, [StirPattern::Outward, StirPattern::Inward, StirPattern::Around]);
     }
 }

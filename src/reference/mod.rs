@@ -33,7 +33,7 @@ pub use neighbours::{NeighbourList, BRUTE_FORCE_BELOW};
 
 use crate::boundary::{WallTable, WallTerms};
 use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};
-use crate::scene::{ForceField, PressureLaw, Scene, StepMode, TimeControl, Viscosity};
+use crate::scene::{ForceField, Scene, SolverMethod, StepMode, TimeControl, Viscosity};
 use glam::DVec3;
 
 /// Pairs closer than this fraction of h are skipped in the force terms.
@@ -50,7 +50,8 @@ pub struct ReferenceParams {
     /// Mass of every particle (kg).
     pub mass: f64,
     pub rest_density: f64,
-    pub pressure: PressureLaw,
+    /// The pressure solver (SESPH or WCSPH: its equation of state and pair form).
+    pub method: SolverMethod,
     pub clamp_negative_pressure: bool,
     pub viscosity: Viscosity,
     pub gravity: DVec3,
@@ -81,7 +82,7 @@ impl ReferenceParams {
             h,
             mass,
             rest_density: scene.fluid.rest_density,
-            pressure: scene.solver.pressure,
+            method: scene.solver.method,
             clamp_negative_pressure: scene.solver.clamp_negative_pressure,
             viscosity: scene.viscosity,
             gravity: scene.forces.gravity,
@@ -103,24 +104,19 @@ impl ReferenceParams {
         PeriodicBox { min: self.domain_min, size: self.domain_max - self.domain_min, axes: self.periodic }
     }
 
-    /// Numerical sound speed c0: given for WCSPH, √k for SESPH (p = k(ρ − ρ0) = c²(ρ − ρ0)).
+    /// Numerical sound speed c0 (`SolverMethod::sound_speed`).
     pub fn sound_speed(&self) -> f64 {
-        match self.pressure {
-            PressureLaw::Sesph { stiffness } => stiffness.sqrt(),
-            PressureLaw::Wcsph { sound_speed } => sound_speed,
-        }
+        self.method.sound_speed()
     }
 
     /// The equation of state, clamped at zero when asked (clamping removes the tensile
     /// attraction that makes free surfaces clump).
     pub fn pressure_at(&self, density: f64) -> f64 {
         let rho0 = self.rest_density;
-        let p = match self.pressure {
-            PressureLaw::Sesph { stiffness } => stiffness * (density - rho0),
-            PressureLaw::Wcsph { sound_speed } => {
-                let b = rho0 * sound_speed * sound_speed / 7.0;
-                b * ((density / rho0).powi(7) - 1.0)
-            }
+        let coefficient = self.method.pressure_coefficient(rho0);
+        let p = match self.method {
+            SolverMethod::Sesph { .. } => coefficient * (density - rho0),
+            SolverMethod::Wcsph { .. } => coefficient * ((density / rho0).powi(7) - 1.0),
         };
         if self.clamp_negative_pressure {
             p.max(0.0)
@@ -134,9 +130,9 @@ impl ReferenceParams {
     /// Teschner 2007), which conserves energy. The seed's mean (p_i + p_j) / 2 gives ∇p / 2, since
     /// Σ_j (m/ρ_j) ∇W_ij ≈ 0: its fluid settles at twice the hydrostatic pressure.
     pub fn pair_pressure(&self, p_i: f64, rho_i: f64, p_j: f64, rho_j: f64) -> f64 {
-        match self.pressure {
-            PressureLaw::Sesph { .. } => (p_i + p_j) / (rho_i * rho_j),
-            PressureLaw::Wcsph { .. } => p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j),
+        match self.method {
+            SolverMethod::Sesph { .. } => (p_i + p_j) / (rho_i * rho_j),
+            SolverMethod::Wcsph { .. } => p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j),
         }
     }
 

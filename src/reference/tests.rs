@@ -13,7 +13,7 @@ fn params(kernel: KernelKind) -> ReferenceParams {
         h: 2.0 * SPACING,
         mass: RHO0 * SPACING.powi(3),
         rest_density: RHO0,
-        pressure: PressureLaw::Wcsph { sound_speed: 20.0 },
+        method: SolverMethod::Wcsph { sound_speed: 20.0 },
         clamp_negative_pressure: false,
         viscosity: Viscosity { kinematic: 0.0, artificial: 0.0 },
         gravity: DVec3::ZERO,
@@ -106,13 +106,13 @@ fn grid_and_brute_force_evaluations_are_identical() {
 #[test]
 fn pressure_laws_match_hand_computed_values() {
     let mut p = params(KernelKind::Muller);
-    p.pressure = PressureLaw::Sesph { stiffness: 2.0 };
+    p.method = SolverMethod::Sesph { stiffness: 2.0 };
     assert_eq!(p.pressure_at(1100.0), 200.0);
     assert_eq!(p.pressure_at(990.0), -20.0);
     assert_eq!(p.sound_speed(), 2f64.sqrt());
 
     // B = 1000 · 10² / 7; 1.01^7 = 1.07213535210701, 0.99^7 = 0.93206534790699.
-    p.pressure = PressureLaw::Wcsph { sound_speed: 10.0 };
+    p.method = SolverMethod::Wcsph { sound_speed: 10.0 };
     assert!(relative_error(p.pressure_at(1010.0), 1030.505030100143) < 1e-13);
     assert!(relative_error(p.pressure_at(990.0), -970.4950299001429) < 1e-13);
     assert_eq!(p.pressure_at(1000.0), 0.0);
@@ -128,9 +128,9 @@ fn compressed_pair_repels_with_the_symmetric_pressure_force() {
     let kernel = KernelKind::WendlandC2.with_support(params(KernelKind::WendlandC2).h);
     let r = 0.3 * params(KernelKind::WendlandC2).h;
     // a_0 = −m (2p/ρ²) W'(r) x̂_01 with x̂_01 = −x̂, for both pair forms at equal densities.
-    for law in [PressureLaw::Sesph { stiffness: 400.0 }, PressureLaw::Wcsph { sound_speed: 20.0 }] {
+    for law in [SolverMethod::Sesph { stiffness: 400.0 }, SolverMethod::Wcsph { sound_speed: 20.0 }] {
         let mut p = params(KernelKind::WendlandC2);
-        p.pressure = law;
+        p.method = law;
         p.mass = 2.0 * RHO0 / kernel.w(0.0); // heavy enough that even a pair exceeds ρ0
         let points = [DVec3::ZERO, DVec3::new(r, 0.0, 0.0)];
         let eval = evaluate(&p, &points, &[DVec3::ZERO; 2]);
@@ -148,7 +148,7 @@ fn compressed_pair_repels_with_the_symmetric_pressure_force() {
 #[test]
 fn viscosities_damp_relative_motion() {
     let mut p = params(KernelKind::Muller);
-    p.pressure = PressureLaw::Sesph { stiffness: 400.0 };
+    p.method = SolverMethod::Sesph { stiffness: 400.0 };
     p.clamp_negative_pressure = true; // a lone pair is below rest density: no pressure force.
     let points = [DVec3::ZERO, DVec3::new(0.5 * p.h, 0.0, 0.0)];
     let approaching = [DVec3::new(1.0, 0.0, 0.0), DVec3::new(-1.0, 0.0, 0.0)];
@@ -284,9 +284,9 @@ fn both_pair_forms_give_the_full_pressure_gradient() {
     // A linear pressure p = p0 + b y on a rest lattice: −m Σ_j w(p_i, p_j) ∇W_ij ≈ −(b/ρ0) ŷ at an
     // interior particle for either solver (the seed's averaged pair would give half of it).
     let (p0, b) = (2000.0, 5000.0);
-    for law in [PressureLaw::Sesph { stiffness: 400.0 }, PressureLaw::Wcsph { sound_speed: 20.0 }] {
+    for law in [SolverMethod::Sesph { stiffness: 400.0 }, SolverMethod::Wcsph { sound_speed: 20.0 }] {
         let mut p = params(KernelKind::WendlandC2);
-        p.pressure = law;
+        p.method = law;
         let kernel = KernelKind::WendlandC2.with_support(p.h);
         let points = lattice(9, SPACING, 0.0, 1);
         let volume_sum: f64 = points.iter().map(|x| kernel.w(x.distance(points[364]))).sum();

@@ -162,7 +162,7 @@ fn parse_table(source: &str, name: &str) -> Vec<u32> {
 pub fn table(name: &str) -> &'static [u32] {
     static TABLES: OnceLock<Vec<(&'static str, Vec<u32>)>> = OnceLock::new();
     let tables = TABLES.get_or_init(|| {
-        let source = module_source("colour_maps");
+        let source = module_source("render/colour_maps").expect("render/colour_maps is embedded");
         ["VIRIDIS", "COOL_WARM", "WATER"].into_iter().map(|n| (n, parse_table(source, n))).collect()
     });
     &tables.iter().find(|(n, _)| *n == name).unwrap_or_else(|| panic!("no colour table {name}")).1

@@ -4,7 +4,7 @@
 
 use super::camera::OrbitCamera;
 use super::colour::ColourMode;
-use super::renderer::ParticleRenderer;
+use super::scene_renderer::SceneRenderer;
 use super::target::{write_png, OffscreenTarget};
 use crate::gpu::GpuContext;
 use crate::scene::Scene;
@@ -26,12 +26,13 @@ pub fn render_frame(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     world: &World,
-    renderer: &mut ParticleRenderer,
+    renderer: &mut SceneRenderer,
     target: &OffscreenTarget,
     camera: &OrbitCamera,
     mode: ColourMode,
 ) -> Vec<u8> {
     assert!(renderer.renders(world), "the renderer was built for another World: rebuild it after recreating the World");
+    renderer.resize(device, target.size());
     renderer.update(queue, camera, target.size(), mode);
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
     renderer.draw(&mut encoder, &target.colour_view, &target.depth.view);
@@ -102,7 +103,7 @@ pub struct SequenceTiming {
 pub fn render_sequence(
     ctx: &GpuContext,
     world: &mut World,
-    renderer: &mut ParticleRenderer,
+    renderer: &mut SceneRenderer,
     target: &OffscreenTarget,
     view: &mut FrameView,
     times: &[f64],
@@ -248,7 +249,7 @@ pub fn render_to_directory(
     std::fs::create_dir_all(&options.out).with_context(|| format!("cannot create {}", options.out.display()))?;
     let started = Instant::now();
     let mut world = World::new(ctx, scene)?;
-    let mut renderer = ParticleRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
     let target = OffscreenTarget::new(&ctx.device, width, height);
     let progress = std::io::stderr().is_terminal();
     let mut write_frame = |frame: FrameTime, rgba: &[u8]| -> Result<()> {

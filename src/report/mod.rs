@@ -15,7 +15,7 @@ pub use cases::{Curve, Measurement, Metric};
 pub use output::write_report;
 
 use crate::gpu::GpuContext;
-use crate::scene::{PressureLaw, Scene};
+use crate::scene::{Scene, SolverMethod};
 use anyhow::Result;
 use std::time::Instant;
 
@@ -40,38 +40,11 @@ impl Mode {
     }
 }
 
-/// The pressure solvers the report compares: every method a scene's `solver.method` can name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SolverKind {
-    Sesph,
-    Wcsph,
-}
-
-impl SolverKind {
-    pub const ALL: [SolverKind; 2] = [SolverKind::Sesph, SolverKind::Wcsph];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            SolverKind::Sesph => "sesph",
-            SolverKind::Wcsph => "wcsph",
-        }
-    }
-
-    /// Gives `scene` this solver at the scene's own sound speed (SESPH: k = c0²), so that both
-    /// solvers are equally stiff.
-    pub fn apply(self, scene: &mut Scene) {
-        let c0 = scene.sound_speed();
-        scene.solver.pressure = match self {
-            SolverKind::Sesph => PressureLaw::Sesph { stiffness: c0 * c0 },
-            SolverKind::Wcsph => PressureLaw::Wcsph { sound_speed: c0 },
-        };
-    }
-}
-
 /// One run: what was run, what it cost and what it measured.
 pub struct RunRecord {
     pub case: &'static str,
-    pub solver: SolverKind,
+    /// The pressure solver, at the case scene's sound speed (`SolverMethod::named`).
+    pub solver: SolverMethod,
     pub resolution: u32,
     pub cfl: f64,
     pub scene: Scene,
@@ -127,45 +100,71 @@ pub fn run_report(
     let start = Instant::now();
     let mut records = Vec::new();
     for case in cases::all().iter().filter(|c| filter.is_none_or(|f| c.id().contains(f))) {
-        let base = cases::base_scene(case.as_ref())?;
-        let plan = case.plan(mode);
-        for solver in SolverKind::ALL {
-            for &cfl in plan.cfls {
-                for &resolution in plan.resolutions {
-                    let scene = cases::scene_for(case.as_ref(), &base, resolution, solver, cfl)?;
-                    let record = run_one(ctx, case.as_ref(), scene, solver, resolution, cfl);
-                    progress(&record);
-                    records.push(record);
-                }
-            }
+        for run in planned_runs(case.as_ref(), mode)? {
+            let record = run_one(ctx, case.as_ref(), run.scene, run.resolution, run.cfl);
+            progress(&record);
+            records.push(record);
         }
     }
     Ok(Report { adapter: ctx.describe(), mode, records, wall_seconds: start.elapsed().as_secs_f64() })
 }
 
-/// One run of the case `case_id` (its scene at `resolution` with `solver` and `cfl`), as the
-/// report would make it.
-pub fn run_single(ctx: &GpuContext, case_id: &str, solver: SolverKind, resolution: u32, cfl: f64) -> Result<RunRecord> {
+/// One run a plan makes: its scene, resolution and CFL number.
+struct PlannedRun {
+    scene: Scene,
+    resolution: u32,
+    cfl: f64,
+}
+
+/// The runs of `case` in `mode`'s plan, in report order: each solver, each CFL number, each resolution.
+fn planned_runs(case: &dyn cases::Case, mode: Mode) -> Result<Vec<PlannedRun>> {
+    let base = cases::base_scene(case)?;
+    let plan = case.plan(mode);
+    let mut runs = Vec::new();
+    for solver in SolverMethod::NAMES {
+        for &cfl in plan.cfls {
+            for &resolution in plan.resolutions {
+                runs.push(PlannedRun {
+                    scene: cases::scene_for(case, &base, resolution, solver, cfl)?,
+                    resolution,
+                    cfl,
+                });
+            }
+        }
+    }
+    Ok(runs)
+}
+
+/// The scene of every run `mode`'s plan makes, each with its label (e.g. "poiseuille wcsph CFL
+/// 0.4 n=16"): what `run_report` would run, for checks that need no GPU.
+pub fn planned_scenes(mode: Mode) -> Result<Vec<(String, Scene)>> {
+    let mut scenes = Vec::new();
+    for case in cases::all() {
+        for run in planned_runs(case.as_ref(), mode)? {
+            let label =
+                format!("{} {} CFL {} n={}", case.id(), run.scene.solver.method.name(), run.cfl, run.resolution);
+            scenes.push((label, run.scene));
+        }
+    }
+    Ok(scenes)
+}
+
+/// One run of the case `case_id` (its scene at `resolution` with the solver method named `solver`
+/// and `cfl`), as the report would make it.
+pub fn run_single(ctx: &GpuContext, case_id: &str, solver: &str, resolution: u32, cfl: f64) -> Result<RunRecord> {
     let cases = cases::all();
     let Some(case) = cases.iter().find(|c| c.id() == case_id) else {
         anyhow::bail!("no validation case named `{case_id}`");
     };
     let base = cases::base_scene(case.as_ref())?;
     let scene = cases::scene_for(case.as_ref(), &base, resolution, solver, cfl)?;
-    Ok(run_one(ctx, case.as_ref(), scene, solver, resolution, cfl))
+    Ok(run_one(ctx, case.as_ref(), scene, resolution, cfl))
 }
 
-fn run_one(
-    ctx: &GpuContext,
-    case: &dyn cases::Case,
-    scene: Scene,
-    solver: SolverKind,
-    resolution: u32,
-    cfl: f64,
-) -> RunRecord {
+fn run_one(ctx: &GpuContext, case: &dyn cases::Case, scene: Scene, resolution: u32, cfl: f64) -> RunRecord {
     let mut record = RunRecord {
         case: case.id(),
-        solver,
+        solver: scene.solver.method,
         resolution,
         cfl,
         particles: scene.particle_count() as u32,
@@ -217,7 +216,7 @@ mod tests {
                 let plan = case.plan(mode);
                 assert!(plan.resolutions.len() >= 3, "{}: at least three resolutions", case.id());
                 for &n in plan.resolutions {
-                    for solver in SolverKind::ALL {
+                    for solver in SolverMethod::NAMES {
                         let scene = cases::scene_for(case.as_ref(), &base, n, solver, plan.cfls[0])
                             .unwrap_or_else(|e| panic!("{} n = {n}: {e:#}", case.id()));
                         assert!((scene.fluid.spacing * n as f64 - case.length(&base)).abs() < 1e-12);
@@ -229,12 +228,14 @@ mod tests {
 
     #[test]
     fn solvers_share_the_scene_sound_speed() {
-        let mut scene = cases::base_scene(cases::all()[0].as_ref()).unwrap();
-        let c0 = scene.sound_speed();
-        SolverKind::Sesph.apply(&mut scene);
-        assert_eq!(scene.solver.pressure, PressureLaw::Sesph { stiffness: c0 * c0 });
-        assert!((scene.sound_speed() - c0).abs() < 1e-12);
-        SolverKind::Wcsph.apply(&mut scene);
-        assert_eq!(scene.solver.pressure, PressureLaw::Wcsph { sound_speed: c0 });
+        let case = &cases::all()[0];
+        let base = cases::base_scene(case.as_ref()).unwrap();
+        let c0 = base.sound_speed();
+        let sesph = cases::scene_for(case.as_ref(), &base, 10, "sesph", 0.4).unwrap();
+        assert_eq!(sesph.solver.method, SolverMethod::Sesph { stiffness: c0 * c0 });
+        assert!((sesph.sound_speed() - c0).abs() < 1e-12);
+        let wcsph = cases::scene_for(case.as_ref(), &base, 10, "wcsph", 0.4).unwrap();
+        assert_eq!(wcsph.solver.method, SolverMethod::Wcsph { sound_speed: c0 });
+        assert!(cases::scene_for(case.as_ref(), &base, 10, "nothing", 0.4).is_err());
     }
 }

@@ -4,8 +4,9 @@
 use super::cases::{self, Case};
 use super::metrics::convergence_order;
 use super::plot::{draw_png, Axis, Chart, Marker, Scale, Series};
-use super::{Mode, Report, RunRecord, SolverKind, PLOT_SIZE};
+use super::{Mode, Report, RunRecord, PLOT_SIZE};
 use crate::bench::report::csv_field;
+use crate::scene::SolverMethod;
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -137,12 +138,12 @@ fn error_against_time(case: &dyn Case, records: &[&RunRecord], dir: &Path) -> Re
 /// For each solver, the finest successful run at the plan's last CFL number.
 fn finest<'a>(case: &dyn Case, mode: Mode, records: &[&'a RunRecord]) -> Vec<&'a RunRecord> {
     let cfl = case.plan(mode).cfls.last().copied();
-    SolverKind::ALL
+    SolverMethod::NAMES
         .iter()
         .filter_map(|&solver| {
             records
                 .iter()
-                .filter(|r| r.solver == solver && Some(r.cfl) == cfl && r.outcome.is_ok())
+                .filter(|r| r.solver.name() == solver && Some(r.cfl) == cfl && r.outcome.is_ok())
                 .max_by_key(|r| r.resolution)
                 .copied()
         })
@@ -175,10 +176,10 @@ fn targets(report: &Report) -> String {
         if let Some(target) = case.target() {
             let resolution = case.plan(Mode::Quick).resolutions.last().copied();
             let cfl = case.plan(report.mode).cfls.last().copied();
-            for solver in SolverKind::ALL {
+            for solver in SolverMethod::NAMES {
                 let run = records
                     .iter()
-                    .find(|r| r.solver == solver && Some(r.resolution) == resolution && Some(r.cfl) == cfl);
+                    .find(|r| r.solver.name() == solver && Some(r.resolution) == resolution && Some(r.cfl) == cfl);
                 let (measured, met) = match run {
                     Some(r) if r.error().is_finite() => {
                         (format!("{} at n = {}", percent(r.error()), r.resolution), yes_no(r.error() <= target.bound))
@@ -186,7 +187,7 @@ fn targets(report: &Report) -> String {
                     Some(r) => (status(r), "no"),
                     None => ("not run".into(), "–"),
                 };
-                let _ = writeln!(out, "| {} | {} | {measured} | {met} |", target.statement, solver.name());
+                let _ = writeln!(out, "| {} | {solver} | {measured} | {met} |", target.statement);
             }
         }
         for label in series_labels(&records) {

@@ -559,22 +559,22 @@ impl Checker<'_> {
     }
 
     fn solver(&self, raw: &RawSolver, spacing: f64) -> Result<Solver, SceneError> {
-        let pressure = match raw.method {
+        let method = match raw.method {
             RawMethod::Sesph => {
                 let reason = "method = \"sesph\" (p = k (rho - rho0); k > 0 in m^2/s^2)";
                 self.forbid("solver.sound_speed", &raw.sound_speed, "method = \"sesph\"", "method = \"wcsph\"")?;
                 let k = self.require("solver.stiffness", raw.stiffness, reason)?;
-                PressureLaw::Sesph { stiffness: self.number("solver.stiffness", k, Range::Positive, "m^2/s^2")? }
+                SolverMethod::Sesph { stiffness: self.number("solver.stiffness", k, Range::Positive, "m^2/s^2")? }
             }
             RawMethod::Wcsph => {
                 let reason = "method = \"wcsph\" (Tait equation; sound speed c0 > 0 in m/s)";
                 self.forbid("solver.stiffness", &raw.stiffness, "method = \"wcsph\"", "method = \"sesph\"")?;
                 let c0 = self.require("solver.sound_speed", raw.sound_speed, reason)?;
-                PressureLaw::Wcsph { sound_speed: self.number("solver.sound_speed", c0, Range::Positive, "m/s")? }
+                SolverMethod::Wcsph { sound_speed: self.number("solver.sound_speed", c0, Range::Positive, "m/s")? }
             }
         };
         Ok(Solver {
-            pressure,
+            method,
             clamp_negative_pressure: raw.clamp_negative_pressure.unwrap_or(true),
             kernel: raw.kernel.unwrap_or(KernelKind::Muller),
             support: self.support(raw.support.unwrap_or(2.0), spacing)?,
@@ -1025,7 +1025,7 @@ mod tests {
         assert_eq!(s.domain.grid, GridKind::Hash);
         assert_eq!(s.fluid.seed, 7);
         assert_eq!(s.fluid.blocks[0].shape, Shape::Sphere { center: DVec3::new(0.0, 1.0, 0.5), radius: 0.3 });
-        assert_eq!(s.solver.pressure, PressureLaw::Sesph { stiffness: 500.0 });
+        assert_eq!(s.solver.method, SolverMethod::Sesph { stiffness: 500.0 });
         assert_eq!(s.solver.kernel, KernelKind::WendlandC2);
         assert!(!s.solver.clamp_negative_pressure);
         assert_eq!(

@@ -117,17 +117,68 @@ pub struct Fluid {
     pub blocks: Vec<FluidBlock>,
 }
 
+/// The pressure solver a scene asks for (`solver.method` with its keys). What every layer needs
+/// to know of it (the sound speed, the state equation's factor) is derived here and nowhere
+/// else; the GPU implementation of each method is in src/sim/solver/, its f64 twin in
+/// src/reference/.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum PressureLaw {
-    /// Seed's state equation p = k (ρ − ρ0), `stiffness` k in m²/s² (so c = √k).
+pub enum SolverMethod {
+    /// The seed's state equation p = k (ρ − ρ0), `stiffness` k in m²/s² (so c0 = √k).
     Sesph { stiffness: f64 },
     /// Tait's equation p = B((ρ/ρ0)^7 − 1), B = ρ0 c0² / 7.
     Wcsph { sound_speed: f64 },
 }
 
+impl SolverMethod {
+    /// Every method's `solver.method` name, in the report's order.
+    pub const NAMES: [&'static str; 2] = ["sesph", "wcsph"];
+
+    /// The `solver.method` name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SolverMethod::Sesph { .. } => "sesph",
+            SolverMethod::Wcsph { .. } => "wcsph",
+        }
+    }
+
+    /// The method called `name` at the sound speed `c0`: the same stiffness for every method
+    /// (SESPH: k = c0², since p = k(ρ − ρ0) = c²(ρ − ρ0)), so that the report compares like with like.
+    pub fn named(name: &str, c0: f64) -> Option<Self> {
+        match name {
+            "sesph" => Some(SolverMethod::Sesph { stiffness: c0 * c0 }),
+            "wcsph" => Some(SolverMethod::Wcsph { sound_speed: c0 }),
+            _ => None,
+        }
+    }
+
+    /// Numerical sound speed c0: given for WCSPH, √k for SESPH.
+    pub fn sound_speed(&self) -> f64 {
+        match *self {
+            SolverMethod::Sesph { stiffness } => stiffness.sqrt(),
+            SolverMethod::Wcsph { sound_speed } => sound_speed,
+        }
+    }
+
+    /// The state equation's factor: k (SESPH) or B = ρ0 c0² / 7 (Tait).
+    pub fn pressure_coefficient(&self, rest_density: f64) -> f64 {
+        match *self {
+            SolverMethod::Sesph { stiffness } => stiffness,
+            SolverMethod::Wcsph { sound_speed } => rest_density * sound_speed * sound_speed / 7.0,
+        }
+    }
+
+    /// One line for logs, e.g. "WCSPH c0 = 35 m/s".
+    pub fn describe(&self) -> String {
+        match *self {
+            SolverMethod::Sesph { stiffness } => format!("SESPH k = {stiffness}"),
+            SolverMethod::Wcsph { sound_speed } => format!("WCSPH c0 = {sound_speed} m/s"),
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Solver {
-    pub pressure: PressureLaw,
+    pub method: SolverMethod,
     pub clamp_negative_pressure: bool,
     pub kernel: KernelKind,
     /// Support radius h as a multiple of the particle spacing.

@@ -40,12 +40,9 @@ impl Scene {
         self.solver.support * self.fluid.spacing
     }
 
-    /// Numerical sound speed c0: given for WCSPH, √k for SESPH (p = k(ρ − ρ0) = c²(ρ − ρ0)).
+    /// The solver's numerical sound speed c0 (`SolverMethod::sound_speed`).
     pub fn sound_speed(&self) -> f64 {
-        match self.solver.pressure {
-            PressureLaw::Wcsph { sound_speed } => sound_speed,
-            PressureLaw::Sesph { stiffness } => stiffness.sqrt(),
-        }
+        self.solver.method.sound_speed()
     }
 
     /// Edge of a neighbour-grid cell. The dense grid's neighbour loop walks contiguous runs of
@@ -569,7 +566,7 @@ mod tests {
         assert_eq!(s.cell_size(), 0.02);
         assert_eq!(s.dense_grid_dims(), [50, 50, 50]);
         let mut sesph = s.clone();
-        sesph.solver.pressure = PressureLaw::Sesph { stiffness: 400.0 };
+        sesph.solver.method = SolverMethod::Sesph { stiffness: 400.0 };
         assert_eq!(sesph.sound_speed(), 20.0);
     }
 

@@ -1,19 +1,31 @@
-//! The simulation step on the GPU: one `World` owns the particle buffers, the scene-built
-//! pipelines and the step's state, and advances them with no CPU round trip per step.
+//! The simulation step on the GPU. A scene becomes a `StepProgram` (the ordered entries of the
+//! step and the named buffers they bind, plain data); one `World` builds it on a device, owns the
+//! buffers and the step's state, and advances them with no CPU round trip per step.
+//!
+//! - `program/`: the program, its composition for a scene, its GPU build, iteration loops;
+//! - `buffers.rs`: the table of named buffers, which also feeds the memory estimate;
+//! - `neighbours/`: the neighbour search (cell keys, counting sort, scan, reorder);
+//! - `solver/`: the pressure solvers behind one trait (SESPH and WCSPH today);
+//! - `params.rs`, `stats.rs`, `fault.rs`, `profile.rs`, `stir.rs`: host mirrors and readouts.
+//!
+//! The boundary models the step calls are in src/boundary/. The simulation knows nothing of
+//! windows, cameras or input: the stir reaches it as plain parameters (`StirForce`).
 
+pub mod buffers;
 pub mod fault;
 mod memory;
+pub mod neighbours;
 pub mod params;
-pub mod plan;
 mod profile;
-mod scan;
-pub mod sort;
+pub mod program;
+pub mod solver;
 pub mod stats;
-mod stir;
+pub mod stir;
 mod world;
 
 pub use fault::{DtLimit, Fault, FaultKind, FaultReport};
-pub use memory::{MemoryEstimate, SimError};
+pub use memory::{format_bytes, MemoryEstimate, SimError};
 pub use profile::{PassTimings, StageTime};
 pub use stats::FrameStats;
+pub use stir::{StirForce, StirPattern};
 pub use world::{GpuEvaluation, ParticleSnapshot, World};

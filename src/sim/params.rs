@@ -1,8 +1,9 @@
-//! Host mirrors of the GPU structs in shaders/common.wgsl, and their construction from a scene.
-//! Field order and padding follow WGSL's uniform layout rules (vec3 + scalar share 16 bytes).
+//! Host mirrors of the core GPU structs (shaders/core/common.wgsl, shaders/forces/params.wgsl),
+//! and their construction from a scene. Field order and padding follow WGSL's uniform layout
+//! rules (vec3 + scalar share 16 bytes); a test compares every offset with the WGSL's.
 
 use crate::kernel::KernelKind;
-use crate::scene::{ForceField, GridKind, PressureLaw, Scene, StepMode};
+use crate::scene::{ForceField, GridKind, Scene, StepMode};
 use bytemuck::{Pod, Zeroable};
 use std::f64::consts::PI;
 
@@ -12,7 +13,7 @@ const FIELD_POINT: u32 = 1;
 const FIELD_DAMPING: u32 = 2;
 
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct ForceFieldGpu {
     pub vector: [f32; 4],
     pub region_min: [f32; 4],
@@ -21,8 +22,9 @@ pub struct ForceFieldGpu {
     pub _pad: [u32; 3],
 }
 
+/// The scene's core constants (`SimParams` in shaders/core/common.wgsl, the `params` uniform).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct SimParams {
     pub domain_min: [f32; 3],
     pub h: f32,
@@ -33,30 +35,33 @@ pub struct SimParams {
     pub grid_dims: [u32; 3],
     pub particle_count: u32,
     pub inv_h: f32,
-    pub pressure_coefficient: f32,
     pub sound_speed: f32,
-    /// μ = ν ρ0 times the lattice calibration (`Scene::viscosity_calibration`).
-    pub dynamic_viscosity: f32,
-    pub kinematic_viscosity: f32,
-    pub artificial_alpha: f32,
-    pub restitution: f32,
-    pub friction: f32,
     pub cfl: f32,
     pub dt_min: f32,
     pub dt_max: f32,
     pub dt_fixed: f32,
     pub target_time: f32,
     pub hash_mask: u32,
-    pub field_count: u32,
     pub kernel_w: f32,
     pub kernel_dw: f32,
     pub kernel_laplacian: f32,
     pub max_density_error: f32,
-    pub speed_bound: f32,
     pub inv_cell_size: [f32; 3],
-    pub velocity_cap: f32,
+    pub speed_bound: f32,
     pub inv_period: [f32; 3],
-    pub _pad: u32,
+    pub velocity_cap: f32,
+}
+
+/// The non-pressure forces' constants (`ForceParams` in shaders/forces/params.wgsl, the `forces`
+/// uniform): both viscosities and the force fields.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct ForceParams {
+    /// μ = ν ρ0 times the lattice calibration (`Scene::viscosity_calibration`).
+    pub dynamic_viscosity: f32,
+    pub kinematic_viscosity: f32,
+    pub artificial_alpha: f32,
+    pub field_count: u32,
     pub fields: [ForceFieldGpu; MAX_FORCE_FIELDS],
 }
 
@@ -172,16 +177,7 @@ fn field_gpu(field: &ForceField) -> ForceFieldGpu {
 impl SimParams {
     pub fn new(scene: &Scene, particle_count: u32) -> Self {
         let h = scene.smoothing_length();
-        let rho0 = scene.fluid.rest_density;
-        let pressure_coefficient = match scene.solver.pressure {
-            PressureLaw::Sesph { stiffness } => stiffness,
-            PressureLaw::Wcsph { sound_speed } => rho0 * sound_speed * sound_speed / 7.0,
-        };
         let [kernel_w, kernel_dw, kernel_laplacian] = kernel_normalisation(scene.solver.kernel, h);
-        let mut fields = [ForceFieldGpu::default(); MAX_FORCE_FIELDS];
-        for (slot, field) in fields.iter_mut().zip(&scene.forces.fields) {
-            *slot = field_gpu(field);
-        }
         let dims = match scene.domain.grid {
             GridKind::Dense => scene.dense_grid_dims(),
             GridKind::Hash => [0; 3],
@@ -192,17 +188,11 @@ impl SimParams {
             domain_max: vec3(scene.domain.max),
             mass: scene.particle_mass() as f32,
             gravity: vec3(scene.forces.gravity),
-            rest_density: rho0 as f32,
+            rest_density: scene.fluid.rest_density as f32,
             grid_dims: dims,
             particle_count,
             inv_h: (1.0 / h) as f32,
-            pressure_coefficient: pressure_coefficient as f32,
             sound_speed: scene.sound_speed() as f32,
-            dynamic_viscosity: (scene.viscosity.kinematic * rho0 * scene.viscosity_calibration()) as f32,
-            kinematic_viscosity: scene.viscosity.kinematic as f32,
-            artificial_alpha: scene.viscosity.artificial as f32,
-            restitution: scene.domain.restitution as f32,
-            friction: scene.domain.friction as f32,
             cfl: scene.time.cfl as f32,
             dt_min: scene.time.dt_min as f32,
             dt_max: scene.time.dt_max as f32,
@@ -212,23 +202,37 @@ impl SimParams {
             },
             target_time: f32::MAX,
             hash_mask: hash_table_size(particle_count) - 1,
-            field_count: scene.forces.fields.len().min(MAX_FORCE_FIELDS) as u32,
             kernel_w: kernel_w as f32,
             kernel_dw: kernel_dw as f32,
             kernel_laplacian: kernel_laplacian as f32,
             max_density_error: scene.limits.max_density_error as f32,
-            speed_bound: (scene.limits.max_mach * scene.sound_speed()) as f32,
             inv_cell_size: vec3(match scene.domain.grid {
                 GridKind::Dense => scene.cell_edges().recip(),
                 GridKind::Hash => glam::DVec3::splat(1.0 / scene.cell_size()),
             }),
-            velocity_cap: scene.limits.velocity_cap.unwrap_or(0.0) as f32,
+            speed_bound: (scene.limits.max_mach * scene.sound_speed()) as f32,
             inv_period: vec3(glam::DVec3::select(
                 glam::BVec3::from(scene.domain.periodic),
                 scene.domain.size().recip(),
                 glam::DVec3::ZERO,
             )),
-            _pad: 0,
+            velocity_cap: scene.limits.velocity_cap.unwrap_or(0.0) as f32,
+        }
+    }
+}
+
+impl ForceParams {
+    pub fn new(scene: &Scene) -> Self {
+        let mut fields = [ForceFieldGpu::default(); MAX_FORCE_FIELDS];
+        for (slot, field) in fields.iter_mut().zip(&scene.forces.fields) {
+            *slot = field_gpu(field);
+        }
+        let rho0 = scene.fluid.rest_density;
+        Self {
+            dynamic_viscosity: (scene.viscosity.kinematic * rho0 * scene.viscosity_calibration()) as f32,
+            kinematic_viscosity: scene.viscosity.kinematic as f32,
+            artificial_alpha: scene.viscosity.artificial as f32,
+            field_count: scene.forces.fields.len().min(MAX_FORCE_FIELDS) as u32,
             fields,
         }
     }
@@ -238,11 +242,65 @@ impl SimParams {
 mod tests {
     use super::*;
 
+    use crate::gpu::binding::{assert_layout, host_layout};
+
     #[test]
-    fn layouts_match_the_wgsl_structs() {
-        assert_eq!(std::mem::size_of::<ForceFieldGpu>(), 64);
-        assert_eq!(std::mem::size_of::<SimParams>(), 432);
-        assert_eq!(std::mem::size_of::<StepState>(), 80);
+    fn every_field_sits_where_the_wgsl_struct_has_it() {
+        let sim = host_layout!(SimParams {
+            domain_min,
+            h,
+            domain_max,
+            mass,
+            gravity,
+            rest_density,
+            grid_dims,
+            particle_count,
+            inv_h,
+            sound_speed,
+            cfl,
+            dt_min,
+            dt_max,
+            dt_fixed,
+            target_time,
+            hash_mask,
+            kernel_w,
+            kernel_dw,
+            kernel_laplacian,
+            max_density_error,
+            inv_cell_size,
+            speed_bound,
+            inv_period,
+            velocity_cap
+        });
+        assert_layout(&["core/common"], "SimParams", sim);
+        let state = host_layout!(StepState {
+            dt,
+            time,
+            time_compensation,
+            steps,
+            max_speed_bits,
+            max_acceleration_bits,
+            wall_corrections,
+            dt_cuts,
+            last_max_speed,
+            last_max_acceleration,
+            last_dt_bound,
+            last_step_dt,
+            max_density_error_bits,
+            dt_scale,
+            fault,
+            fault_step,
+            dt_limit,
+            last_max_density_error,
+            speed_clamps,
+            last_cut
+        });
+        assert_layout(&["core/common"], "StepState", state);
+        let forces =
+            host_layout!(ForceParams { dynamic_viscosity, kinematic_viscosity, artificial_alpha, field_count, fields });
+        assert_layout(&["forces/params"], "ForceParams", forces);
+        let field = host_layout!(ForceFieldGpu { vector, region_min, region_max, kind });
+        assert_layout(&["forces/params"], "ForceField", field);
     }
 
     #[test]

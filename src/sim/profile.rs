@@ -13,7 +13,7 @@ use serde::Serialize;
 
 /// One stage of the step, as the profiler records it: its name (the label of its dispatches, as
 /// `World::step_dispatches` lists them) and what it records into a compute pass.
-pub(super) struct Stage<'a> {
+pub(crate) struct Stage<'a> {
     pub name: &'a str,
     pub encode: Box<dyn Fn(&mut wgpu::ComputePass<'_>) + 'a>,
 }
@@ -44,7 +44,7 @@ impl PassTimings {
 
 /// Records `stages` once, each in its own timed compute pass, submits them and waits for their
 /// timestamps. `None` when the device has no timestamp queries.
-pub(super) fn time_stages(device: &wgpu::Device, queue: &wgpu::Queue, stages: &[Stage<'_>]) -> Option<PassTimings> {
+pub(crate) fn time_stages(device: &wgpu::Device, queue: &wgpu::Queue, stages: &[Stage<'_>]) -> Option<PassTimings> {
     if !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
         return None;
     }

@@ -1,17 +1,48 @@
-//! The stir pass (shaders/stir.wgsl): built the first time a stir becomes active, recorded between
-//! the forces and the time step only while it is active.
+//! The stir as the simulation sees it: plain parameters (a ray, a radius, a speed, a direction
+//! pattern and a response time) that the interaction layer fills in, and the uniform the stir
+//! pass (shaders/interaction/stir.wgsl) reads. The pass is a switchable entry of the step,
+//! recorded between the forces and the time step only while a stir is active.
 
-use crate::gpu::compute::{uniform_buffer, workgroup_size_constant, BoundPass};
-use crate::gpu::shader::{compose, Flags};
-use crate::gpu::{ComputeKernel, Workgroups};
-use crate::interaction::Stir;
 use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
 
-pub const STIR_MODULES: &[&str] = &["common", "stir"];
+/// Which way the stir drives the particles near its ray.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StirPattern {
+    /// Away from the ray.
+    Outward,
+    /// Towards the ray.
+    Inward,
+    /// Around the ray (right-handed about its direction).
+    Around,
+}
 
-/// Host mirror of `StirParams` in shaders/stir.wgsl.
+impl StirPattern {
+    /// The code shaders/interaction/stir.wgsl switches on.
+    fn gpu_code(self) -> u32 {
+        match self {
+            StirPattern::Outward => 0,
+            StirPattern::Inward => 1,
+            StirPattern::Around => 2,
+        }
+    }
+}
+
+/// A stir: particles within `radius` of the ray from `origin` along `direction` are driven
+/// towards `speed` in the pattern's direction, their velocity relaxing over `response_time`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StirForce {
+    pub origin: Vec3,
+    pub direction: Vec3,
+    pub radius: f32,
+    pub speed: f32,
+    pub pattern: StirPattern,
+    pub response_time: f32,
+}
+
+/// Host mirror of `StirParams` in shaders/interaction/stir.wgsl.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct StirParams {
     pub origin: [f32; 3],
     pub radius: f32,
@@ -22,44 +53,28 @@ pub struct StirParams {
     pub _pad: [u32; 2],
 }
 
-impl From<&Stir> for StirParams {
-    fn from(stir: &Stir) -> Self {
+impl From<&StirForce> for StirParams {
+    fn from(stir: &StirForce) -> Self {
         Self {
-            origin: stir.ray.origin.to_array(),
+            origin: stir.origin.to_array(),
             radius: stir.radius,
-            direction: stir.ray.direction.normalize().to_array(),
+            direction: stir.direction.normalize().to_array(),
             speed: stir.speed,
-            mode: stir.mode.gpu_code(),
-            response_time: stir.response_time(),
+            mode: stir.pattern.gpu_code(),
+            response_time: stir.response_time,
             _pad: [0; 2],
         }
     }
 }
 
-pub struct StirPass {
-    pub uniform: wgpu::Buffer,
-    pub pass: BoundPass,
-}
-
-impl StirPass {
-    /// `bindings`: sim params, sorted position, sorted velocity, acceleration, step state; one
-    /// invocation per particle in workgroups of `workgroup_size`.
-    pub fn new(device: &wgpu::Device, bindings: [&wgpu::Buffer; 5], particles: u32, workgroup_size: u32) -> Self {
-        let uniform = uniform_buffer(device, "stir params", &StirParams::default());
-        let source = compose(STIR_MODULES, &Flags::new());
-        let kernel =
-            ComputeKernel::with_constants(device, "stir", &source, "main", &workgroup_size_constant(workgroup_size));
-        let size = Workgroups::for_items(particles, workgroup_size);
-        let [params, position, velocity, acceleration, state] = bindings;
-        let group = kernel.bind(device, &[params, &uniform, position, velocity, acceleration, state]);
-        Self { uniform, pass: BoundPass { kernel, group, size } }
-    }
-}
-
 #[cfg(test)]
 mod tests {
+    use super::*;
+    use crate::gpu::binding::{assert_layout, host_layout};
+
     #[test]
     fn layout_matches_the_wgsl_struct() {
-        assert_eq!(std::mem::size_of::<super::StirParams>(), 48);
+        let layout = host_layout!(StirParams { origin, radius, direction, speed, mode, response_time });
+        assert_layout(&["core/common", "interaction/stir"], "StirParams", layout);
     }
 }

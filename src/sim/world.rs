@@ -1,45 +1,32 @@
-//! The world: particle buffers, the scene-built step, and the host's view of it.
+//! The world: the scene's step program built on a device, its buffers, and the host's view of
+//! them.
 //!
-//! One step, all on the GPU: cell keys → stable counting sort → reorder into cell order (+ cell
-//! starts) → density & pressure → forces (+ maxima for dt) → time step → integrate & walls.
-//! Many steps are recorded into one compute pass; the host reads the small step state or the
-//! statistics only when it asks.
+//! One step, all on the GPU, as the program lists it (src/sim/program/scene.rs): the neighbour
+//! search (cell keys → stable counting sort → reorder into cell order) → the pressure solver's
+//! entries (SESPH / WCSPH: density & pressure, then forces with the maxima for dt) → the stir
+//! while one is active → time step → integrate & boundary corrections. Many steps are recorded
+//! into one compute pass; the host reads the small step state or the statistics only when it
+//! asks. The World builds, encodes, labels and profiles whatever the program lists.
 
+use super::buffers::BufferTable;
 use super::fault::{Fault, FaultReport, ParticleReport};
 use super::memory::{MemoryEstimate, SimError};
-use super::params::{key_count, SimParams, StepState};
-use super::plan::{step_sources, STATISTICS_MODULES};
-use super::profile::{time_stages, PassTimings, Stage};
-use super::sort::CountingSort;
+use super::params::{SimParams, StepState};
+use super::profile::{time_stages, PassTimings};
+use super::program::{CompiledProgram, Part, StepProgram};
 use super::stats::{FrameStats, PARTIAL_STRIDE};
-use super::stir::{StirParams, StirPass};
-use crate::boundary::WallTable;
-use crate::gpu::compute::{storage_buffer, uniform_buffer, workgroup_size_constant, BoundPass};
+use super::stir::{StirForce, StirParams};
+use crate::gpu::binding::NamedBuffer;
 use crate::gpu::readback::{read_pod, AsyncReadback};
-use crate::gpu::shader::{compose, Flags};
-use crate::gpu::{ComputeKernel, GpuContext, Workgroups};
-use crate::interaction::Stir;
+use crate::gpu::GpuContext;
 use crate::scene::{InitialParticles, Scene};
-use wgpu::util::DeviceExt;
+use std::borrow::Cow;
 
 /// Most steps recorded into one submission by `advance_to`.
 const MAX_STEPS_PER_SUBMIT: u32 = 256;
 
-struct ParticleBuffers {
-    params: wgpu::Buffer,
-    state: wgpu::Buffer,
-    position: wgpu::Buffer,
-    velocity: wgpu::Buffer,
-    particle_id: wgpu::Buffer,
-    sorted_position: wgpu::Buffer,
-    sorted_velocity: wgpu::Buffer,
-    sorted_id: wgpu::Buffer,
-    density: wgpu::Buffer,
-    pressure: wgpu::Buffer,
-    acceleration: wgpu::Buffer,
-    wall_table: wgpu::Buffer,
-    statistics_partials: wgpu::Buffer,
-}
+/// The switchable entry of the stir pass.
+const STIR: &str = "stir";
 
 /// Particle data read back in the current (cell-sorted) order.
 #[derive(Clone, Debug, Default)]
@@ -75,19 +62,9 @@ pub struct World {
     /// Invocations per workgroup of the particle passes.
     workgroup_size: u32,
     memory: MemoryEstimate,
-    buffers: ParticleBuffers,
-    sort: CountingSort,
-    cell_key: BoundPass,
-    reorder: BoundPass,
-    density: BoundPass,
-    forces: BoundPass,
-    timestep: BoundPass,
-    integrate: BoundPass,
-    statistics: BoundPass,
-    /// Built on the first active stir; recorded only while `stir_active`.
-    stir: Option<StirPass>,
-    stir_active: bool,
-    sources: Vec<(&'static str, String)>,
+    program: StepProgram,
+    buffers: BufferTable,
+    compiled: CompiledProgram,
     statistics_readback: AsyncReadback,
     last_stats: Option<FrameStats>,
 }
@@ -100,9 +77,9 @@ impl World {
     /// Builds the step for `scene`: spawns its particles, checks the memory they need against the
     /// adapter, allocates the buffers and compiles only the passes and terms the scene uses.
     pub fn new(ctx: &GpuContext, scene: &Scene) -> Result<Self, SimError> {
-        let memory = MemoryEstimate::new(scene, scene.particle_count() as u32);
-        memory.check(&ctx.limits)?;
-        Self::with_particles(ctx, scene, &scene.spawn())
+        let particle_count = scene.particle_count() as u32;
+        let program = StepProgram::for_scene(scene, particle_count, ctx.workgroup_size)?;
+        Self::build(ctx, scene, particle_count, program, || Cow::Owned(scene.spawn()))
     }
 
     /// Like `new`, with the initial particles given instead of spawned from the scene's blocks
@@ -110,115 +87,48 @@ impl World {
     /// still the scene's.
     pub fn with_particles(ctx: &GpuContext, scene: &Scene, initial: &InitialParticles) -> Result<Self, SimError> {
         let particle_count = u32::try_from(initial.positions.len()).unwrap_or(u32::MAX);
-        let memory = MemoryEstimate::new(scene, particle_count);
+        let program = StepProgram::for_scene(scene, particle_count, ctx.workgroup_size)?;
+        Self::build(ctx, scene, particle_count, program, || Cow::Borrowed(initial))
+    }
+
+    /// Checks `program`'s memory against the adapter before `initial` makes the particles
+    /// (spawning millions is not free), then allocates, uploads and compiles.
+    fn build<'a>(
+        ctx: &GpuContext,
+        scene: &Scene,
+        particle_count: u32,
+        program: StepProgram,
+        initial: impl FnOnce() -> Cow<'a, InitialParticles>,
+    ) -> Result<Self, SimError> {
+        let memory = MemoryEstimate::of(&program.buffers, particle_count);
         memory.check(&ctx.limits)?;
+        let initial = initial();
         let device = ctx.device.clone();
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let params = SimParams::new(scene, particle_count);
-        let buffers = Self::create_buffers(&device, &params, scene, particle_count, ctx.workgroup_size);
-        let upload = |buffer: &wgpu::Buffer, bytes: &[u8]| ctx.queue.write_buffer(buffer, 0, bytes);
-        upload(&buffers.position, bytemuck::cast_slice(&vec4s(&initial.positions, 1.0)));
-        upload(&buffers.velocity, bytemuck::cast_slice(&vec4s(&initial.velocities, 0.0)));
+        let buffers = BufferTable::allocate(&device, &program.buffers);
+        let upload = |name: &str, bytes: &[u8]| ctx.queue.write_buffer(buffers.buffer(name), 0, bytes);
+        upload("position", bytemuck::cast_slice(&vec4s(&initial.positions, 1.0)));
+        upload("velocity", bytemuck::cast_slice(&vec4s(&initial.velocities, 0.0)));
         let ids: Vec<u32> = (0..particle_count).collect();
-        upload(&buffers.particle_id, bytemuck::cast_slice(&ids));
-        let sort = CountingSort::new(&device, particle_count, key_count(scene, particle_count));
-        let statistics_readback =
-            AsyncReadback::new(&device, std::mem::size_of::<StepState>() as u64 + buffers.statistics_partials.size());
+        upload("particle_id", bytemuck::cast_slice(&ids));
+        let partials = buffers.buffer("statistics_partials").size();
+        let statistics_readback = AsyncReadback::new(&device, std::mem::size_of::<StepState>() as u64 + partials);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(SimError::OutOfMemory { estimate: memory, message: error.to_string() });
         }
-        let sources = step_sources(scene);
-        let source = |name: &str| &sources.iter().find(|(n, _)| *n == name).expect("pass in plan").1;
-        let workgroup_size = ctx.workgroup_size;
-        let constants = workgroup_size_constant(workgroup_size);
-        let per_particle = Workgroups::for_items(particle_count, workgroup_size);
-        let b = &buffers;
-        let pass = |name: &str, bindings: &[&wgpu::Buffer], size: Workgroups| {
-            let kernel = ComputeKernel::with_constants(&device, name, source(name), "main", &constants);
-            let group = kernel.bind(&device, bindings);
-            BoundPass { kernel, group, size }
-        };
-        let cell_key = pass("cell_key", &[&b.params, &b.position, sort.input_keys()], per_particle);
-        let reorder = pass(
-            "reorder",
-            &[
-                &b.params,
-                sort.sorted_order(),
-                &b.position,
-                &b.velocity,
-                &b.particle_id,
-                &b.sorted_position,
-                &b.sorted_velocity,
-                &b.sorted_id,
-            ],
-            per_particle,
-        );
-        let density = pass(
-            "density",
-            &[&b.params, &b.sorted_position, sort.cell_start(), &b.density, &b.pressure, &b.wall_table, &b.state],
-            per_particle,
-        );
-        let forces = pass(
-            "forces",
-            &[
-                &b.params,
-                &b.sorted_position,
-                &b.sorted_velocity,
-                sort.cell_start(),
-                &b.density,
-                &b.pressure,
-                &b.acceleration,
-                &b.state,
-                &b.wall_table,
-            ],
-            per_particle,
-        );
-        let timestep = pass("timestep", &[&b.params, &b.state], Workgroups::linear(1));
-        let integrate = pass(
-            "integrate",
-            &[
-                &b.params,
-                &b.state,
-                &b.sorted_position,
-                &b.sorted_velocity,
-                &b.sorted_id,
-                &b.acceleration,
-                &b.position,
-                &b.velocity,
-                &b.particle_id,
-            ],
-            per_particle,
-        );
-        let statistics_kernel = ComputeKernel::with_constants(
-            &device,
-            "statistics",
-            &compose(STATISTICS_MODULES, &Flags::new()),
-            "main",
-            &constants,
-        );
-        let statistics_group =
-            statistics_kernel.bind(&device, &[&b.params, &b.position, &b.velocity, &b.density, &b.statistics_partials]);
-        let statistics = BoundPass { kernel: statistics_kernel, group: statistics_group, size: per_particle };
+        let compiled = CompiledProgram::build(&device, &ctx.queue, &program, &buffers)
+            .map_err(|e| SimError::Program(e.to_string()))?;
         let world = Self {
             device,
             queue: ctx.queue.clone(),
             scene: scene.clone(),
-            params,
+            params: SimParams::new(scene, particle_count),
             particle_count,
-            workgroup_size,
+            workgroup_size: ctx.workgroup_size,
             memory,
+            program,
             buffers,
-            sort,
-            cell_key,
-            reorder,
-            density,
-            forces,
-            timestep,
-            integrate,
-            statistics,
-            stir: None,
-            stir_active: false,
-            sources,
+            compiled,
             statistics_readback,
             last_stats: None,
         };
@@ -226,45 +136,6 @@ impl World {
         // values before the first step (the step recomputes them anyway).
         world.evaluate_in_place();
         Ok(world)
-    }
-
-    fn create_buffers(
-        device: &wgpu::Device,
-        params: &SimParams,
-        scene: &Scene,
-        n: u32,
-        workgroup_size: u32,
-    ) -> ParticleBuffers {
-        let n = n as u64;
-        let per_particle = |label: &str, bytes: u64| storage_buffer(device, label, n * bytes);
-        // Surplus workgroups of a two-dimensional dispatch write partials too: size for all of them.
-        let size = Workgroups::for_items(n as u32, workgroup_size);
-        let partial_bytes = (size.x as u64 * size.y as u64) * PARTIAL_STRIDE as u64 * 4;
-        ParticleBuffers {
-            params: uniform_buffer(device, "sim params", params),
-            state: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("step state"),
-                contents: bytemuck::bytes_of(&StepState::initial()),
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
-            }),
-            position: per_particle("position", 16),
-            velocity: per_particle("velocity", 16),
-            particle_id: per_particle("particle id", 4),
-            sorted_position: per_particle("sorted position", 16),
-            sorted_velocity: per_particle("sorted velocity", 16),
-            sorted_id: per_particle("sorted id", 4),
-            density: per_particle("density", 4),
-            pressure: per_particle("pressure", 4),
-            acceleration: per_particle("acceleration", 16),
-            wall_table: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("wall table"),
-                contents: bytemuck::cast_slice(
-                    &WallTable::new(scene.solver.kernel, scene.smoothing_length(), scene.fluid.spacing).samples,
-                ),
-                usage: wgpu::BufferUsages::STORAGE,
-            }),
-            statistics_partials: storage_buffer(device, "statistics partials", partial_bytes),
-        }
     }
 
     pub fn scene(&self) -> &Scene {
@@ -288,76 +159,56 @@ impl World {
         &self.params
     }
 
-    /// The WGSL each step pass was compiled from (after the scene's flags were applied).
-    pub fn shader_source(&self, pass: &str) -> Option<&str> {
-        self.sources.iter().find(|(name, _)| *name == pass).map(|(_, source)| source.as_str())
+    /// The program this World runs.
+    pub fn program(&self) -> &StepProgram {
+        &self.program
     }
 
-    /// Labels of the dispatches one step records, in order.
+    /// The WGSL the first stage of the program's entry `entry` was compiled from (after the
+    /// scene's flags were applied).
+    pub fn shader_source(&self, entry: &str) -> Option<&str> {
+        self.program.entry(entry).and_then(|e| e.stages.first()).map(|stage| stage.source.as_str())
+    }
+
+    /// Labels of the dispatches one step records, in order (each its entry's name).
     pub fn step_dispatches(&self) -> Vec<String> {
-        let mut labels = vec![self.cell_key.kernel.label.clone()];
-        labels.extend((0..self.sort.dispatch_count()).map(|_| "counting sort".to_string()));
-        for pass in [&self.reorder, &self.density, &self.forces] {
-            labels.push(pass.kernel.label.clone());
-        }
-        if let Some(stir) = self.active_stir() {
-            labels.push(stir.kernel.label.clone());
-        }
-        for pass in [&self.timestep, &self.integrate] {
-            labels.push(pass.kernel.label.clone());
-        }
-        labels
+        self.compiled.dispatch_labels()
     }
 
-    /// The stages of one step in recording order, each with the dispatches it records: the same
-    /// sequence as `encode_steps`, grouped the way `profile_step` times it.
-    fn step_stages(&self) -> Vec<Stage<'_>> {
-        fn bound(pass: &BoundPass) -> Stage<'_> {
-            Stage { name: &pass.kernel.label, encode: Box::new(move |p| pass.encode(p)) }
-        }
-        let sort = Stage { name: "counting sort", encode: Box::new(|p| self.sort.encode(p)) };
-        let mut stages = vec![bound(&self.cell_key), sort];
-        stages.extend([&self.reorder, &self.density, &self.forces].map(bound));
-        if let Some(stir) = self.active_stir() {
-            stages.push(bound(stir));
-        }
-        stages.extend([&self.timestep, &self.integrate].map(bound));
-        stages
-    }
-
-    /// Runs one step with each stage in its own compute pass between GPU timestamps and returns
+    /// Runs one step with each entry in its own compute pass between GPU timestamps and returns
     /// the GPU time of each (waiting for them); `None` when the adapter has no timestamp queries.
     /// The step is a real one: the state advances as with `step(1)`.
     pub fn profile_step(&self) -> Option<PassTimings> {
         if self.particle_count == 0 {
             return Some(PassTimings { stages: vec![] });
         }
-        time_stages(&self.device, &self.queue, &self.step_stages())
+        time_stages(&self.device, &self.queue, &self.compiled.profiled_stages())
     }
 
-    /// Buffers the renderer reads directly (no copy through the CPU).
+    /// The buffer named `name` in the program's table (what renderers and tests read directly).
+    pub fn buffer(&self, name: &str) -> Option<&wgpu::Buffer> {
+        self.buffers.get(name)
+    }
+
+    /// The buffer named `name` with its shape, for binding by name (the renderer's layers).
+    pub fn named_buffer(&self, name: &str) -> Option<NamedBuffer<'_>> {
+        self.buffers.named(name)
+    }
+
     pub fn position_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.position
+        self.buffers.buffer("position")
     }
 
     pub fn velocity_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.velocity
+        self.buffers.buffer("velocity")
     }
 
     pub fn density_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.density
+        self.buffers.buffer("density")
     }
 
     pub fn pressure_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.pressure
-    }
-
-    fn encode_neighbour_passes(&self, pass: &mut wgpu::ComputePass<'_>) {
-        self.cell_key.encode(pass);
-        self.sort.encode(pass);
-        self.reorder.encode(pass);
-        self.density.encode(pass);
-        self.forces.encode(pass);
+        self.buffers.buffer("pressure")
     }
 
     /// Records `steps` full steps into `encoder`.
@@ -367,37 +218,24 @@ impl World {
         }
         let mut pass = encoder
             .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("sph steps"), timestamp_writes: None });
-        let stir = self.active_stir();
         for _ in 0..steps {
-            self.encode_neighbour_passes(&mut pass);
-            if let Some(stir) = stir {
-                stir.encode(&mut pass);
-            }
-            self.timestep.encode(&mut pass);
-            self.integrate.encode(&mut pass);
+            self.compiled.encode(&mut pass, |part| part != Part::Readout);
         }
-    }
-
-    fn active_stir(&self) -> Option<&BoundPass> {
-        self.stir.as_ref().filter(|_| self.stir_active).map(|stir| &stir.pass)
     }
 
     /// Starts, moves or (with `None`) stops the stir the following steps feel. The stir pass is
     /// built on first use and is recorded only while a stir is active.
-    pub fn set_stir(&mut self, stir: Option<&Stir>) {
-        self.stir_active = stir.is_some();
-        let Some(stir) = stir else { return };
-        if self.stir.is_none() {
-            let b = &self.buffers;
-            let bindings = [&b.params, &b.sorted_position, &b.sorted_velocity, &b.acceleration, &b.state];
-            self.stir = Some(StirPass::new(&self.device, bindings, self.particle_count, self.workgroup_size));
+    pub fn set_stir(&mut self, stir: Option<&StirForce>) {
+        if let Some(stir) = stir {
+            self.queue.write_buffer(self.buffers.buffer(STIR), 0, bytemuck::bytes_of(&StirParams::from(stir)));
         }
-        let uniform = &self.stir.as_ref().expect("built above").uniform;
-        self.queue.write_buffer(uniform, 0, bytemuck::bytes_of(&StirParams::from(stir)));
+        self.compiled
+            .switch(&self.device, &self.queue, &self.buffers, STIR, stir.is_some())
+            .unwrap_or_else(|e| panic!("the stir pass: {e}"));
     }
 
     pub fn is_stirring(&self) -> bool {
-        self.stir_active
+        self.compiled.is_on(STIR)
     }
 
     /// Submits `steps` steps without waiting for them.
@@ -410,7 +248,7 @@ impl World {
     /// Steps end exactly at `time` and change nothing after it until the target moves on.
     pub fn set_target_time(&mut self, time: f64) {
         self.params.target_time = time.min(f32::MAX as f64) as f32;
-        self.queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
+        self.queue.write_buffer(self.buffers.buffer("params"), 0, bytemuck::bytes_of(&self.params));
     }
 
     /// Removes the target time: every step advances.
@@ -443,22 +281,18 @@ impl World {
     }
 
     pub fn read_state(&self) -> StepState {
-        read_pod(&self.device, &self.queue, &self.buffers.state, 1)[0]
+        read_pod(&self.device, &self.queue, self.buffers.buffer("state"), 1)[0]
     }
 
     fn record_statistics(&self, encoder: &mut wgpu::CommandEncoder) {
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
-            self.statistics.encode(&mut pass);
+            self.compiled.encode_readout(&mut pass, "statistics");
         }
         let state_bytes = std::mem::size_of::<StepState>() as u64;
-        self.statistics_readback.record_copy(encoder, &self.buffers.state, state_bytes, 0);
-        self.statistics_readback.record_copy(
-            encoder,
-            &self.buffers.statistics_partials,
-            self.buffers.statistics_partials.size(),
-            state_bytes,
-        );
+        let partials = self.buffers.buffer("statistics_partials");
+        self.statistics_readback.record_copy(encoder, self.buffers.buffer("state"), state_bytes, 0);
+        self.statistics_readback.record_copy(encoder, partials, partials.size(), state_bytes);
     }
 
     /// Starts reading the statistics of the current state without waiting; `poll_statistics`
@@ -496,17 +330,19 @@ impl World {
         stats
     }
 
+    fn read<T: bytemuck::Pod>(&self, name: &str) -> Vec<T> {
+        read_pod(&self.device, &self.queue, self.buffers.buffer(name), self.particle_count as usize)
+    }
+
     /// Every particle's id, position, velocity, density and pressure, waiting for the GPU.
     pub fn read_particles(&self) -> ParticleSnapshot {
-        let n = self.particle_count as usize;
-        let b = &self.buffers;
         ParticleSnapshot {
             time: self.read_state().time(),
-            id: read_pod(&self.device, &self.queue, &b.particle_id, n),
-            position: read_pod(&self.device, &self.queue, &b.position, n),
-            velocity: read_pod(&self.device, &self.queue, &b.velocity, n),
-            density: read_pod(&self.device, &self.queue, &b.density, n),
-            pressure: read_pod(&self.device, &self.queue, &b.pressure, n),
+            id: self.read("particle_id"),
+            position: self.read("position"),
+            velocity: self.read("velocity"),
+            density: self.read("density"),
+            pressure: self.read("pressure"),
         }
     }
 
@@ -516,7 +352,6 @@ impl World {
         let state = self.read_state();
         let particle = fault.sorted_index.filter(|&i| i < self.particle_count).map(|index| {
             let snapshot = self.read_particles();
-            let pressure: Vec<f32> = read_pod(&self.device, &self.queue, &self.buffers.pressure, snapshot.id.len());
             let i = index as usize;
             let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
             let x_i = glam::Vec3::from_slice(&snapshot.position[i][..3]);
@@ -535,7 +370,7 @@ impl World {
                 position: xyz(snapshot.position[i]),
                 velocity: xyz(snapshot.velocity[i]),
                 density: snapshot.density[i],
-                pressure: pressure[i],
+                pressure: snapshot.pressure[i],
                 neighbours,
                 nearest,
                 neighbour_density: range,
@@ -550,36 +385,33 @@ impl World {
         }
     }
 
-    /// Runs the neighbour passes and adopts their sorted order as the current order, so that
-    /// density and pressure line up with position and velocity.
+    /// Runs the neighbour search and the solver and adopts their sorted order as the current
+    /// order, so that density and pressure line up with position and velocity.
     fn evaluate_in_place(&self) {
         let mut encoder = self.device.create_command_encoder(&Default::default());
         if self.particle_count > 0 {
             let mut pass = encoder.begin_compute_pass(&Default::default());
-            self.encode_neighbour_passes(&mut pass);
+            self.compiled.encode(&mut pass, |part| matches!(part, Part::Search | Part::Solve));
         }
-        let b = &self.buffers;
         for (sorted, current) in
-            [(&b.sorted_position, &b.position), (&b.sorted_velocity, &b.velocity), (&b.sorted_id, &b.particle_id)]
+            [("sorted_position", "position"), ("sorted_velocity", "velocity"), ("sorted_id", "particle_id")]
         {
-            encoder.copy_buffer_to_buffer(sorted, 0, current, 0, None);
+            encoder.copy_buffer_to_buffer(self.buffers.buffer(sorted), 0, self.buffers.buffer(current), 0, None);
         }
         self.queue.submit([encoder.finish()]);
     }
 
-    /// Runs the neighbour passes once on the current state (no time step, no integration) and
-    /// returns their inputs and outputs: what tests compare with the CPU reference.
+    /// Runs the neighbour search and the solver once on the current state (no time step, no
+    /// integration) and returns their inputs and outputs: what tests compare with the CPU reference.
     pub fn evaluate(&self) -> GpuEvaluation {
         self.evaluate_in_place();
-        let n = self.particle_count as usize;
-        let b = &self.buffers;
         GpuEvaluation {
-            id: read_pod(&self.device, &self.queue, &b.sorted_id, n),
-            position: read_pod(&self.device, &self.queue, &b.sorted_position, n),
-            velocity: read_pod(&self.device, &self.queue, &b.sorted_velocity, n),
-            density: read_pod(&self.device, &self.queue, &b.density, n),
-            pressure: read_pod(&self.device, &self.queue, &b.pressure, n),
-            acceleration: read_pod(&self.device, &self.queue, &b.acceleration, n),
+            id: self.read("sorted_id"),
+            position: self.read("sorted_position"),
+            velocity: self.read("sorted_velocity"),
+            density: self.read("density"),
+            pressure: self.read("pressure"),
+            acceleration: self.read("acceleration"),
         }
     }
 }

@@ -3,7 +3,8 @@
 //! initial particles or a stir, how long to run, and the verdict it must reach.
 
 use super::Expect;
-use crate::scene::{InitialParticles, Scene};
+use crate::scene::text::entry;
+use crate::scene::{InitialParticles, Scene, SceneText};
 use glam::DVec3;
 
 /// A stir held for the whole run: the strongest the scene allows, swirling, along the view ray
@@ -31,14 +32,12 @@ pub struct Case {
     pub energy_rise: Option<(f64, f64)>,
 }
 
-/// Settings of the dam-break column the cases vary: a column a × 2a × a in a box 4a × 2.5a × a.
+/// The dam-break column the cases vary: a column a × 2a × a in a box 4a × 2.5a × a, WCSPH at
+/// c0 = 10 × the fastest flow, artificial viscosity 0.05.
 struct Column {
     a: f64,
     /// Particles per column width.
     resolution: f64,
-    solver: String,
-    viscosity: String,
-    time: String,
     velocity: [f64; 3],
     /// Fill the whole box instead of the column.
     fill: bool,
@@ -48,53 +47,31 @@ struct Column {
 
 impl Column {
     fn new(a: f64, resolution: f64) -> Self {
-        let c0 = 10.0 * (2.0 * 9.81 * 2.0 * a).sqrt();
-        Self {
-            a,
-            resolution,
-            solver: format!("method = \"wcsph\"\nsound_speed = {c0}"),
-            viscosity: "artificial = 0.05".into(),
-            time: String::new(),
-            velocity: [0.0; 3],
-            fill: false,
-            depth: 1.0,
-        }
+        Self { a, resolution, velocity: [0.0; 3], fill: false, depth: 1.0 }
     }
 
-    fn solver(mut self, text: impl Into<String>) -> Self {
-        self.solver = text.into();
-        self
-    }
-
-    fn viscosity(mut self, text: impl Into<String>) -> Self {
-        self.viscosity = text.into();
-        self
-    }
-
-    fn time(mut self, text: impl Into<String>) -> Self {
-        self.time = text.into();
-        self
-    }
-
-    fn toml(&self) -> String {
+    fn text(&self) -> SceneText {
         let a = self.a;
         let (x, y) = if self.fill { (4.0 * a, 2.5 * a) } else { (a, 2.0 * a) };
-        format!(
-            "end_time = 1.0\n\
-             [domain]\nmin = [0.0, 0.0, 0.0]\nmax = [{}, {}, {}]\n\
-             [fluid]\nspacing = {}\n\
-             [[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [{x}, {y}, {a}]\nvelocity = {:?}\n\
-             [solver]\n{}\n[viscosity]\n{}\n[time]\n{}\n",
-            4.0 * a,
-            2.5 * a,
-            self.depth * a,
-            a / self.resolution,
-            self.velocity,
-            self.solver,
-            self.viscosity,
-            self.time,
-        )
+        let c0 = 10.0 * (2.0 * 9.81 * 2.0 * a).sqrt();
+        SceneText::new()
+            .set("domain.max", [4.0 * a, 2.5 * a, self.depth * a])
+            .set("fluid.spacing", a / self.resolution)
+            .clear_blocks()
+            .add_block(vec![
+                entry("shape", "box"),
+                entry("min", [0.0, 0.0, 0.0]),
+                entry("max", [x, y, a]),
+                entry("velocity", self.velocity),
+            ])
+            .set("solver.sound_speed", c0)
+            .set("viscosity.artificial", 0.05)
     }
+}
+
+/// `text` with SESPH of stiffness k instead of WCSPH.
+fn sesph(text: SceneText, k: f64) -> SceneText {
+    text.set("solver.method", "sesph").remove("solver.sound_speed").set("solver.stiffness", k)
 }
 
 /// The CFL bound of a column at rest, λ h / c0 with the defaults (λ = 0.3, h = 2 spacing).
@@ -102,11 +79,11 @@ fn rest_cfl(a: f64, resolution: f64, c0: f64) -> f64 {
     0.3 * 2.0 * a / resolution / c0
 }
 
-fn case(name: &'static str, setting: impl Into<String>, column: &Column, duration: f64, expect: Expect) -> Case {
+fn case(name: &'static str, setting: impl Into<String>, text: SceneText, duration: f64, expect: Expect) -> Case {
     Case {
         name,
         setting: setting.into(),
-        toml: column.toml(),
+        toml: text.to_string(),
         particles: None,
         initial: None,
         stir: None,
@@ -163,84 +140,77 @@ pub fn all() -> Vec<Case> {
     let (a, res) = (0.1, 8.0);
     let c0 = 10.0 * (2.0f64 * 9.81 * 2.0 * a).sqrt();
     let v_max = (2.0f64 * 9.81 * 2.0 * a).sqrt();
-    let sesph = |k: f64| format!("method = \"sesph\"\nstiffness = {k}");
-    let base = || Column::new(a, res);
+    let base = || Column::new(a, res).text();
     vec![
         case(
             "sesph_stiff_100x",
             "SESPH k = 1e5 (100x the hydrostatic scene's 1e3)",
-            &base().solver(sesph(1e5)),
+            sesph(base(), 1e5),
             0.05,
             Expect::Stable,
         ),
-        case(
-            "sesph_stiff_10000x",
-            "SESPH k = 1e7 (10^4 x), c = 3162 m/s",
-            &base().solver(sesph(1e7)),
-            0.004,
-            Expect::Stable,
-        ),
+        case("sesph_stiff_10000x", "SESPH k = 1e7 (10^4 x), c = 3162 m/s", sesph(base(), 1e7), 0.004, Expect::Stable),
         case(
             "tait_c0_100vmax",
             format!("Tait c0 = 100 v_max = {:.0} m/s", 100.0 * v_max),
-            &base().solver(format!("method = \"wcsph\"\nsound_speed = {}", 100.0 * v_max)),
+            base().set("solver.sound_speed", 100.0 * v_max),
             0.05,
             Expect::Stable,
         ),
         case(
             "fixed_dt_above_cfl",
             "fixed dt = 10x the CFL bound at rest",
-            &base().time(format!("mode = \"fixed\"\ndt = {}", 10.0 * rest_cfl(a, res, c0))),
+            base().set("time.mode", "fixed").set("time.dt", 10.0 * rest_cfl(a, res, c0)),
             0.1,
             Expect::Refused,
         ),
         case(
             "fixed_dt_at_cfl",
             "fixed dt = 0.9x the CFL bound at rest",
-            &base().time(format!("mode = \"fixed\"\ndt = {}", 0.9 * rest_cfl(a, res, c0))),
+            base().set("time.mode", "fixed").set("time.dt", 0.9 * rest_cfl(a, res, c0)),
             0.3,
             Expect::Stable,
         ),
         case(
             "dt_max_10x_cfl",
             "adaptive, dt_max = 10x the CFL bound: held to CFL",
-            &base().time(format!("dt_max = {}", 10.0 * rest_cfl(a, res, c0))),
+            base().set("time.dt_max", 10.0 * rest_cfl(a, res, c0)),
             0.3,
             Expect::Stable,
         ),
         Case {
             initial: Some(one_point),
-            ..case("one_point", "all particles at one point", &base(), 0.05, Expect::StableOrStopped)
+            ..case("one_point", "all particles at one point", base(), 0.05, Expect::StableOrStopped)
         },
         Case {
             initial: Some(one_cell),
-            ..case("one_cell", "all particles in one cell (h/2 cube)", &base(), 0.05, Expect::StableOrStopped)
+            ..case("one_cell", "all particles in one cell (h/2 cube)", base(), 0.05, Expect::StableOrStopped)
         },
         Case {
             initial: Some(on_cell_faces),
             ..case(
                 "on_cell_faces",
                 "particles exactly on cell boundaries",
-                &Column { depth: 2.0, ..base() },
+                Column { depth: 2.0, ..Column::new(a, res) }.text(),
                 0.2,
                 Expect::Stable,
             )
         },
         Case {
             initial: Some(coincident_pair),
-            ..case("coincident_pair", "two particles at the same position", &base(), 0.2, Expect::Stable)
+            ..case("coincident_pair", "two particles at the same position", base(), 0.2, Expect::Stable)
         },
         case(
             "thrown_100ms_mach5",
             format!("block thrown at 100 m/s into a wall, c0 = {c0:.0} m/s"),
-            &Column { velocity: [100.0, 0.0, 0.0], ..base() },
+            Column { velocity: [100.0, 0.0, 0.0], ..Column::new(a, res) }.text(),
             0.05,
             Expect::Stopped,
         ),
         case(
             "thrown_100ms_c0_2000",
             "block thrown at 100 m/s into a wall, c0 = 2000 m/s",
-            &Column { velocity: [100.0, 0.0, 0.0], ..base().solver("method = \"wcsph\"\nsound_speed = 2000.0") },
+            Column { velocity: [100.0, 0.0, 0.0], ..Column::new(a, res) }.text().set("solver.sound_speed", 2000.0),
             0.01,
             Expect::Stable,
         ),
@@ -250,7 +220,7 @@ pub fn all() -> Vec<Case> {
             ..case(
                 "stir_max_2s",
                 "strongest swirl (0.3 c0) held for 2 s (density bound 0.3)",
-                &base(),
+                base(),
                 2.0,
                 Expect::Stable,
             )
@@ -260,7 +230,7 @@ pub fn all() -> Vec<Case> {
             ..case(
                 "inviscid",
                 "no viscosity at all (density bound 0.3: impacts are noisier)",
-                &base().viscosity("artificial = 0.0"),
+                base().set("viscosity.artificial", 0.0),
                 0.5,
                 Expect::Stable,
             )
@@ -268,25 +238,36 @@ pub fn all() -> Vec<Case> {
         case(
             "viscous_dt_dominates",
             "nu = 1 m^2/s: the viscous bound 0.125 (h/2)^2 / nu sets dt",
-            &base().viscosity("kinematic = 1.0"),
+            base().remove("viscosity.artificial").set("viscosity.kinematic", 1.0),
             0.1,
             Expect::Stable,
         ),
-        Case { particles: Some(1), ..case("one_particle", "a single particle", &base(), 0.3, Expect::Stable) },
-        Case { particles: Some(2), ..case("two_particles", "two particles", &base(), 0.3, Expect::Stable) },
-        case("domain_1mm", "the column in a 4 mm box (a = 1 mm)", &Column::new(0.001, res), 0.02, Expect::Stable),
-        case("domain_100m", "the column in a 400 m box (a = 100 m)", &Column::new(100.0, res), 2.0, Expect::Stable),
+        Case { particles: Some(1), ..case("one_particle", "a single particle", base(), 0.3, Expect::Stable) },
+        Case { particles: Some(2), ..case("two_particles", "two particles", base(), 0.3, Expect::Stable) },
+        case("domain_1mm", "the column in a 4 mm box (a = 1 mm)", Column::new(0.001, res).text(), 0.02, Expect::Stable),
+        case(
+            "domain_100m",
+            "the column in a 400 m box (a = 100 m)",
+            Column::new(100.0, res).text(),
+            2.0,
+            Expect::Stable,
+        ),
         case(
             "fills_the_box",
             "fluid touching all six walls at t = 0",
-            &Column { fill: true, ..base() },
+            Column { fill: true, ..Column::new(a, res) }.text(),
             0.2,
             Expect::Stable,
         ),
         Case {
             particles: Some(1 << 28),
-            toml: base().toml().replace("[domain]\n", "[domain]\ngrid = \"hash\"\n"),
-            ..case("over_memory", "2^28 particles: over the adapter's limits", &base(), 0.1, Expect::Refused)
+            ..case(
+                "over_memory",
+                "2^28 particles: over the adapter's limits",
+                base().set("domain.grid", "hash"),
+                0.1,
+                Expect::Refused,
+            )
         },
         Case {
             energy_rise: Some((0.01, 2.0)),
@@ -294,7 +275,7 @@ pub fn all() -> Vec<Case> {
             ..case(
                 "long_run_20s",
                 "dam break for 20 s with nu = 0.01 m^2/s",
-                &Column::new(a, 5.0).viscosity("kinematic = 0.01\nartificial = 0.05"),
+                Column::new(a, 5.0).text().set("viscosity.kinematic", 0.01),
                 20.0,
                 Expect::Stable,
             )

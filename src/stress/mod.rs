@@ -161,7 +161,7 @@ pub fn run_case(ctx: &GpuContext, case: &Case) -> Outcome {
         stir.set_speed(stir.max_speed());
         let camera = camera_for(&scene, None, None);
         let viewport = glam::Vec2::new(640.0, 480.0);
-        world.set_stir(Some(&stir.along(camera.ray_through_pixel(0.5 * viewport, viewport))));
+        world.set_stir(Some(&stir.along(camera.ray_through_pixel(0.5 * viewport, viewport)).force()));
     }
     let first = world.statistics();
     outcome.energy_start = energy(&first);

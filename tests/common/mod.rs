@@ -26,10 +26,6 @@ pub fn load_scene(name: &str) -> Scene {
     Scene::load(&scene_path(name)).unwrap_or_else(|e| panic!("{e}"))
 }
 
-pub fn scene_from(text: &str) -> Scene {
-    Scene::from_toml_str(text, "test.toml").unwrap_or_else(|e| panic!("{e}"))
-}
-
 /// Runs the `tamshy` binary with `args`.
 pub fn tamshy(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_tamshy")).args(args).output().expect("the tamshy binary runs")

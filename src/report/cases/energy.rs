@@ -6,7 +6,7 @@ use super::{draw, linear, metric, Case, Curve, Measurement, Plan};
 use crate::report::plot::{Chart, Marker};
 use crate::report::run::{Run, Snapshot};
 use crate::report::{Mode, RunRecord};
-use crate::scene::{PressureLaw, Scene};
+use crate::scene::{Scene, SolverMethod};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 
@@ -17,16 +17,16 @@ const SAMPLES: usize = 25;
 
 /// The elastic energy per unit mass e(ρ) = ∫_ρ0^ρ p(ρ') / ρ'² dρ' of the equation of state; with
 /// the pressure clamped at zero, e is zero below rest density.
-pub fn elastic_energy(law: PressureLaw, clamped: bool, rest_density: f64, density: f64) -> f64 {
+pub fn elastic_energy(method: SolverMethod, clamped: bool, rest_density: f64, density: f64) -> f64 {
     if clamped && density <= rest_density {
         return 0.0;
     }
     let (rho0, rho) = (rest_density, density);
-    match law {
-        PressureLaw::Sesph { stiffness } => stiffness * ((rho / rho0).ln() + rho0 / rho - 1.0),
-        PressureLaw::Wcsph { sound_speed } => {
-            let b = rho0 * sound_speed * sound_speed / 7.0;
-            b * ((rho.powi(6) - rho0.powi(6)) / (6.0 * rho0.powi(7)) + 1.0 / rho - 1.0 / rho0)
+    let coefficient = method.pressure_coefficient(rho0);
+    match method {
+        SolverMethod::Sesph { .. } => coefficient * ((rho / rho0).ln() + rho0 / rho - 1.0),
+        SolverMethod::Wcsph { .. } => {
+            coefficient * ((rho.powi(6) - rho0.powi(6)) / (6.0 * rho0.powi(7)) + 1.0 / rho - 1.0 / rho0)
         }
     }
 }
@@ -42,7 +42,7 @@ fn total_energy(scene: &Scene, snapshot: &Snapshot, mass: f64) -> f64 {
         .density
         .iter()
         .map(|&rho| {
-            elastic_energy(scene.solver.pressure, scene.solver.clamp_negative_pressure, scene.fluid.rest_density, rho)
+            elastic_energy(scene.solver.method, scene.solver.clamp_negative_pressure, scene.fluid.rest_density, rho)
         })
         .sum();
     snapshot.kinetic_energy(mass) + potential_energy(scene, snapshot, mass) + mass * elastic
@@ -121,10 +121,10 @@ mod tests {
     #[test]
     fn elastic_energy_is_the_integral_of_p_over_rho_squared() {
         let rho0 = 1000.0;
-        for law in [PressureLaw::Sesph { stiffness: 400.0 }, PressureLaw::Wcsph { sound_speed: 20.0 }] {
+        for law in [SolverMethod::Sesph { stiffness: 400.0 }, SolverMethod::Wcsph { sound_speed: 20.0 }] {
             let pressure = |rho: f64| match law {
-                PressureLaw::Sesph { stiffness } => stiffness * (rho - rho0),
-                PressureLaw::Wcsph { sound_speed } => {
+                SolverMethod::Sesph { stiffness } => stiffness * (rho - rho0),
+                SolverMethod::Wcsph { sound_speed } => {
                     rho0 * sound_speed * sound_speed / 7.0 * ((rho / rho0).powi(7) - 1.0)
                 }
             };

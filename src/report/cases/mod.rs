@@ -9,9 +9,8 @@ mod poiseuille;
 
 use super::plot::{draw_png, Axis, Chart, Marker, Scale, Series};
 use super::run::Run;
-use super::{Mode, RunRecord, SolverKind};
-use crate::cli::resolve_scene;
-use crate::scene::Scene;
+use super::{Mode, RunRecord};
+use crate::scene::{catalogue, Scene, SolverMethod};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 
@@ -91,14 +90,15 @@ pub fn all() -> Vec<Box<dyn Case>> {
 
 /// The case's scene file as written.
 pub fn base_scene(case: &dyn Case) -> Result<Scene> {
-    Ok(Scene::load(&resolve_scene(&format!("validation/{}", case.id())))?)
+    Ok(Scene::load(&catalogue::resolve(&format!("validation/{}", case.id())))?)
 }
 
-/// The base scene at `resolution` (spacing = length / resolution), with `solver` at the scene's
-/// sound speed and the CFL number `cfl`.
-pub fn scene_for(case: &dyn Case, base: &Scene, resolution: u32, solver: SolverKind, cfl: f64) -> Result<Scene> {
+/// The base scene at `resolution` (spacing = length / resolution), with the solver method named
+/// `solver` at the scene's sound speed and the CFL number `cfl`.
+pub fn scene_for(case: &dyn Case, base: &Scene, resolution: u32, solver: &str, cfl: f64) -> Result<Scene> {
     let mut scene = base.with_spacing(case.length(base) / resolution as f64);
-    solver.apply(&mut scene);
+    scene.solver.method = SolverMethod::named(solver, base.sound_speed())
+        .ok_or_else(|| anyhow::anyhow!("no solver method `{solver}` (known: {:?})", SolverMethod::NAMES))?;
     scene.time.cfl = cfl;
     scene.check_spawn(&format!("validation/{}.toml", case.id()))?;
     Ok(scene)

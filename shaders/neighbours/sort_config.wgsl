@@ -1,0 +1,11 @@
+// The counting sort's configuration (src/sim/neighbours/sort.rs `SortConfig`), shared by its
+// passes (sort_count.wgsl, sort_place.wgsl): the number of keys and the key range.
+
+struct SortConfig {
+    n: u32,
+    key_count: u32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
+@group(0) @binding(auto) var<uniform> sort_config: SortConfig;

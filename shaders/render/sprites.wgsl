@@ -1,0 +1,135 @@
+// Particles as sphere impostors: one camera-facing quad per particle (instance_index = particle
+// index, 4 vertices as a triangle strip), read straight from the simulation's buffers, and a
+// fragment stage that casts the pixel's view ray against the true sphere. Pixels whose ray misses
+// the sphere are discarded, the normal comes from the hit point, and frag_depth is the hit point's
+// depth, so neighbouring spheres intersect where real spheres would.
+// in:  frame (frame.wgsl), sprites (src/render/views/sprites.rs `SpriteParams`), and the World's
+//      position, velocity (xyz; w unused), density, pressure — all N long and indexed alike, in
+//      whatever order the last step left them
+// out: a shaded colour per covered pixel and its depth
+
+const MODE_WATER: u32 = 0u;
+const MODE_SPEED: u32 = 1u;
+const MODE_DENSITY_ERROR: u32 = 2u;
+const MODE_PRESSURE: u32 = 3u;
+
+struct SpriteParams {
+    // metres, before the one-pixel floor below
+    sprite_radius: f32,
+    colour_mode: u32,
+    // the quantity that maps to the two ends of the colour map
+    range_min: f32,
+    range_max: f32,
+    rest_density: f32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+@group(0) @binding(auto) var<uniform> sprites: SpriteParams;
+@group(0) @binding(auto) var<storage, read> position: array<vec4<f32>>;
+@group(0) @binding(auto) var<storage, read> velocity: array<vec4<f32>>;
+@group(0) @binding(auto) var<storage, read> density: array<f32>;
+@group(0) @binding(auto) var<storage, read> pressure: array<f32>;
+
+// A sphere off the view axis projects to an ellipse that overhangs a quad of its own radius
+// (by 1/cos of the angle off-axis, 1.12 at the corners of a 45° view); 1.3 leaves margin.
+const QUAD_MARGIN: f32 = 1.3;
+// Spheres are kept at least this many pixels in radius, so distant particles never vanish
+// between pixel centres.
+const MIN_RADIUS_PIXELS: f32 = 0.75;
+
+const AMBIENT: f32 = 0.28;
+const DIFFUSE: f32 = 0.72;
+const SPECULAR: f32 = 0.35;
+const SHININESS: f32 = 48.0;
+
+struct SpriteVertex {
+    @builtin(position) clip: vec4<f32>,
+    // the quad's point in view space: the fragment's ray from the eye passes through it
+    @location(0) quad_point: vec3<f32>,
+    @location(1) @interpolate(flat) centre: vec3<f32>,
+    @location(2) @interpolate(flat) radius: f32,
+    // linear-light surface colour
+    @location(3) @interpolate(flat) albedo: vec3<f32>,
+}
+
+struct SpriteFragment {
+    @location(0) colour: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+}
+
+// The quantity the colour mode shows, normalised to the mode's fixed range.
+fn shown_fraction(particle: u32) -> f32 {
+    var value = 0.0;
+    switch sprites.colour_mode {
+        case MODE_SPEED: { value = length(velocity[particle].xyz); }
+        case MODE_DENSITY_ERROR: { value = density[particle] / sprites.rest_density - 1.0; }
+        case MODE_PRESSURE: { value = pressure[particle]; }
+        default: { return 0.0; }
+    }
+    return (value - sprites.range_min) / (sprites.range_max - sprites.range_min);
+}
+
+fn albedo_of(particle: u32) -> vec3<f32> {
+    let t = shown_fraction(particle);
+    var encoded = unpack_rgb(WATER[0]);
+    switch sprites.colour_mode {
+        case MODE_SPEED, MODE_PRESSURE: { encoded = viridis(t); }
+        case MODE_DENSITY_ERROR: { encoded = cool_warm(t); }
+        default: {}
+    }
+    return srgb_to_linear(encoded);
+}
+
+// World size of one pixel at view depth z (z < 0 in front of the eye).
+fn pixel_size_at(z: f32) -> f32 {
+    return 2.0 * -z / (frame.projection[1][1] * frame.viewport.y);
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) corner: u32, @builtin(instance_index) particle: u32) -> SpriteVertex {
+    let centre = (frame.view * vec4<f32>(position[particle].xyz, 1.0)).xyz;
+    let radius = max(sprites.sprite_radius, MIN_RADIUS_PIXELS * pixel_size_at(centre.z));
+    let offset = vec2<f32>(f32(corner & 1u), f32(corner >> 1u)) * 2.0 - 1.0;
+    let quad_point = centre + vec3<f32>(offset * (QUAD_MARGIN * radius), 0.0);
+    var out: SpriteVertex;
+    out.clip = frame.projection * vec4<f32>(quad_point, 1.0);
+    out.quad_point = quad_point;
+    out.centre = centre;
+    out.radius = radius;
+    out.albedo = albedo_of(particle);
+    return out;
+}
+
+// Ambient + Lambert diffuse + Blinn specular from the fixed light, in linear light.
+fn shade(albedo: vec3<f32>, normal: vec3<f32>, towards_eye: vec3<f32>) -> vec3<f32> {
+    let light = frame.light_direction.xyz;
+    let facing = dot(normal, light);
+    let halfway = normalize(light + towards_eye);
+    // A side turned away from the light gets no highlight, even where the half vector would.
+    let highlight = select(0.0, SPECULAR * pow(max(dot(normal, halfway), 0.0), SHININESS), facing > 0.0);
+    let diffuse = max(facing, 0.0);
+    return albedo * (AMBIENT + DIFFUSE * diffuse) + vec3<f32>(highlight);
+}
+
+@fragment
+fn fs_main(v: SpriteVertex) -> SpriteFragment {
+    let ray = normalize(v.quad_point);
+    // Distance along the ray to the point nearest the centre, and the squared half-chord there;
+    // measuring the miss distance from the centre avoids the cancellation of |c|² − r².
+    let along = dot(ray, v.centre);
+    let miss = v.centre - along * ray;
+    let half_chord_sq = v.radius * v.radius - dot(miss, miss);
+    let entry = along - sqrt(max(half_chord_sq, 0.0));
+    if (half_chord_sq < 0.0 || entry <= 0.0) {
+        discard;
+    }
+    let surface = entry * ray;
+    let normal = (surface - v.centre) / v.radius;
+    let clip = frame.projection * vec4<f32>(surface, 1.0);
+    var out: SpriteFragment;
+    out.colour = target_colour(shade(v.albedo, normal, -ray));
+    out.depth = clip.z / clip.w;
+    return out;
+}

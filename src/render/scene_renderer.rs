@@ -1,0 +1,139 @@
+//! The scene renderer: what the window and the offscreen frames draw through. It owns the frame
+//! uniform, clears the target to the background and the far plane, and has each of its layers
+//! (src/render/layer.rs) update and draw in order: by default the domain box overlay, then the
+//! sphere-sprite view. Other layers plug in with `add_layer`.
+
+use super::camera::OrbitCamera;
+use super::colour::ColourMode;
+use super::frame::FrameUniforms;
+use super::layer::{DrawTarget, Layer, ViewState};
+use super::overlays::domain_box::DomainBox;
+use super::views::sprites::Sprites;
+use crate::gpu::binding::BindingError;
+use crate::sim::World;
+
+/// Background, sRGB: a dark blue-grey that every colour map stands out against.
+pub const BACKGROUND_SRGB: [f64; 3] = [0.075, 0.085, 0.11];
+
+/// sRGB → linear light, for the clear colour (which wgpu takes in the target's linear space).
+fn srgb_to_linear(c: f64) -> f64 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The domain box overlay, then the sphere sprites of `world`.
+fn default_layers(
+    device: &wgpu::Device,
+    format: wgpu::TextureFormat,
+    frame: &wgpu::Buffer,
+    world: &World,
+) -> Result<Vec<Box<dyn Layer>>, BindingError> {
+    Ok(vec![
+        Box::new(DomainBox::new(device, format, frame, world.scene())?),
+        Box::new(Sprites::new(device, format, frame, world)?),
+    ])
+}
+
+pub struct SceneRenderer {
+    format: wgpu::TextureFormat,
+    frame_buffer: wgpu::Buffer,
+    frame: FrameUniforms,
+    size: (u32, u32),
+    layers: Vec<Box<dyn Layer>>,
+    /// The World's position buffer, to tell whether a world is the one this renderer reads.
+    position: wgpu::Buffer,
+}
+
+impl SceneRenderer {
+    /// The box and the sprites of `world` for colour targets of `format` (sRGB or not: a
+    /// non-sRGB target gets the encoding in the shader). Rebuild it when the World is rebuilt.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, world: &World) -> Self {
+        let frame = FrameUniforms::initial(format);
+        let frame_buffer = crate::gpu::compute::uniform_buffer(device, "render frame", &frame);
+        let layers = default_layers(device, format, &frame_buffer, world)
+            .unwrap_or_else(|e| panic!("the renderer's shaders do not fit its buffers: {e}"));
+        Self { format, frame_buffer, frame, size: (0, 0), layers, position: world.position_buffer().clone() }
+    }
+
+    /// Draws `layer` after the others.
+    pub fn add_layer(&mut self, layer: Box<dyn Layer>) {
+        self.layers.push(layer);
+    }
+
+    /// The frame uniform layers bind as `frame`.
+    pub fn frame_buffer(&self) -> &wgpu::Buffer {
+        &self.frame_buffer
+    }
+
+    /// The layers, in drawing order.
+    pub fn layer_labels(&self) -> Vec<&str> {
+        self.layers.iter().map(|l| l.label()).collect()
+    }
+
+    /// The target is now `size` pixels (a no-op when it already was).
+    pub fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
+        if size != self.size {
+            self.size = size;
+            self.layers.iter_mut().for_each(|layer| layer.resize(device, size));
+        }
+    }
+
+    /// Writes the camera, viewport size (pixels) and colour mode for the next `draw`.
+    pub fn update(&mut self, queue: &wgpu::Queue, camera: &OrbitCamera, viewport: (u32, u32), mode: ColourMode) {
+        self.frame = FrameUniforms::new(camera, viewport, self.format);
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&self.frame));
+        let view = ViewState { camera, viewport, colour: mode };
+        self.layers.iter_mut().for_each(|layer| layer.update(queue, &view));
+    }
+
+    /// Clears `colour` to the background and `depth` to the far plane, then records every
+    /// layer. `colour` must have the format the renderer was built for; `depth` must be
+    /// `Depth32Float` of the same size.
+    pub fn draw(&self, encoder: &mut wgpu::CommandEncoder, colour: &wgpu::TextureView, depth: &wgpu::TextureView) {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("clear"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: colour,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(self.clear_colour()), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let target = DrawTarget { colour, depth };
+        for layer in &self.layers {
+            layer.draw(encoder, &target);
+        }
+    }
+
+    /// The background as the target's clear value: linear for sRGB targets, encoded otherwise.
+    fn clear_colour(&self) -> wgpu::Color {
+        let c = if self.format.is_srgb() { BACKGROUND_SRGB.map(srgb_to_linear) } else { BACKGROUND_SRGB };
+        wgpu::Color { r: c[0], g: c[1], b: c[2], a: 1.0 }
+    }
+
+    /// The colour format the pipelines were built for.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// Whether this renderer reads `world`'s buffers (false after the World was rebuilt).
+    pub fn renders(&self, world: &World) -> bool {
+        self.position == *world.position_buffer()
+    }
+
+    /// The frame uniform the last `update` wrote.
+    pub fn frame(&self) -> &FrameUniforms {
+        &self.frame
+    }
+}

@@ -1,0 +1,129 @@
+//! The sphere-sprite view: one camera-facing quad per particle, read straight from the World's
+//! buffers (`position`, `velocity`, `density`, `pressure`, bound by name), ray-cast against the
+//! true sphere in the fragment stage (shaders/render/sprites.wgsl), coloured by the colour mode
+//! over its fixed range for the scene.
+
+use crate::gpu::binding::BindingError;
+use crate::render::colour::{ColourMode, ColourRange};
+use crate::render::frame::uniform;
+use crate::render::layer::{DrawTarget, Layer, ViewState};
+use crate::render::pipeline::{render_pipeline, PipelineSpec};
+use crate::sim::World;
+
+/// Sprite radius as a multiple of the particle spacing. 0.5 would make lattice neighbours just
+/// touch and leave holes between them; 0.6 overlaps them slightly so a resting fluid reads as one
+/// surface while single particles of a splash still read as drops.
+pub const SPRITE_RADIUS_PER_SPACING: f64 = 0.6;
+
+/// Vertices per sprite (a triangle strip).
+const SPRITE_VERTICES: u32 = 4;
+
+/// Host mirror of `SpriteParams` in shaders/render/sprites.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SpriteParams {
+    pub sprite_radius: f32,
+    pub colour_mode: u32,
+    pub range_min: f32,
+    pub range_max: f32,
+    pub rest_density: f32,
+    pub _pad: [u32; 3],
+}
+
+pub struct Sprites {
+    uniform: wgpu::Buffer,
+    params: SpriteParams,
+    pipeline: wgpu::RenderPipeline,
+    group: wgpu::BindGroup,
+    particle_count: u32,
+    ranges: [ColourRange; 4],
+}
+
+impl Sprites {
+    /// Sprites of `world`'s particles for targets of `format`, reading the scene renderer's
+    /// `frame` uniform. Rebuild them when the World is rebuilt.
+    pub fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        frame: &wgpu::Buffer,
+        world: &World,
+    ) -> Result<Self, BindingError> {
+        let scene = world.scene();
+        let params = SpriteParams {
+            sprite_radius: (SPRITE_RADIUS_PER_SPACING * scene.fluid.spacing) as f32,
+            colour_mode: ColourMode::Water.shader_code(),
+            range_min: 0.0,
+            range_max: 1.0,
+            rest_density: scene.fluid.rest_density as f32,
+            _pad: [0; 3],
+        };
+        let own = crate::gpu::compute::uniform_buffer(device, "sprite params", &params);
+        let spec = PipelineSpec {
+            label: "particle sprites",
+            modules: &["render/colour_maps", "render/frame", "render/sprites"],
+            topology: wgpu::PrimitiveTopology::TriangleStrip,
+        };
+        let (pipeline, group) = render_pipeline(device, format, spec, |name| match name {
+            "frame" => Some(uniform::<crate::render::frame::FrameUniforms>(frame)),
+            "sprites" => Some(uniform::<SpriteParams>(&own)),
+            other => world.named_buffer(other),
+        })?;
+        Ok(Self {
+            uniform: own,
+            params,
+            pipeline,
+            group,
+            particle_count: world.particle_count(),
+            ranges: ColourMode::ALL.map(|mode| mode.range(scene)),
+        })
+    }
+
+    /// Sprite radius in metres (before the one-pixel floor the shader applies).
+    pub fn sprite_radius(&self) -> f32 {
+        self.params.sprite_radius
+    }
+
+    /// The fixed range `mode` maps onto its colour map for this scene.
+    pub fn colour_range(&self, mode: ColourMode) -> ColourRange {
+        self.ranges[mode.shader_code() as usize]
+    }
+}
+
+impl Layer for Sprites {
+    fn label(&self) -> &str {
+        "particle sprites"
+    }
+
+    fn update(&mut self, queue: &wgpu::Queue, view: &ViewState<'_>) {
+        let range = self.colour_range(view.colour);
+        self.params = SpriteParams {
+            colour_mode: view.colour.shader_code(),
+            range_min: range.min,
+            range_max: range.max,
+            ..self.params
+        };
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&self.params));
+    }
+
+    fn draw(&self, encoder: &mut wgpu::CommandEncoder, target: &DrawTarget<'_>) {
+        if self.particle_count == 0 {
+            return;
+        }
+        let mut pass = target.begin(encoder, self.label());
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.group, &[]);
+        pass.draw(0..SPRITE_VERTICES, 0..self.particle_count);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::binding::{assert_layout, host_layout};
+
+    #[test]
+    fn the_parameters_match_the_wgsl() {
+        let layout = host_layout!(SpriteParams { sprite_radius, colour_mode, range_min, range_max, rest_density });
+        assert_layout(&["render/colour_maps", "render/frame", "render/sprites"], "SpriteParams", layout);
+    }
+}

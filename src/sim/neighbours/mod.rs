@@ -1,0 +1,50 @@
+//! The neighbour search, the first three entries of every step: each particle's cell key on the
+//! grid (dense cells of h/2 over the domain box, or a spatial hash of cells of edge h), a stable
+//! counting sort by key that also yields every cell's first sorted position (`sort.rs`, with the
+//! prefix scan of `scan.rs`), and the reorder of positions, velocities and ids into that cell
+//! order, where the solver's neighbour loops (shaders/neighbours/visit.wgsl) read them.
+//!
+//! in:  position, velocity, particle_id (the order the last step left)
+//! out: sorted_position, sorted_velocity, sorted_id; cell_start
+
+pub mod scan;
+pub mod sort;
+
+use crate::gpu::shader::{Flags, ShaderError};
+use crate::scene::{GridKind, Scene};
+use crate::sim::buffers::BufferSpec;
+use crate::sim::params::key_count;
+use crate::sim::program::{Composer, Dispatch, Part, ProgramEntry, Stage, StepProgram};
+use sort::CountingSort;
+
+/// The flag of the grid the scene uses (GRID_HASH).
+pub fn flags(scene: &Scene, flags: &mut Flags) {
+    flags.set("GRID_HASH", scene.domain.grid == GridKind::Hash);
+}
+
+/// Adds the search's buffers and its three entries (cell_key, counting sort, reorder).
+pub fn add_to(
+    program: &mut StepProgram,
+    composer: &Composer<'_>,
+    scene: &Scene,
+    particles: u32,
+) -> Result<(), ShaderError> {
+    let sort = CountingSort::new(particles, key_count(scene, particles));
+    program.add_buffers([
+        BufferSpec::per_particle("sorted_position", 16, particles),
+        BufferSpec::per_particle("sorted_velocity", 16, particles),
+        BufferSpec::per_particle("sorted_id", 4, particles),
+    ]);
+    program.add_buffers(sort.buffers());
+    let each = Dispatch::Items(particles);
+    let cell_key = composer.compose(&["core/common", "neighbours/grid", "neighbours/cell_key"])?;
+    program.add_entry(ProgramEntry::once(
+        "cell_key",
+        Part::Search,
+        vec![Stage::new("cell_key", cell_key, "main", each)],
+    ));
+    program.add_entry(sort.entry(composer)?);
+    let reorder = composer.compose(&["core/common", "neighbours/reorder"])?;
+    program.add_entry(ProgramEntry::once("reorder", Part::Search, vec![Stage::new("reorder", reorder, "main", each)]));
+    Ok(())
+}

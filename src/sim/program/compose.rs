@@ -1,0 +1,60 @@
+//! Composing a stage's WGSL for a scene: its modules with the scene's flags, and, for a pass that
+//! calls the boundary models, their modules and the generated hooks of that site
+//! (src/boundary/mod.rs). Every stage of a program is composed with the same declared flags.
+
+use crate::boundary::{BoundarySet, HookSite};
+use crate::gpu::shader::{compose_texts, module_source, Flags, ModuleText, ShaderError};
+
+/// The flags and boundary models a program's stages are composed with.
+pub struct Composer<'a> {
+    flags: Flags,
+    boundaries: &'a BoundarySet,
+}
+
+impl<'a> Composer<'a> {
+    pub fn new(flags: Flags, boundaries: &'a BoundarySet) -> Self {
+        Self { flags, boundaries }
+    }
+
+    pub fn flags(&self) -> &Flags {
+        &self.flags
+    }
+
+    /// `modules` in order (files under shaders/), without boundary hooks.
+    pub fn compose(&self, modules: &[&str]) -> Result<String, ShaderError> {
+        self.compose_at(modules, None)
+    }
+
+    /// `shared` modules, then the boundary models' modules and generated hooks of `site`, then
+    /// the `pass` module that calls them.
+    pub fn compose_pass(&self, shared: &[&str], site: HookSite, pass: &str) -> Result<String, ShaderError> {
+        let mut modules = shared.to_vec();
+        for module in self.boundaries.modules(site) {
+            if !modules.contains(&module) {
+                modules.push(module);
+            }
+        }
+        modules.push(pass);
+        self.compose_at(&modules, Some(site))
+    }
+
+    fn compose_at(&self, modules: &[&str], site: Option<HookSite>) -> Result<String, ShaderError> {
+        let hooks = site.map(|site| self.boundaries.hooks(site));
+        let mut texts = Vec::with_capacity(modules.len() + 1);
+        for (index, &name) in modules.iter().enumerate() {
+            // The hooks go just before the pass module, the last one.
+            if index + 1 == modules.len() {
+                if let Some(hooks) = &hooks {
+                    texts.push(ModuleText { name: "boundary/hooks (generated)", text: hooks });
+                }
+            }
+            let text = module_source(name).ok_or_else(|| ShaderError {
+                module: name.to_owned(),
+                line: None,
+                message: "no such WGSL module under shaders/".into(),
+            })?;
+            texts.push(ModuleText { name, text });
+        }
+        compose_texts(&texts, &self.flags)
+    }
+}

@@ -1,0 +1,132 @@
+//! A scene's step program. The entries, in order:
+//!
+//! | entry | part | from |
+//! |---|---|---|
+//! | cell_key, counting sort, reorder | search | src/sim/neighbours/ |
+//! | the solver's (density, forces for SESPH / WCSPH) | solve | src/sim/solver/ |
+//! | stir (switchable) | interaction | shaders/interaction/stir.wgsl |
+//! | timestep, integrate | advance | shaders/core/ |
+//!
+//! and the `statistics` readout. The flags every stage is composed with come from the kernel,
+//! the grid, the non-pressure forces, the solver and the boundary models; a term the scene does
+//! not use is not in the WGSL, so it is neither compiled nor executed.
+
+use super::{Composer, Dispatch, Part, ProgramEntry, Stage, StepProgram};
+use crate::boundary::{BoundarySet, DomainBoundary, HookSite};
+use crate::gpu::shader::{Flags, ShaderError};
+use crate::gpu::Workgroups;
+use crate::kernel::KernelKind;
+use crate::scene::Scene;
+use crate::sim::buffers::{BufferSpec, Extent};
+use crate::sim::neighbours;
+use crate::sim::params::{ForceParams, SimParams, StepState};
+use crate::sim::solver::{self, PressureSolver};
+use crate::sim::stats::PARTIAL_STRIDE;
+use crate::sim::stir::StirParams;
+
+/// What the boundary models of `scene` are built from.
+pub fn domain_boundary(scene: &Scene) -> DomainBoundary {
+    DomainBoundary {
+        periodic: scene.domain.periodic,
+        kernel: scene.solver.kernel,
+        h: scene.smoothing_length(),
+        spacing: scene.fluid.spacing,
+        restitution: scene.domain.restitution,
+        friction: scene.domain.friction,
+        no_slip: scene.domain.no_slip && scene.viscosity.kinematic > 0.0,
+    }
+}
+
+/// The kernel's flag (one of KERNEL_MULLER, KERNEL_CUBIC_SPLINE, KERNEL_WENDLAND_C2).
+fn kernel_flags(kernel: KernelKind, flags: &mut Flags) {
+    flags
+        .set("KERNEL_MULLER", kernel == KernelKind::Muller)
+        .set("KERNEL_CUBIC_SPLINE", kernel == KernelKind::CubicSpline)
+        .set("KERNEL_WENDLAND_C2", kernel == KernelKind::WendlandC2);
+}
+
+/// The non-pressure forces' flags.
+fn force_flags(scene: &Scene, flags: &mut Flags) {
+    flags
+        .set("VISCOSITY_LAPLACIAN", scene.viscosity.kinematic > 0.0)
+        .set("VISCOSITY_ARTIFICIAL", scene.viscosity.artificial > 0.0)
+        .set("FORCE_FIELDS", !scene.forces.fields.is_empty());
+}
+
+/// The flags every stage of `scene`'s step is composed with, given its solver and boundaries.
+fn step_flags(scene: &Scene, solver: &dyn PressureSolver, boundaries: &BoundarySet) -> Flags {
+    let mut flags = Flags::new();
+    kernel_flags(scene.solver.kernel, &mut flags);
+    force_flags(scene, &mut flags);
+    neighbours::flags(scene, &mut flags);
+    solver.flags(&mut flags);
+    boundaries.flags(&mut flags);
+    flags
+}
+
+/// The flags every stage of `scene`'s step is composed with.
+pub fn scene_flags(scene: &Scene) -> Flags {
+    step_flags(scene, solver::for_scene(scene).as_ref(), &BoundarySet::new(&domain_boundary(scene)))
+}
+
+/// The buffers every step has: the core constants and state, the particles in the order the
+/// last step left them, what the solver leaves for the rest of the step, the statistics'
+/// partials and the stir's parameters.
+fn core_buffers(scene: &Scene, particles: u32, workgroup_size: u32) -> Vec<BufferSpec> {
+    // Surplus workgroups of a two-dimensional dispatch write partials too: size for all of them.
+    let size = Workgroups::for_items(particles, workgroup_size);
+    let partials = (size.x as u64 * size.y as u64) * PARTIAL_STRIDE as u64;
+    vec![
+        BufferSpec::uniform("params", &SimParams::new(scene, particles)),
+        BufferSpec::uniform("forces", &ForceParams::new(scene)),
+        BufferSpec::storage_value("state", &StepState::initial()),
+        BufferSpec::per_particle("position", 16, particles),
+        BufferSpec::per_particle("velocity", 16, particles),
+        BufferSpec::per_particle("particle_id", 4, particles),
+        BufferSpec::per_particle("density", 4, particles),
+        BufferSpec::per_particle("pressure", 4, particles),
+        BufferSpec::per_particle("acceleration", 16, particles),
+        BufferSpec::array("statistics_partials", 4, partials, Extent::Workgroups),
+        BufferSpec::uniform("stir", &StirParams::default()),
+    ]
+}
+
+impl StepProgram {
+    /// The step of `scene` for `particles` particles, its particle passes in workgroups of
+    /// `workgroup_size`.
+    pub fn for_scene(scene: &Scene, particles: u32, workgroup_size: u32) -> Result<Self, ShaderError> {
+        let boundaries = BoundarySet::new(&domain_boundary(scene));
+        let solver = solver::for_scene(scene);
+        let composer = Composer::new(step_flags(scene, solver.as_ref(), &boundaries), &boundaries);
+        let mut program = StepProgram::new(workgroup_size);
+        program.add_buffers(core_buffers(scene, particles, workgroup_size));
+        program.add_buffers(
+            boundaries.tables().into_iter().map(|t| BufferSpec::table(t.name, t.kind, t.layout, t.contents)),
+        );
+        neighbours::add_to(&mut program, &composer, scene, particles)?;
+        program.add_buffer(solver.parameters());
+        program.add_buffers(solver.buffers(particles));
+        for entry in solver.entries(&composer, particles)? {
+            program.add_entry(entry);
+        }
+        let each = Dispatch::Items(particles);
+        let stir = composer.compose(&["core/common", "interaction/stir"])?;
+        let mut stir = ProgramEntry::once("stir", Part::Interaction, vec![Stage::new("stir", stir, "main", each)]);
+        stir.switchable = true;
+        program.add_entry(stir);
+        let timestep = composer.compose(&["core/common", "core/guards", "forces/params", "core/timestep"])?;
+        let timestep = Stage::new("timestep", timestep, "main", Dispatch::Workgroups(1));
+        program.add_entry(ProgramEntry::once("timestep", Part::Advance, vec![timestep]));
+        let integrate =
+            composer.compose_pass(&["core/common", "core/guards"], HookSite::Integrate, "core/integrate")?;
+        program.add_entry(ProgramEntry::once(
+            "integrate",
+            Part::Advance,
+            vec![Stage::new("integrate", integrate, "main", each)],
+        ));
+        let statistics = composer.compose(&["core/common", "core/statistics"])?;
+        let statistics = Stage::new("statistics", statistics, "main", each);
+        program.readouts.push(ProgramEntry::once("statistics", Part::Readout, vec![statistics]));
+        Ok(program)
+    }
+}

@@ -1,0 +1,47 @@
+//! Pressure solvers behind one seam. A solver turns the sorted particles and their neighbours
+//! into densities, pressures and accelerations: it returns its entries of the step (between the
+//! neighbour search and the time step), its parameter block (the `solver` uniform) and any
+//! buffers of its own, and declares the flags its WGSL tests. The world builds and runs whatever
+//! it returns; nothing else in the step knows which solver it is.
+//!
+//! The contract with the rest of the step: the solver's entries read `sorted_position`,
+//! `sorted_velocity` and `cell_start` (and may call the boundary hooks), and leave `density` and
+//! `pressure` (for statistics, the renderer and dumps) and `acceleration` (which the stir adds to
+//! and integration applies) in the sorted order, with the step state's maxima for the time step.
+//!
+//! - `state_equation.rs`: SESPH and WCSPH, pressure from an equation of state.
+//!
+//! Adding a solver: its file here implementing `PressureSolver`, its WGSL under
+//! shaders/solver/, one arm in `for_scene`, and its keys in `SolverMethod` (src/scene/model.rs,
+//! parsed in src/scene/file.rs).
+
+mod state_equation;
+
+pub use state_equation::{StateEquation, StateEquationParams};
+
+use super::buffers::BufferSpec;
+use super::program::{Composer, ProgramEntry};
+use crate::gpu::shader::{Flags, ShaderError};
+use crate::scene::{Scene, SolverMethod};
+
+pub trait PressureSolver {
+    /// The `solver.method` it implements.
+    fn method(&self) -> &'static str;
+    /// The flags its WGSL tests, each declared on or off.
+    fn flags(&self, flags: &mut Flags);
+    /// Its parameter block, bound as `solver`.
+    fn parameters(&self) -> BufferSpec;
+    /// Buffers of its own beyond the step's (none for a state-equation solver).
+    fn buffers(&self, _particles: u32) -> Vec<BufferSpec> {
+        Vec::new()
+    }
+    /// Its entries of the step, in order.
+    fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError>;
+}
+
+/// The registry: the solver a scene's `solver.method` names.
+pub fn for_scene(scene: &Scene) -> Box<dyn PressureSolver> {
+    match scene.solver.method {
+        SolverMethod::Sesph { .. } | SolverMethod::Wcsph { .. } => Box::new(StateEquation::new(scene)),
+    }
+}

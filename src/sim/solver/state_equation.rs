@@ -1,0 +1,86 @@
+//! The state-equation solvers, SESPH and WCSPH (seed eqs. 2-6): density by kernel summation plus
+//! the boundaries' share, pressure from an equation of state, and all accelerations in one fused
+//! neighbour loop. Two entries: `density` (shaders/solver/state_equation/density.wgsl) and
+//! `forces` (forces.wgsl, with the viscosities and force fields of shaders/forces/).
+//!   SESPH:  p = k (ρ − ρ0), pair pressures summed: a_i −= (m/ρ_i) Σ_j (p_i + p_j)/ρ_j ∇W
+//!   WCSPH:  p = B((ρ/ρ0)^7 − 1) (Tait, EOS_TAIT), the variational a_i −= m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇W
+//! with the pressure clamped at 0 when the scene asks (CLAMP_NEGATIVE_PRESSURE). k and B come
+//! from `SolverMethod::pressure_coefficient`.
+
+use super::PressureSolver;
+use crate::boundary::HookSite;
+use crate::gpu::shader::{Flags, ShaderError};
+use crate::scene::{Scene, SolverMethod};
+use crate::sim::buffers::BufferSpec;
+use crate::sim::program::{Composer, Dispatch, Part, ProgramEntry, Stage};
+use bytemuck::{Pod, Zeroable};
+
+/// Host mirror of `StateEquationParams` in shaders/solver/state_equation/params.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct StateEquationParams {
+    /// k (SESPH) or B (Tait).
+    pub pressure_coefficient: f32,
+    pub _pad: [u32; 3],
+}
+
+pub struct StateEquation {
+    method: SolverMethod,
+    clamp_negative_pressure: bool,
+    params: StateEquationParams,
+}
+
+impl StateEquation {
+    pub fn new(scene: &Scene) -> Self {
+        let method = scene.solver.method;
+        let coefficient = method.pressure_coefficient(scene.fluid.rest_density);
+        Self {
+            method,
+            clamp_negative_pressure: scene.solver.clamp_negative_pressure,
+            params: StateEquationParams { pressure_coefficient: coefficient as f32, _pad: [0; 3] },
+        }
+    }
+}
+
+/// What both passes' neighbour loops are built from.
+const NEIGHBOUR_LOOP: [&str; 5] = ["core/common", "core/guards", "core/kernels", "neighbours/grid", "neighbours/visit"];
+
+impl PressureSolver for StateEquation {
+    fn method(&self) -> &'static str {
+        self.method.name()
+    }
+
+    fn flags(&self, flags: &mut Flags) {
+        flags
+            .set("EOS_TAIT", matches!(self.method, SolverMethod::Wcsph { .. }))
+            .set("CLAMP_NEGATIVE_PRESSURE", self.clamp_negative_pressure);
+    }
+
+    fn parameters(&self) -> BufferSpec {
+        BufferSpec::uniform("solver", &self.params)
+    }
+
+    fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError> {
+        let each = Dispatch::Items(particles);
+        let density_modules = [&NEIGHBOUR_LOOP[..], &["solver/state_equation/params"]].concat();
+        let density = composer.compose_pass(&density_modules, HookSite::Density, "solver/state_equation/density")?;
+        let forces_modules = [&NEIGHBOUR_LOOP[..], &["forces/params", "forces/viscosity", "forces/fields"]].concat();
+        let forces = composer.compose_pass(&forces_modules, HookSite::Forces, "solver/state_equation/forces")?;
+        Ok(vec![
+            ProgramEntry::once("density", Part::Solve, vec![Stage::new("density", density, "main", each)]),
+            ProgramEntry::once("forces", Part::Solve, vec![Stage::new("forces", forces, "main", each)]),
+        ])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::binding::{assert_layout, host_layout};
+
+    #[test]
+    fn the_parameter_block_matches_the_wgsl() {
+        let layout = host_layout!(StateEquationParams { pressure_coefficient });
+        assert_layout(&["solver/state_equation/params"], "StateEquationParams", layout);
+    }
+}
