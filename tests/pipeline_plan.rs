@@ -80,8 +80,8 @@ fn periodic_wrapping_and_no_slip_drag_are_compiled_only_when_asked_for() {
     let mut all_periodic = with_viscosity(0.0, 0.0);
     all_periodic.domain.periodic = [true; 3];
     let wgsl = program(&all_periodic);
-    assert!(!source(&wgsl, "density").contains("wall_table"), "no walls, no wall table");
-    assert!(wgsl.buffer("wall_table").is_none());
+    assert!(!source(&wgsl, "density").contains("box_walls_table"), "no walls, no wall table");
+    assert!(wgsl.buffer("box_walls_table").is_none());
 }
 
 #[test]

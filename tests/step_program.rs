@@ -248,3 +248,48 @@ fn a_binding_without_its_buffer_or_of_another_layout_is_refused_by_name() {
     twice.add_buffer(BufferSpec::array("first", 4, 64, Extent::Fixed));
     assert!(twice.check().unwrap_err().to_string().contains("two buffers are named `first`"));
 }
+
+#[test]
+fn a_loop_body_that_does_not_fit_its_loop_is_refused_before_the_gpu() {
+    // The error reduction is as wide as the particle passes' workgroups: a body stage of a literal
+    // size of its own would sum the wrong invocations.
+    let fixed = HALVE.replace("@workgroup_size(WORKGROUP_SIZE)", "@workgroup_size(64)");
+    let body = Stage::new(
+        "halve",
+        source(&["core/common", "core/iteration_error"], &[VALUES, &fixed]),
+        "main",
+        Dispatch::Items(N),
+    );
+    let convergence =
+        Convergence { name: "halving".into(), max_iterations: 5, min_iterations: 1, tolerance: 0.01, error_items: N };
+    let mut program = StepProgram::new(256);
+    program.add_buffer(BufferSpec::uniform("count", &[N, 0, 0, 0]));
+    program.add_buffer(BufferSpec::array("value", 4, N as u64, Extent::Particles));
+    let entry = |stages, convergence| ProgramEntry {
+        name: "halving".into(),
+        part: Part::Solve,
+        stages,
+        repeat: Repeat::Until(convergence),
+        switchable: false,
+    };
+    let mut literal = program.clone();
+    literal.add_entry(entry(vec![body], convergence.clone()));
+    let error = literal.check().unwrap_err().to_string();
+    assert!(error.contains("workgroups of 64") && error.contains("WORKGROUP_SIZE"), "{error}");
+
+    // A body over more items than the loop's error partials were sized for.
+    let halve = Stage::new(
+        "halve",
+        source(&["core/common", "core/iteration_error"], &[VALUES, HALVE]),
+        "main",
+        Dispatch::Items(N),
+    );
+    let mut short = program.clone();
+    short.add_entry(entry(vec![halve.clone()], Convergence { error_items: 10, ..convergence.clone() }));
+    let error = short.check().unwrap_err().to_string();
+    assert!(error.contains("error_items is too small"), "{error}");
+
+    let mut long = program;
+    long.add_entry(entry(vec![halve; 9], convergence));
+    assert!(long.check().unwrap_err().to_string().contains("at most 8 stages"));
+}

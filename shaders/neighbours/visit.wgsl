@@ -10,13 +10,22 @@
 // GRID_HASH: the cells of edge h around the particle are visited one by one; a bucket shared by
 // several cells holds particles of all of them, so each particle's own cell is recomputed and
 // compared before it counts: no neighbour is missed or counted twice.
-// PERIODIC (dense only): along a periodic axis the cell range wraps around the grid (a wrapped
-// x range is two runs) and x_ij is the separation from j's nearest image (nearest_image, from
-// the periodic boundary model, boundary/periodic.wgsl).
+// PERIODIC (dense only; the periodic boundary model is present): along a periodic axis the cell
+// range wraps around the grid (a wrapped x range is two runs) and x_ij is the separation from
+// j's nearest image.
+// One stage has one `interact`: a pass that needs two different neighbour sums folds them into it.
 // in:  params, sorted_position, cell_start
 
 @group(0) @binding(auto) var<storage, read> sorted_position: array<vec4<f32>>;
 @group(0) @binding(auto) var<storage, read> cell_start: array<u32>;
+
+#if PERIODIC
+// x_i - x_j to the nearest image of j (the period is more than 2h, so at most one is within h);
+// params.inv_period is 0 along a wall axis, which this leaves alone.
+fn nearest_image(x_ij: vec3<f32>) -> vec3<f32> {
+    return x_ij - (params.domain_max - params.domain_min) * round(x_ij * params.inv_period);
+}
+#endif
 
 fn visit_candidate(i: u32, j: u32, x_i: vec3<f32>, x_j: vec3<f32>, h2: f32) {
     var x_ij = x_i - x_j;

@@ -26,7 +26,8 @@
 //! The model's GPU half: shaders/boundary/box_walls.wgsl (the table, the density and pressure
 //! hooks), box_walls_drag.wgsl (the no-slip drag hook) and box_walls_correct.wgsl (integration:
 //! a particle past a wall is put back on it with restitution and friction). Its tables: the
-//! `wall_table` samples and the `box_walls` parameter block. Its f64 half: `WallTable`.
+//! `box_walls_table` samples and the `box_walls` parameter block. Its f64 half: `WallTable`, which
+//! the reference uses. Its WGSL names all start with `box_walls`: modules share one namespace.
 
 use super::{BoundaryModel, BoundaryTable, DomainBoundary, Hook, HookSite};
 use crate::gpu::binding::{BufferKind, DataLayout};
@@ -94,7 +95,7 @@ impl BoundaryModel for BoxWalls {
     fn tables(&self) -> Vec<BoundaryTable> {
         vec![
             BoundaryTable {
-                name: "wall_table",
+                name: "box_walls_table",
                 kind: BufferKind::Storage,
                 layout: DataLayout::Array { stride: 16 },
                 contents: bytemuck::cast_slice(&self.table.samples).to_vec(),

@@ -205,7 +205,8 @@ impl BoundarySet {
     /// its identity (no density, no force, no correction); `Drag` is generated only when some
     /// model drags, since the forces pass calls it only under BOUNDARY_DRAG.
     pub fn hooks(&self, site: HookSite) -> String {
-        let mut out = format!("// The boundary hooks of this shader, generated for: {:?}.\n", self.names());
+        let mut out =
+            format!("// The boundary hooks of the {site:?} site, generated for the models {:?}.\n", self.names());
         for hook in Hook::ALL.into_iter().filter(|h| h.site() == site) {
             if hook == Hook::Drag && !self.provides(hook) {
                 continue;

@@ -1,9 +1,10 @@
 //! The periodic boundary model: along a periodic axis the two faces of the box are joined, so
 //! what leaves through one enters through the other and distances along it are to the nearest
-//! image. Its GPU half is shaders/boundary/periodic.wgsl (`nearest_image`, which the neighbour
-//! visit calls under PERIODIC, and the integration hook that wraps positions); the dense grid
-//! wraps its cell ranges along these axes (shaders/neighbours/visit.wgsl). It has no tables: the
-//! periods are core constants (`SimParams::inv_period`). `PeriodicBox` is its f64 half.
+//! image. Its GPU half is the integration hook that wraps positions
+//! (shaders/boundary/periodic.wgsl); its flag PERIODIC has the neighbour search take
+//! minimum-image distances and wrap its cell ranges (shaders/neighbours/visit.wgsl). It has no
+//! tables: the periods are core constants (`SimParams::inv_period`). `PeriodicBox` is its f64
+//! half, which the reference uses.
 
 use super::{BoundaryModel, BoundaryTable, Hook, HookSite};
 use crate::gpu::shader::Flags;
@@ -21,9 +22,11 @@ impl BoundaryModel for Periodic {
         vec![Hook::Correct]
     }
 
-    fn modules(&self, _site: HookSite) -> Vec<&'static str> {
-        // Every site: the neighbour visit of the density and forces passes needs nearest_image.
-        vec!["boundary/periodic"]
+    fn modules(&self, site: HookSite) -> Vec<&'static str> {
+        match site {
+            HookSite::Integrate => vec!["boundary/periodic"],
+            HookSite::Density | HookSite::Forces => Vec::new(),
+        }
     }
 
     fn flags(&self, flags: &mut Flags) {

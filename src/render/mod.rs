@@ -9,7 +9,7 @@ pub mod frame;
 pub mod frames;
 pub mod layer;
 pub mod overlays;
-mod pipeline;
+pub mod pipeline;
 pub mod scene_renderer;
 pub mod target;
 pub mod views;

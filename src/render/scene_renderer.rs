@@ -58,9 +58,10 @@ impl SceneRenderer {
         Self { format, frame_buffer, frame, size: (0, 0), layers, position: world.position_buffer().clone() }
     }
 
-    /// Draws `layer` after the others.
+    /// Draws `layer` after the others (it is sized at the next `resize`, like the rest).
     pub fn add_layer(&mut self, layer: Box<dyn Layer>) {
         self.layers.push(layer);
+        self.size = (0, 0);
     }
 
     /// The frame uniform layers bind as `frame`.

@@ -132,10 +132,7 @@ impl Builder<'_> {
     }
 
     fn size(kernel: &ComputeKernel, dispatch: Dispatch) -> Workgroups {
-        match dispatch {
-            Dispatch::Items(items) => Workgroups::for_items(items, kernel.workgroup_size()),
-            Dispatch::Workgroups(count) => Workgroups::linear(count),
-        }
+        dispatch.workgroups(kernel.workgroup_size())
     }
 
     fn bound(&mut self, entry: &ProgramEntry, stage: &Stage) -> Result<BoundPass, ProgramError> {
@@ -152,9 +149,6 @@ impl Builder<'_> {
                 Ok(Body::Repeated { passes, times: *times })
             }
             Repeat::Until(convergence) => {
-                if entry.stages.len() > super::iteration::MAX_LOOP_DISPATCHES {
-                    return Err(ProgramError(format!("{}: a loop body has at most 8 stages", entry.name)));
-                }
                 let mut passes = Vec::new();
                 let mut sizes = Vec::new();
                 for (index, stage) in entry.stages.iter().enumerate() {
@@ -164,14 +158,9 @@ impl Builder<'_> {
                     sizes.push(Self::size(&kernel, stage.dispatch));
                     passes.push(IndirectPass { kernel, group, offset: 12 * index as u64 });
                 }
-                let capacity = convergence.partial_capacity(self.workgroup_size);
-                if sizes.last().is_some_and(|size| size.x * size.y > capacity) {
-                    return Err(ProgramError(format!(
-                        "{}: the body's last stage has more workgroups than {} has entries ({capacity})",
-                        entry.name,
-                        convergence.error_buffer()
-                    )));
-                }
+                let body: Vec<(Workgroups, u32)> =
+                    sizes.iter().zip(&passes).map(|(&size, pass)| (size, pass.kernel.workgroup_size())).collect();
+                convergence.check_body(&body, self.workgroup_size).map_err(ProgramError)?;
                 let control = convergence.control(&sizes);
                 self.queue.write_buffer(
                     self.table.buffer(&convergence.control_buffer()),

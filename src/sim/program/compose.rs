@@ -20,26 +20,27 @@ impl<'a> Composer<'a> {
         &self.flags
     }
 
-    /// `modules` in order (files under shaders/), without boundary hooks.
+    /// `modules` in order (files under shaders/), calling no boundary hook.
     pub fn compose(&self, modules: &[&str]) -> Result<String, ShaderError> {
-        self.compose_at(modules, None)
+        self.compose_at(modules, &[])
     }
 
-    /// `shared` modules, then the boundary models' modules and generated hooks of `site`, then
+    /// `shared` modules, then the boundary models' modules and generated hooks of `sites`, then
     /// the `pass` module that calls them.
-    pub fn compose_pass(&self, shared: &[&str], site: HookSite, pass: &str) -> Result<String, ShaderError> {
+    pub fn compose_pass(&self, shared: &[&str], sites: &[HookSite], pass: &str) -> Result<String, ShaderError> {
         let mut modules = shared.to_vec();
-        for module in self.boundaries.modules(site) {
+        for module in sites.iter().flat_map(|&site| self.boundaries.modules(site)) {
             if !modules.contains(&module) {
                 modules.push(module);
             }
         }
         modules.push(pass);
-        self.compose_at(&modules, Some(site))
+        self.compose_at(&modules, sites)
     }
 
-    fn compose_at(&self, modules: &[&str], site: Option<HookSite>) -> Result<String, ShaderError> {
-        let hooks = site.map(|site| self.boundaries.hooks(site));
+    fn compose_at(&self, modules: &[&str], sites: &[HookSite]) -> Result<String, ShaderError> {
+        let hooks =
+            (!sites.is_empty()).then(|| sites.iter().map(|&site| self.boundaries.hooks(site)).collect::<String>());
         let mut texts = Vec::with_capacity(modules.len() + 1);
         for (index, &name) in modules.iter().enumerate() {
             // The hooks go just before the pass module, the last one.

@@ -120,6 +120,39 @@ impl Convergence {
         }
     }
 
+    /// Whether a body of these dispatch sizes fits the loop: at most `MAX_LOOP_DISPATCHES` stages,
+    /// and a last (error-reporting) stage in workgroups of the particle passes' size (the
+    /// reduction in iteration_error.wgsl is that wide) whose workgroups `{name}_error` can hold.
+    pub fn check_body(&self, body: &[(Workgroups, u32)], workgroup_size: u32) -> Result<(), String> {
+        if body.len() > MAX_LOOP_DISPATCHES {
+            return Err(format!(
+                "{}: a loop body has at most {MAX_LOOP_DISPATCHES} stages, not {}",
+                self.name,
+                body.len()
+            ));
+        }
+        let Some(&(size, reporting)) = body.last() else {
+            return Err(format!("{}: a loop needs a body", self.name));
+        };
+        if reporting != workgroup_size {
+            return Err(format!(
+                "{}: the body's last stage reports the error with workgroups of {reporting}, not the \
+                 particle passes' {workgroup_size} (declare @workgroup_size(WORKGROUP_SIZE))",
+                self.name
+            ));
+        }
+        let capacity = self.partial_capacity(workgroup_size);
+        if size.x * size.y > capacity {
+            return Err(format!(
+                "{}: the body's last stage has {} workgroups, more than {} holds ({capacity}): error_items is too small",
+                self.name,
+                size.x * size.y,
+                self.error_buffer()
+            ));
+        }
+        Ok(())
+    }
+
     /// `begin_loop` and `end_iteration`, bound to this loop's buffers.
     pub fn control_stages(&self) -> Vec<Stage> {
         let source = compose(&["core/iteration"], &Flags::new()).expect("core/iteration composes on its own");

@@ -25,6 +25,8 @@ pub use scene::{domain_boundary, scene_flags};
 
 use super::buffers::BufferSpec;
 use crate::gpu::binding::{check_binding, BindingError, Reflection};
+use crate::gpu::compute::WORKGROUP_SIZE_CONSTANT;
+use crate::gpu::Workgroups;
 use std::collections::BTreeSet;
 
 /// How many workgroups a stage dispatches.
@@ -48,6 +50,16 @@ pub struct Stage {
     pub dispatch: Dispatch,
     /// (WGSL binding name, buffer name) where the two differ.
     pub aliases: Vec<(String, String)>,
+}
+
+impl Dispatch {
+    /// The workgroups for an entry point of `workgroup_size` invocations.
+    pub fn workgroups(self, workgroup_size: u32) -> Workgroups {
+        match self {
+            Dispatch::Items(items) => Workgroups::for_items(items, workgroup_size),
+            Dispatch::Workgroups(count) => Workgroups::linear(count),
+        }
+    }
 }
 
 impl Stage {
@@ -132,12 +144,22 @@ impl StepProgram {
         self.buffers.extend(specs);
     }
 
-    /// Adds `entry`; an iteration loop also brings its control buffers (iteration.rs).
+    /// Adds `entry` to the step; an iteration loop also brings its control buffers (iteration.rs).
     pub fn add_entry(&mut self, entry: ProgramEntry) {
+        self.add_loop_buffers(&entry);
+        self.entries.push(entry);
+    }
+
+    /// Adds `entry` as a readout, run on request outside the step.
+    pub fn add_readout(&mut self, entry: ProgramEntry) {
+        self.add_loop_buffers(&entry);
+        self.readouts.push(entry);
+    }
+
+    fn add_loop_buffers(&mut self, entry: &ProgramEntry) {
         if let Repeat::Until(convergence) = &entry.repeat {
             self.buffers.extend(convergence.buffers(self.workgroup_size));
         }
-        self.entries.push(entry);
     }
 
     pub fn buffer(&self, name: &str) -> Option<&BufferSpec> {
@@ -160,9 +182,10 @@ impl StepProgram {
         stages
     }
 
-    /// Checks the program on the CPU, as building it on a device would: unique buffer names, and
-    /// for every stage WGSL that parses and validates, an entry point that exists, and for every
-    /// binding it uses a buffer of that name (or alias) of the declared kind and layout.
+    /// Checks the program on the CPU, as building it on a device would: unique buffer names; for
+    /// every stage WGSL that parses and validates, an entry point that exists, and for every
+    /// binding it uses a buffer of that name (or alias) of the declared kind and layout; and loop
+    /// bodies that fit their loops (`Convergence::check_body`).
     pub fn check(&self) -> Result<(), BindingError> {
         let mut names = BTreeSet::new();
         for buffer in &self.buffers {
@@ -178,6 +201,18 @@ impl StepProgram {
                 let spec =
                     self.buffer(name).ok_or_else(|| BindingError(format!("{label}: no buffer is named `{name}`")))?;
                 check_binding(&label, &binding, &spec.shape())?;
+            }
+        }
+        for entry in self.entries.iter().chain(&self.readouts) {
+            if let Repeat::Until(convergence) = &entry.repeat {
+                let mut body = Vec::new();
+                for stage in &entry.stages {
+                    let reflection = Reflection::of(&stage.label, &stage.source)?;
+                    let size = reflection
+                        .workgroup_size(&stage.entry_point, (WORKGROUP_SIZE_CONSTANT, self.workgroup_size))?;
+                    body.push((stage.dispatch.workgroups(size), size));
+                }
+                convergence.check_body(&body, self.workgroup_size).map_err(BindingError)?;
             }
         }
         Ok(())

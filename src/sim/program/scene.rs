@@ -118,7 +118,7 @@ impl StepProgram {
         let timestep = Stage::new("timestep", timestep, "main", Dispatch::Workgroups(1));
         program.add_entry(ProgramEntry::once("timestep", Part::Advance, vec![timestep]));
         let integrate =
-            composer.compose_pass(&["core/common", "core/guards"], HookSite::Integrate, "core/integrate")?;
+            composer.compose_pass(&["core/common", "core/guards"], &[HookSite::Integrate], "core/integrate")?;
         program.add_entry(ProgramEntry::once(
             "integrate",
             Part::Advance,
@@ -126,7 +126,7 @@ impl StepProgram {
         ));
         let statistics = composer.compose(&["core/common", "core/statistics"])?;
         let statistics = Stage::new("statistics", statistics, "main", each);
-        program.readouts.push(ProgramEntry::once("statistics", Part::Readout, vec![statistics]));
+        program.add_readout(ProgramEntry::once("statistics", Part::Readout, vec![statistics]));
         Ok(program)
     }
 }

@@ -63,9 +63,9 @@ impl PressureSolver for StateEquation {
     fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError> {
         let each = Dispatch::Items(particles);
         let density_modules = [&NEIGHBOUR_LOOP[..], &["solver/state_equation/params"]].concat();
-        let density = composer.compose_pass(&density_modules, HookSite::Density, "solver/state_equation/density")?;
+        let density = composer.compose_pass(&density_modules, &[HookSite::Density], "solver/state_equation/density")?;
         let forces_modules = [&NEIGHBOUR_LOOP[..], &["forces/params", "forces/viscosity", "forces/fields"]].concat();
-        let forces = composer.compose_pass(&forces_modules, HookSite::Forces, "solver/state_equation/forces")?;
+        let forces = composer.compose_pass(&forces_modules, &[HookSite::Forces], "solver/state_equation/forces")?;
         Ok(vec![
             ProgramEntry::once("density", Part::Solve, vec![Stage::new("density", density, "main", each)]),
             ProgramEntry::once("forces", Part::Solve, vec![Stage::new("forces", forces, "main", each)]),
