@@ -165,7 +165,7 @@ fn header(report: &Report) -> String {
     out
 }
 
-/// The targets, each with what this report measured.
+/// The cases' targets, each with what this report measured.
 fn targets(report: &Report) -> String {
     let mut out = String::from("## Targets\n\n| target | solver | measured | met |\n|---|---|---|---|\n");
     for case in cases::all() {
