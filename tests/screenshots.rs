@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use tamshy::gpu::binding::{BufferKind, BufferShape, DataLayout, NamedBuffer};
 use tamshy::gpu::compute::storage_buffer;
 use tamshy::gpu::readback::read_pod;
-use tamshy::gpu::shader::{compose_texts, module_source, Flags, ModuleText};
+use tamshy::gpu::shader::{compose_texts, embedded, Flags, ModuleText};
 use tamshy::gpu::ComputeKernel;
 use tamshy::render::colour::{cool_warm, viridis};
 use tamshy::render::{
@@ -246,9 +246,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     colours[2u * id.x + 1u] = vec4<f32>(cool_warm(t), 0.0);
 }
 ";
-    let colour_maps = module_source("render/colour_maps").unwrap();
-    let modules =
-        [ModuleText { name: "render/colour_maps", text: colour_maps }, ModuleText { name: "probe", text: probe }];
+    let mut modules = embedded(&["render/colour_maps"]).unwrap();
+    modules.push(ModuleText { name: "probe", text: probe });
     let source = compose_texts(&modules, &Flags::new()).unwrap();
     let kernel = ComputeKernel::new(&ctx.device, "colour map probe", &source, "main", 64).unwrap();
     let buffer = storage_buffer(&ctx.device, "colours", SAMPLES as u64 * 2 * 16);

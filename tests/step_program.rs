@@ -6,7 +6,7 @@
 mod common;
 
 use tamshy::gpu::readback::read_pod;
-use tamshy::gpu::shader::{compose_texts, module_source, Flags, ModuleText};
+use tamshy::gpu::shader::{compose_texts, embedded, Flags, ModuleText};
 use tamshy::sim::buffers::{BufferSpec, BufferTable, Extent};
 use tamshy::sim::program::{
     CompiledProgram, Convergence, Dispatch, LoopState, Part, ProgramEntry, Repeat, Stage, StepProgram,
@@ -50,8 +50,7 @@ const N: u32 = 1001;
 
 /// The embedded `modules`, then the test's own texts.
 fn source(modules: &[&str], own: &[&str]) -> String {
-    let mut texts: Vec<ModuleText> =
-        modules.iter().map(|&name| ModuleText { name, text: module_source(name).unwrap() }).collect();
+    let mut texts = embedded(modules).unwrap();
     texts.extend(own.iter().map(|&text| ModuleText { name: "test", text }));
     compose_texts(&texts, &Flags::new()).unwrap()
 }

@@ -94,11 +94,6 @@ impl Reflection {
         &self.info
     }
 
-    /// The entry points' names.
-    pub fn entry_points(&self) -> impl Iterator<Item = &str> {
-        self.module.entry_points.iter().map(|e| e.name.as_str())
-    }
-
     /// The buffer bindings the entry points `entries` use, by binding number; each binding's
     /// visibility covers the stages of the entry points that use it.
     pub fn bindings_used_by(&self, entries: &[&str]) -> Result<Vec<ShaderBinding>, BindingError> {
@@ -129,17 +124,6 @@ impl Reflection {
         }
         used.sort_by_key(|b| b.binding);
         Ok(used)
-    }
-
-    /// Every buffer binding the module declares, used or not.
-    pub fn declared_bindings(&self) -> Result<Vec<ShaderBinding>, BindingError> {
-        let mut all = Vec::new();
-        for (_, global) in self.module.global_variables.iter() {
-            if let Some(binding) = self.buffer_binding(global)? {
-                all.push(binding);
-            }
-        }
-        Ok(all)
     }
 
     fn buffer_binding(&self, global: &naga::GlobalVariable) -> Result<Option<ShaderBinding>, BindingError> {
@@ -350,7 +334,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         assert_eq!(used[0].layout, DataLayout::Value { size: 32 });
         assert_eq!(used[1].layout, DataLayout::Array { stride: 4 });
         assert!(used.iter().all(|b| b.visibility == wgpu::ShaderStages::COMPUTE));
-        assert_eq!(reflection().declared_bindings().unwrap().len(), 4);
     }
 
     #[test]

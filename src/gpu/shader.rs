@@ -130,15 +130,19 @@ pub struct ModuleText<'a> {
 /// Concatenates the embedded `modules` in order, resolving their conditional lines against
 /// `flags` and numbering their bindings.
 pub fn compose(modules: &[&str], flags: &Flags) -> Result<String, ShaderError> {
-    let texts = modules
+    compose_texts(&embedded(modules)?, flags)
+}
+
+/// The embedded `modules`, as texts to compose (with generated ones between them, say).
+pub fn embedded<'a>(modules: &[&'a str]) -> Result<Vec<ModuleText<'a>>, ShaderError> {
+    modules
         .iter()
         .map(|&name| {
             module_source(name)
                 .map(|text| ModuleText { name, text })
                 .ok_or_else(|| ShaderError::new(name, None, "no such WGSL module under shaders/"))
         })
-        .collect::<Result<Vec<_>, _>>()?;
-    compose_texts(&texts, flags)
+        .collect()
 }
 
 /// As [`compose`], with the modules' texts given (generated modules, or a test's own WGSL).

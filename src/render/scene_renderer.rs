@@ -40,7 +40,6 @@ fn default_layers(
 pub struct SceneRenderer {
     format: wgpu::TextureFormat,
     frame_buffer: wgpu::Buffer,
-    frame: FrameUniforms,
     size: (u32, u32),
     layers: Vec<Box<dyn Layer>>,
     /// The World's position buffer, to tell whether a world is the one this renderer reads.
@@ -51,11 +50,10 @@ impl SceneRenderer {
     /// The box and the sprites of `world` for colour targets of `format` (sRGB or not: a
     /// non-sRGB target gets the encoding in the shader). Rebuild it when the World is rebuilt.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, world: &World) -> Self {
-        let frame = FrameUniforms::initial(format);
-        let frame_buffer = crate::gpu::compute::uniform_buffer(device, "render frame", &frame);
+        let frame_buffer = crate::gpu::compute::uniform_buffer(device, "render frame", &FrameUniforms::initial(format));
         let layers = default_layers(device, format, &frame_buffer, world)
             .unwrap_or_else(|e| panic!("the renderer's shaders do not fit its buffers: {e}"));
-        Self { format, frame_buffer, frame, size: (0, 0), layers, position: world.position_buffer().clone() }
+        Self { format, frame_buffer, size: (0, 0), layers, position: world.position_buffer().clone() }
     }
 
     /// Draws `layer` after the others (it is sized at the next `resize`, like the rest).
@@ -69,11 +67,6 @@ impl SceneRenderer {
         &self.frame_buffer
     }
 
-    /// The layers, in drawing order.
-    pub fn layer_labels(&self) -> Vec<&str> {
-        self.layers.iter().map(|l| l.label()).collect()
-    }
-
     /// The target is now `size` pixels (a no-op when it already was).
     pub fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
         if size != self.size {
@@ -84,8 +77,8 @@ impl SceneRenderer {
 
     /// Writes the camera, viewport size (pixels) and colour mode for the next `draw`.
     pub fn update(&mut self, queue: &wgpu::Queue, camera: &OrbitCamera, viewport: (u32, u32), mode: ColourMode) {
-        self.frame = FrameUniforms::new(camera, viewport, self.format);
-        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&self.frame));
+        let frame = FrameUniforms::new(camera, viewport, self.format);
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
         let view = ViewState { camera, viewport, colour: mode };
         self.layers.iter_mut().for_each(|layer| layer.update(queue, &view));
     }
@@ -131,10 +124,5 @@ impl SceneRenderer {
     /// Whether this renderer reads `world`'s buffers (false after the World was rebuilt).
     pub fn renders(&self, world: &World) -> bool {
         self.position == *world.position_buffer()
-    }
-
-    /// The frame uniform the last `update` wrote.
-    pub fn frame(&self) -> &FrameUniforms {
-        &self.frame
     }
 }

@@ -171,8 +171,4 @@ impl BufferTable {
     pub fn named(&self, name: &str) -> Option<NamedBuffer<'_>> {
         self.buffers.get(name).map(|(buffer, shape)| NamedBuffer { buffer, shape: *shape })
     }
-
-    pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.buffers.keys().map(String::as_str)
-    }
 }

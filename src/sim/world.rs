@@ -219,7 +219,7 @@ impl World {
         let mut pass = encoder
             .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("sph steps"), timestamp_writes: None });
         for _ in 0..steps {
-            self.compiled.encode(&mut pass, |part| part != Part::Readout);
+            self.compiled.encode(&mut pass, |_| true);
         }
     }
 

@@ -3,7 +3,7 @@
 //! a compute pass, lists the labels of the dispatches it records, and gives the profiler one
 //! stage per entry. A switchable entry is built the first time it is switched on.
 
-use super::{Dispatch, Part, ProgramEntry, Repeat, Stage, StepProgram};
+use super::{Part, ProgramEntry, Repeat, Stage, StepProgram};
 use crate::gpu::binding::{BindingError, Reflection};
 use crate::gpu::compute::{BoundPass, ComputeKernel};
 use crate::gpu::Workgroups;
@@ -131,14 +131,10 @@ impl Builder<'_> {
         Ok(kernel.bind(self.device, |name| self.table.named(stage.buffer_for(name)))?)
     }
 
-    fn size(kernel: &ComputeKernel, dispatch: Dispatch) -> Workgroups {
-        dispatch.workgroups(kernel.workgroup_size())
-    }
-
     fn bound(&mut self, entry: &ProgramEntry, stage: &Stage) -> Result<BoundPass, ProgramError> {
         let kernel = self.kernel(entry, stage)?;
         let group = self.group(&kernel, stage)?;
-        let size = Self::size(&kernel, stage.dispatch);
+        let size = stage.dispatch.workgroups(kernel.workgroup_size());
         Ok(BoundPass { kernel, group, size })
     }
 
@@ -150,17 +146,16 @@ impl Builder<'_> {
             }
             Repeat::Until(convergence) => {
                 let mut passes = Vec::new();
-                let mut sizes = Vec::new();
+                let mut body = Vec::new();
                 for (index, stage) in entry.stages.iter().enumerate() {
                     let stage = convergence.alias_body(stage.clone());
                     let kernel = self.kernel(entry, &stage)?;
                     let group = self.group(&kernel, &stage)?;
-                    sizes.push(Self::size(&kernel, stage.dispatch));
+                    body.push((stage.dispatch.workgroups(kernel.workgroup_size()), kernel.workgroup_size()));
                     passes.push(IndirectPass { kernel, group, offset: 12 * index as u64 });
                 }
-                let body: Vec<(Workgroups, u32)> =
-                    sizes.iter().zip(&passes).map(|(&size, pass)| (size, pass.kernel.workgroup_size())).collect();
                 convergence.check_body(&body, self.workgroup_size).map_err(ProgramError)?;
+                let sizes: Vec<Workgroups> = body.iter().map(|&(size, _)| size).collect();
                 let control = convergence.control(&sizes);
                 self.queue.write_buffer(
                     self.table.buffer(&convergence.control_buffer()),

@@ -3,7 +3,7 @@
 //! (src/boundary/mod.rs). Every stage of a program is composed with the same declared flags.
 
 use crate::boundary::{BoundarySet, HookSite};
-use crate::gpu::shader::{compose_texts, module_source, Flags, ModuleText, ShaderError};
+use crate::gpu::shader::{compose_texts, embedded, Flags, ModuleText, ShaderError};
 
 /// The flags and boundary models a program's stages are composed with.
 pub struct Composer<'a> {
@@ -14,10 +14,6 @@ pub struct Composer<'a> {
 impl<'a> Composer<'a> {
     pub fn new(flags: Flags, boundaries: &'a BoundarySet) -> Self {
         Self { flags, boundaries }
-    }
-
-    pub fn flags(&self) -> &Flags {
-        &self.flags
     }
 
     /// `modules` in order (files under shaders/), calling no boundary hook.
@@ -39,22 +35,11 @@ impl<'a> Composer<'a> {
     }
 
     fn compose_at(&self, modules: &[&str], sites: &[HookSite]) -> Result<String, ShaderError> {
-        let hooks =
-            (!sites.is_empty()).then(|| sites.iter().map(|&site| self.boundaries.hooks(site)).collect::<String>());
-        let mut texts = Vec::with_capacity(modules.len() + 1);
-        for (index, &name) in modules.iter().enumerate() {
-            // The hooks go just before the pass module, the last one.
-            if index + 1 == modules.len() {
-                if let Some(hooks) = &hooks {
-                    texts.push(ModuleText { name: "boundary/hooks (generated)", text: hooks });
-                }
-            }
-            let text = module_source(name).ok_or_else(|| ShaderError {
-                module: name.to_owned(),
-                line: None,
-                message: "no such WGSL module under shaders/".into(),
-            })?;
-            texts.push(ModuleText { name, text });
+        let mut texts = embedded(modules)?;
+        let hooks: String = sites.iter().map(|&site| self.boundaries.hooks(site)).collect();
+        if !sites.is_empty() {
+            // Just before the pass module, the last one, which calls them.
+            texts.insert(texts.len() - 1, ModuleText { name: "boundary/hooks (generated)", text: &hooks });
         }
         compose_texts(&texts, &self.flags)
     }

@@ -182,6 +182,19 @@ impl StepProgram {
         stages
     }
 
+    /// `stage` of `entry` parses and validates, and every binding it uses has its buffer.
+    fn check_stage(&self, entry: &ProgramEntry, stage: &Stage) -> Result<Reflection, BindingError> {
+        let label = format!("{} / {}", entry.name, stage.label);
+        let reflection = Reflection::of(&label, &stage.source)?;
+        for binding in reflection.bindings_used_by(&[&stage.entry_point])? {
+            let name = stage.buffer_for(&binding.name);
+            let spec =
+                self.buffer(name).ok_or_else(|| BindingError(format!("{label}: no buffer is named `{name}`")))?;
+            check_binding(&label, &binding, &spec.shape())?;
+        }
+        Ok(reflection)
+    }
+
     /// Checks the program on the CPU, as building it on a device would: unique buffer names; for
     /// every stage WGSL that parses and validates, an entry point that exists, and for every
     /// binding it uses a buffer of that name (or alias) of the declared kind and layout; and loop
@@ -193,24 +206,17 @@ impl StepProgram {
                 return Err(BindingError(format!("two buffers are named `{}`", buffer.name)));
             }
         }
-        for (entry, stage) in self.stages() {
-            let label = format!("{} / {}", entry.name, stage.label);
-            let reflection = Reflection::of(&label, &stage.source)?;
-            for binding in reflection.bindings_used_by(&[&stage.entry_point])? {
-                let name = stage.buffer_for(&binding.name);
-                let spec =
-                    self.buffer(name).ok_or_else(|| BindingError(format!("{label}: no buffer is named `{name}`")))?;
-                check_binding(&label, &binding, &spec.shape())?;
-            }
-        }
         for entry in self.entries.iter().chain(&self.readouts) {
+            let mut body = Vec::new();
+            for stage in &entry.stages {
+                let reflection = self.check_stage(entry, &loop_aliases(entry, stage.clone()))?;
+                let size =
+                    reflection.workgroup_size(&stage.entry_point, (WORKGROUP_SIZE_CONSTANT, self.workgroup_size))?;
+                body.push((stage.dispatch.workgroups(size), size));
+            }
             if let Repeat::Until(convergence) = &entry.repeat {
-                let mut body = Vec::new();
-                for stage in &entry.stages {
-                    let reflection = Reflection::of(&stage.label, &stage.source)?;
-                    let size = reflection
-                        .workgroup_size(&stage.entry_point, (WORKGROUP_SIZE_CONSTANT, self.workgroup_size))?;
-                    body.push((stage.dispatch.workgroups(size), size));
+                for stage in convergence.control_stages() {
+                    self.check_stage(entry, &stage)?;
                 }
                 convergence.check_body(&body, self.workgroup_size).map_err(BindingError)?;
             }
