@@ -129,12 +129,22 @@ pub struct SceneArgs {
 
 impl SceneArgs {
     pub fn load(&self) -> Result<Scene> {
-        let scene = Scene::load(&catalogue::resolve(&self.scene))?;
+        let scene = load_scene(&self.scene)?;
         Ok(match self.particles {
             Some(n) => scene.with_particle_count(n)?,
             None => scene,
         })
     }
+}
+
+/// The scene a SCENE argument names: a file, or a shipped scene's name. A name that is neither
+/// is refused with the shipped scenes listed and the closest one suggested.
+fn load_scene(arg: &str) -> Result<Scene> {
+    let path = catalogue::resolve(arg);
+    if !path.exists() {
+        bail!("{}", catalogue::unknown_scene(arg));
+    }
+    Ok(Scene::load(&path)?)
 }
 
 #[derive(Args, Debug, Clone)]
@@ -153,8 +163,8 @@ pub struct RunArgs {
     /// Write particle dumps into this directory.
     #[arg(long)]
     pub dump: Option<PathBuf>,
-    /// Dump every K-th frame.
-    #[arg(long, default_value_t = 1)]
+    /// Dump every K-th frame (K >= 1).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     pub every: u32,
     /// Dump format.
     #[arg(long, value_enum, default_value = "csv")]
@@ -162,6 +172,9 @@ pub struct RunArgs {
     /// Print every statistics row (default: about 20 per run).
     #[arg(long)]
     pub verbose: bool,
+    /// Replace the dumps an earlier run left in the --dump directory (otherwise they are refused).
+    #[arg(long, requires = "dump")]
+    pub overwrite: bool,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -192,6 +205,9 @@ pub struct RenderArgs {
     /// A scripted cursor (TOML, as for `tamshy view --stir`) that stirs the fluid.
     #[arg(long)]
     pub stir: Option<PathBuf>,
+    /// Replace the frames an earlier render left in the --out directory (otherwise they are refused).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -204,8 +220,8 @@ pub struct ViewArgs {
     /// Initial colour mode (C cycles through them).
     #[arg(long, visible_alias = "colour", value_enum, default_value = "water")]
     pub color: ColourMode,
-    /// Most steps per frame; beyond it simulated time slows down rather than the frame rate.
-    #[arg(long, default_value_t = DEFAULT_MAX_SUBSTEPS)]
+    /// Most steps per frame (>= 1); beyond it simulated time slows down rather than the frame rate.
+    #[arg(long, default_value_t = DEFAULT_MAX_SUBSTEPS, value_parser = clap::value_parser!(u32).range(1..))]
     pub max_substeps: u32,
     /// A scripted cursor (TOML, see README) that stirs instead of the mouse.
     #[arg(long)]
@@ -256,7 +272,10 @@ fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
     if args.steps == 0 || args.batches == 0 {
         bail!("--steps and --batches must be at least 1");
     }
-    let scene = Scene::load(&catalogue::resolve(&args.scene))?;
+    let scene = load_scene(&args.scene)?;
+    if let Some(path) = &args.json {
+        crate::output::check_file(path, "--json")?;
+    }
     let mut ctx = GpuContext::headless(&gpu.choice())?;
     let machine = Machine::describe(&ctx);
     println!(
@@ -303,6 +322,7 @@ fn workgroup_sweep(ctx: &mut GpuContext, scene: &Scene, args: &BenchStepArgs) ->
 fn report(gpu: &GpuArgs, args: &ReportArgs) -> Result<()> {
     use crate::report::{run_report, write_report, Mode};
     let mode = if args.full { Mode::Full } else { Mode::Quick };
+    crate::output::prepare_directory(&args.out, "--out", None, false)?;
     let ctx = GpuContext::headless(&gpu.choice())?;
     println!("validation report ({}) on {}", mode.name(), ctx.describe());
     let report = run_report(&ctx, mode, args.case.as_deref(), |r| {
@@ -336,6 +356,9 @@ fn stress(gpu: &GpuArgs, args: &StressArgs) -> Result<()> {
     if selected.is_empty() {
         bail!("no stress case matches `{}`", args.case.as_deref().unwrap_or_default());
     }
+    if let Some(dir) = &args.out {
+        crate::output::prepare_directory(dir, "--out", None, false)?;
+    }
     let ctx = GpuContext::headless(&gpu.choice())?;
     println!("stability suite: {} cases on {}", selected.len(), ctx.describe());
     let mut outcomes = Vec::new();
@@ -348,7 +371,6 @@ fn stress(gpu: &GpuArgs, args: &StressArgs) -> Result<()> {
     let table = markdown(&outcomes, &ctx.describe());
     println!("\n{table}");
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         std::fs::write(dir.join("stress.md"), &table)?;
         let rows: Vec<String> = outcomes.iter().map(csv_row).collect();
         std::fs::write(dir.join("stress.csv"), format!("{CSV_HEADER}\n{}\n", rows.join("\n")))?;
@@ -362,13 +384,19 @@ fn stress(gpu: &GpuArgs, args: &StressArgs) -> Result<()> {
 }
 
 fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
-    let scene = args.scene.load()?;
+    // The window respaces every scene it opens itself (to --particles, or for the adapter); the
+    // count is checked here, before a window opens.
+    let scene = load_scene(&args.scene.scene)?;
+    if let Some(n) = args.scene.particles {
+        scene.with_particle_count(n)?;
+    }
     let script = args.stir.as_deref().map(StirScript::load).transpose()?;
     let options = ViewOptions {
         adapter: gpu.choice(),
         size: (args.size.width, args.size.height),
         colour: args.color,
-        max_substeps: args.max_substeps.max(1),
+        max_substeps: args.max_substeps,
+        particles: args.scene.particles,
         catalogue: catalogue::catalogue(),
         script,
         frames: args.frames,
@@ -394,6 +422,7 @@ fn run(gpu: &GpuArgs, args: &RunArgs) -> Result<()> {
         dump_every: args.every,
         dump_format: args.format,
         verbose: args.verbose,
+        overwrite: args.overwrite,
     };
     runner::run(&ctx, &scene, &options)?;
     Ok(())
@@ -407,8 +436,17 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
     crate::render::frame_times(end_time, args.fps)?;
     let script = args.stir.as_deref().map(StirScript::load).transpose()?;
     let ctx = GpuContext::headless(&gpu.choice())?;
-    let view = FrameView { camera: camera_for(&scene, args.camera, args.target.map(|p| p.0)), mode: args.color };
-    let options = RenderOptions { out: args.out.clone(), size: args.size, end_time, fps: args.fps, view };
+    // The camera works in the simulation's coordinates, relative to the domain's lower corner.
+    let target = args.target.map(|p| (p.0 - scene.origin).as_vec3());
+    let view = FrameView { camera: camera_for(&scene, args.camera, target), mode: args.color };
+    let options = RenderOptions {
+        out: args.out.clone(),
+        size: args.size,
+        end_time,
+        fps: args.fps,
+        view,
+        overwrite: args.overwrite,
+    };
     let summary = match script {
         Some(script) => {
             let viewport = glam::Vec2::new(args.size.width as f32, args.size.height as f32);
@@ -418,12 +456,13 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
         None => render_to_directory(&ctx, &scene, &options, &mut NoHook)?,
     };
     println!(
-        "rendered {} frames of {} ({} particles, {} colouring, t = 0..{end_time} s, {}) to {} on {} in {:.2} s \
+        "rendered {} of {} ({}, {} colouring, t = 0 to {} s, {}) to {} on {} in {:.2} s \
          (simulation {:.2} s, drawing + PNG {:.1} ms/frame)",
-        summary.frames,
+        crate::show::count(summary.frames as u64, "frame"),
         scene.name,
-        summary.particles,
+        crate::show::count(summary.particles as u64, "particle"),
         args.color.label(),
+        crate::show::number(summary.last_time),
         args.size,
         args.out.display(),
         ctx.describe(),

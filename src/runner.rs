@@ -1,19 +1,26 @@
 //! Headless runs (`tamshy run`): simulate a scene without a window, one statistics row per frame
 //! (the scene's `time.frame_interval`, or every 10 steps with `--steps`), optional particle dumps,
-//! a progress line on a terminal, and a clear stop with a diagnostic when the step records a fault
-//! (a non-finite quantity, or a stable time step below dt_min).
+//! progress on stderr (a line in place on a terminal, one every few seconds elsewhere), and a
+//! clear stop with a diagnostic when the step records a fault (a non-finite quantity, or a stable
+//! time step below dt_min). Outputs are checked and the row count bounded before any work.
 
-use crate::dump::{write_dump, DumpFormat};
+use crate::dump::{write_dump, DumpFormat, DUMP_FILES};
 use crate::gpu::GpuContext;
+use crate::output::{check_file, prepare_directory};
+use crate::progress::Progress;
 use crate::scene::Scene;
+use crate::show::{count, number};
 use crate::sim::{FrameStats, World};
 use anyhow::{bail, Context, Result};
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
 /// Steps per statistics row in `--steps` mode.
 const STEPS_PER_ROW: u64 = 10;
+/// Most statistics rows one run may produce: every row is a readback, so a frame interval typed
+/// a million times too small would otherwise run (and write) for days.
+pub const MAX_ROWS: u64 = 1_000_000;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Duration {
@@ -31,6 +38,36 @@ pub struct RunOptions {
     pub dump_format: DumpFormat,
     /// Print every row to stdout (otherwise about 20 rows per run).
     pub verbose: bool,
+    /// Replace the dumps an earlier run left in the dump directory (otherwise they are refused).
+    pub overwrite: bool,
+}
+
+impl Duration {
+    /// The statistics rows after the initial one, refused past [`MAX_ROWS`] with what to change.
+    pub fn rows(&self, frame_interval: f64) -> Result<u64> {
+        match *self {
+            Duration::Steps(0) => bail!("--steps must be at least 1"),
+            Duration::Steps(steps) if steps > MAX_ROWS * STEPS_PER_ROW => bail!(
+                "--steps {steps} is more than a run may take: at most {} steps (one statistics row per \
+                 {STEPS_PER_ROW}, at most {MAX_ROWS} rows)",
+                MAX_ROWS * STEPS_PER_ROW
+            ),
+            Duration::Steps(steps) => Ok(steps.div_ceil(STEPS_PER_ROW)),
+            Duration::Time(time) => {
+                let rows = (time / frame_interval).ceil();
+                if rows > MAX_ROWS as f64 {
+                    bail!(
+                        "simulating {} s at time.frame_interval = {} s would be {} statistics rows; at most \
+                         {MAX_ROWS} are allowed: raise time.frame_interval in the scene or shorten --time",
+                        number(time),
+                        number(frame_interval),
+                        rows
+                    );
+                }
+                Ok(rows as u64)
+            }
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -53,20 +90,18 @@ impl RunSummary {
 
 struct Output {
     csv: Option<std::io::BufWriter<std::fs::File>>,
-    progress: bool,
+    progress: Progress,
     verbose: bool,
-    print_every: usize,
+    print_every: u64,
 }
 
 impl Output {
-    fn row(&mut self, index: usize, stats: &FrameStats, last: bool) -> Result<()> {
+    fn row(&mut self, index: u64, stats: &FrameStats, last: bool) -> Result<()> {
         if let Some(csv) = &mut self.csv {
             writeln!(csv, "{}", stats.csv_row())?;
         }
         if self.verbose || index.is_multiple_of(self.print_every) || last {
-            if self.progress {
-                eprint!("\r\x1b[K");
-            }
+            self.progress.clear();
             println!(
                 "{:>9.4} {:>10.3e} {:>6} {:>9.4} {:>+10.3e} {:>10.3e} {:>11.4e} {:>8} {:>6}",
                 stats.time,
@@ -83,56 +118,49 @@ impl Output {
         Ok(())
     }
 
-    fn progress(&self, stats: &FrameStats, end: &Duration, started: Instant) {
-        if !self.progress {
-            return;
-        }
+    fn progress(&mut self, stats: &FrameStats, end: &Duration, started: Instant) {
         let fraction = match end {
             Duration::Time(t) => stats.time / t,
             Duration::Steps(n) => stats.steps as f64 / *n as f64,
         };
-        eprint!(
-            "\r\x1b[K[{:>5.1}%] t = {:.4} s, {} steps, {:.1} s wall",
-            100.0 * fraction.min(1.0),
-            stats.time,
-            stats.steps,
-            started.elapsed().as_secs_f64()
-        );
-        let _ = std::io::stderr().flush();
+        self.progress.update(|| {
+            format!(
+                "[{:>5.1}%] t = {:.4} s, {}, {:.1} s wall",
+                100.0 * fraction.min(1.0),
+                stats.time,
+                count(stats.steps, "step"),
+                started.elapsed().as_secs_f64()
+            )
+        });
     }
 }
 
 const TABLE_HEADER: &str = "   time_s         dt substp max_speed  rho_err_mean rho_err_max   kinetic_J  walls   nan";
 
-pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
-    let mut world = World::new(ctx, scene)?;
-    let rows_expected = match options.duration {
-        Duration::Time(t) => (t / scene.time.frame_interval).ceil() as usize,
-        Duration::Steps(n) => n.div_ceil(STEPS_PER_ROW) as usize,
-    };
-    let csv = match &options.stats {
-        Some(path) => {
-            let mut file = std::io::BufWriter::new(
-                std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
-            );
-            writeln!(file, "{}", FrameStats::CSV_HEADER)?;
-            Some(file)
-        }
-        None => None,
-    };
+/// Checks the run's outputs and opens them, before any simulation work: the statistics file is
+/// created (with its header) and the dump directory made ready.
+fn open_outputs(options: &RunOptions) -> Result<Option<std::io::BufWriter<std::fs::File>>> {
     if let Some(dir) = &options.dump {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        prepare_directory(dir, "--dump", Some(DUMP_FILES), options.overwrite)?;
     }
-    let mut out = Output {
-        csv,
-        progress: std::io::stderr().is_terminal(),
-        verbose: options.verbose,
-        print_every: (rows_expected / 20).max(1),
-    };
+    let Some(path) = &options.stats else { return Ok(None) };
+    check_file(path, "--stats")?;
+    let file = std::fs::File::create(path).with_context(|| format!("--stats {}: cannot create it", path.display()))?;
+    let mut csv = std::io::BufWriter::new(file);
+    writeln!(csv, "{}", FrameStats::CSV_HEADER)?;
+    Ok(Some(csv))
+}
+
+pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
+    let rows_expected = options.duration.rows(scene.time.frame_interval)?;
+    let csv = open_outputs(options)?;
+    let mut world = World::new(ctx, scene)?;
+    let mut out =
+        Output { csv, progress: Progress::new(), verbose: options.verbose, print_every: (rows_expected / 20).max(1) };
     println!(
-        "{}: {} particles, h = {:.4} m, {} on {}",
+        "{}: {}, h = {:.4} m, {} on {}",
         scene.name,
-        world.particle_count(),
+        count(world.particle_count() as u64, "particle"),
         scene.smoothing_length(),
         describe_solver(scene),
         ctx.describe()
@@ -148,15 +176,15 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
                 world.advance_to((frame as f64 * scene.time.frame_interval).min(t));
             }
             Duration::Steps(n) => {
-                let target = (frame as u64 * STEPS_PER_ROW).min(n);
-                world.step((target - (frame as u64 - 1) * STEPS_PER_ROW) as u32);
+                let target = (frame * STEPS_PER_ROW).min(n);
+                world.step((target - (frame - 1) * STEPS_PER_ROW) as u32);
             }
         }
         let stats = world.statistics();
         out.row(frame, &stats, frame == rows_expected)?;
         out.progress(&stats, &options.duration, started);
-        if out.progress && (stats.fault.is_some() || stats.nonfinite > 0) {
-            eprintln!();
+        if stats.fault.is_some() || stats.nonfinite > 0 {
+            out.progress.finish();
         }
         if let Some(fault) = stats.fault {
             let report = world.fault_report(fault);
@@ -170,7 +198,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
                 }
                 None => String::new(),
             };
-            bail!("the run stopped: {report}{dumped}");
+            bail!("{}{dumped}", report.stopped());
         }
         if stats.nonfinite > 0 {
             bail!(
@@ -185,17 +213,15 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
         dump_frame(&world, options, frame as u32)?;
         rows.push(stats);
     }
-    if out.progress {
-        eprintln!();
-    }
+    out.progress.finish();
     if let Some(csv) = &mut out.csv {
         csv.flush()?;
     }
     let summary = RunSummary { rows, wall_seconds: started.elapsed().as_secs_f64(), particles: world.particle_count() };
     println!(
-        "done: {:.4} s simulated in {} steps, {:.2} s wall, {:.3e} particle-steps/s",
+        "done: {:.4} s simulated in {}, {:.2} s wall, {:.3e} particle-steps/s",
         summary.last().time,
-        summary.last().steps,
+        count(summary.last().steps, "step"),
         summary.wall_seconds,
         summary.throughput()
     );
@@ -204,7 +230,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
 
 fn dump_frame(world: &World, options: &RunOptions, frame: u32) -> Result<()> {
     let Some(dir) = &options.dump else { return Ok(()) };
-    if !frame.is_multiple_of(options.dump_every.max(1)) {
+    if !frame.is_multiple_of(options.dump_every) {
         return Ok(());
     }
     write_dump(dir, frame, &world.read_particles(), options.dump_format)

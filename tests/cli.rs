@@ -43,8 +43,12 @@ fn run_writes_statistics_and_dumps() {
     let bytes = std::fs::read(dumps.join("frame_000002.bin")).unwrap();
     assert_eq!(&bytes[..8], tamshy::dump::MAGIC);
     let count = u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize;
-    assert_eq!(bytes.len(), 32 + 32 * count);
-    let first_id = u32::from_le_bytes(bytes[32..36].try_into().unwrap());
+    let header = u32::from_le_bytes(bytes[28..32].try_into().unwrap()) as usize;
+    assert_eq!(header, tamshy::dump::HEADER_SIZE as usize);
+    assert_eq!(bytes.len(), header + 32 * count);
+    let origin: Vec<f64> = bytes[32..56].chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect();
+    assert_eq!(origin, [0.0; 3], "the shipped scene's domain starts at the origin");
+    let first_id = u32::from_le_bytes(bytes[header..header + 4].try_into().unwrap());
     assert_eq!(first_id, 0, "records are in id order");
 }
 
@@ -82,7 +86,7 @@ fn a_bad_scene_names_file_and_key() {
     let output = tamshy(&["run", path.to_str().unwrap()]);
     assert_clean_failure(&output, &["broken.toml", "fluid.spacing", "> 0"]);
     let output = tamshy(&["run", "no_such_scene"]);
-    assert_clean_failure(&output, &["no_such_scene", "cannot read"]);
+    assert_clean_failure(&output, &["no scene `no_such_scene`", "The shipped scenes: dam_break"]);
     let output = tamshy(&["run", "hydrostatic", "--time=-1"]);
     assert_clean_failure(&output, &["--time"]);
 }

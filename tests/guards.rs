@@ -1,5 +1,5 @@
 //! The step's guards: a NaN is caught with its particle, step and quantity and the run halts in
-//! its last good state; a stable dt below dt_min stops with the condition that demanded it; the
+//! its last good state; a stable dt that falls below dt_min stops with the condition that demanded it; the
 //! density cut halves dt; the velocity cap holds; `tamshy run` reports all of it cleanly.
 
 mod common;
@@ -52,14 +52,20 @@ fn a_nan_is_caught_with_its_particle_and_the_state_stays_the_last_good_one() {
     assert_eq!(stats.nonfinite, 1);
 }
 
+/// The column under 100 m/s² with dt_min just under its CFL bound at rest, 0.3 * 0.025 / 20 =
+/// 3.75e-4 s: once it falls faster than 0.83 m/s, the CFL bound drops below dt_min. (A dt_min
+/// above the bound at rest is refused when the scene loads.)
+fn falling_below_dt_min() -> SceneText {
+    column().set("time.dt_min", 3.6e-4).set("forces.gravity", [0.0, -100.0, 0.0])
+}
+
 #[test]
 fn a_stable_dt_below_dt_min_stops_with_the_condition() {
-    // CFL bound at rest: 0.3 * 0.025 / 20 = 3.75e-4 s, below dt_min.
-    let scene = column().set("time.dt_min", 1e-3).set("time.dt_max", 2e-3).scene().unwrap();
+    let scene = falling_below_dt_min().scene().unwrap();
     let mut world = World::new(gpu(), &scene).unwrap();
     world.advance_to(0.1);
     let stats = world.statistics();
-    assert_eq!(stats.steps, 0);
+    assert!(stats.steps > 0 && stats.time < 0.05, "{stats:?}");
     let fault = stats.fault.expect("the run stopped");
     assert_eq!(fault.kind, FaultKind::DtBelowMin(DtLimit::Cfl));
     let text = world.fault_report(fault).to_string();
@@ -93,7 +99,7 @@ fn the_velocity_cap_holds() {
 fn tamshy_run_stops_with_the_diagnostic_and_dumps_the_last_good_state() {
     let dir = common::temp_dir("guards");
     let scene = dir.join("too_small_dt_min.toml");
-    std::fs::write(&scene, column().set("time.dt_min", 1e-3).set("time.dt_max", 2e-3).to_string()).unwrap();
+    std::fs::write(&scene, falling_below_dt_min().to_string()).unwrap();
     let output = std::process::Command::new(env!("CARGO_BIN_EXE_tamshy"))
         .args(["run", scene.to_str().unwrap(), "--time", "0.05", "--dump", dir.join("dump").to_str().unwrap()])
         .output()

@@ -49,7 +49,7 @@ fn bad_render_arguments_are_refused_clearly() {
     assert_clean_failure(&with(&["--camera", "10,20,-1"]), &["distance"]);
     assert_clean_failure(&with(&["--target", "a,b,c"]), &["--target", "x,y,z"]);
     assert_clean_failure(&with(&["--color", "rainbow"]), &["rainbow", "speed", "density-error"]);
-    assert_clean_failure(&["render", "no_such_scene", "--out", out], &["no_such_scene", "cannot read"]);
+    assert_clean_failure(&["render", "no_such_scene", "--out", out], &["no_such_scene", "no scene `no_such_scene`"]);
     assert!(!std::path::Path::new(out).exists(), "a refused render must not create its output directory");
 }
 

@@ -222,7 +222,7 @@ fn no_slip_walls_need_viscosity() {
 #[test]
 fn non_finite_values() {
     let e = error_of(&edited("end_time = 1.0", "end_time = nan"));
-    assert_error(&e, "end_time", &["end_time = NaN is not a finite number", "(0, 1000000]"]);
+    assert_error(&e, "end_time", &["end_time = NaN is not a finite number", "(0, 1e6]"]);
     let e = error_of(&edited("max = [1.0, 0.5, 0.5]", "max = [1.0, inf, 0.5]"));
     assert_error(&e, "domain.max", &["domain.max.y = inf is not a finite number"]);
     let e = error_of(&edited("sound_speed = 30.0", "sound_speed = -inf"));

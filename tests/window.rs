@@ -14,6 +14,7 @@ use std::time::{Duration, Instant};
 struct VirtualDisplay {
     server: Option<Child>,
     name: String,
+    guard: Option<std::sync::MutexGuard<'static, ()>>,
 }
 
 impl Drop for VirtualDisplay {
@@ -22,11 +23,24 @@ impl Drop for VirtualDisplay {
             let _ = server.kill();
             let _ = server.wait();
         }
+        // The guard is released after the server has gone (fields drop after this body).
     }
 }
 
-/// Starts Xvfb on the first free display number from :91 and waits for its socket.
+/// Window tests run one at a time, each with its own server: two starting at once could pick the
+/// same display number, and one's server would go away under the other.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Starts Xvfb on the first free display number from :91 and waits for its socket. The guard it
+/// holds keeps the other window tests waiting until this one's display is gone.
 fn virtual_display() -> VirtualDisplay {
+    let guard = ONE_AT_A_TIME.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut display = start_display();
+    display.guard = Some(guard);
+    display
+}
+
+fn start_display() -> VirtualDisplay {
     for number in 91..120 {
         if Path::new(&format!("/tmp/.X{number}-lock")).exists() {
             continue;
@@ -38,7 +52,7 @@ fn virtual_display() -> VirtualDisplay {
             .spawn();
         let Ok(mut server) = spawned else {
             return match std::env::var("DISPLAY") {
-                Ok(name) if !name.is_empty() => VirtualDisplay { server: None, name },
+                Ok(name) if !name.is_empty() => VirtualDisplay { server: None, name, guard: None },
                 _ => panic!("the window test needs Xvfb (apt-get install xvfb) or a DISPLAY"),
             };
         };
@@ -46,7 +60,7 @@ fn virtual_display() -> VirtualDisplay {
         let start = Instant::now();
         while start.elapsed() < Duration::from_secs(10) {
             if socket.exists() {
-                return VirtualDisplay { server: Some(server), name: format!(":{number}") };
+                return VirtualDisplay { server: Some(server), name: format!(":{number}"), guard: None };
             }
             if server.try_wait().ok().flatten().is_some() {
                 break;
@@ -122,4 +136,49 @@ fn without_a_display_the_window_points_to_the_headless_commands() {
     assert!(!output.status.success());
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(stderr.contains("no display") && stderr.contains("tamshy render"), "{stderr}");
+}
+
+#[test]
+fn without_a_count_the_window_picks_one_for_the_adapter_and_says_so() {
+    let display = virtual_display();
+    let output = tamshy(&["view", "dam_break", "--size", "320x240", "--frames", "3"], Some(&display.name));
+    let (stdout, stderr) = (String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
+    assert!(output.status.success(), "tamshy view failed: {stderr}");
+    let line = stdout.lines().find(|l| l.starts_with("tamshy view:")).unwrap_or_default();
+    assert!(line.contains("chosen for this adapter") && line.contains("--particles N overrides"), "{stdout}");
+    let particles: usize = line["tamshy view: ".len()..].split(' ').next().unwrap().parse().unwrap();
+    let range = tamshy::app::sizing::MIN_PARTICLES..=tamshy::app::sizing::MAX_PARTICLES;
+    assert!(range.contains(&particles), "{line}");
+}
+
+#[test]
+fn a_fault_pauses_the_window_with_the_run_diagnostic_and_fails_the_exit() {
+    let display = virtual_display();
+    let dir = common::temp_dir("window-fault");
+    // Gravity at its bound with c0 = 20 m/s: the density cuts drive dt below dt_min at once.
+    let scene = tamshy::scene::SceneText::new()
+        .set("domain.max", [0.4, 0.25, 0.1])
+        .set("fluid.spacing", 0.0125)
+        .clear_blocks()
+        .add_box([0.0, 0.0, 0.0], [0.1, 0.2, 0.1])
+        .set("forces.gravity", [0.0, -1e4, 0.0]);
+    let path = dir.join("crushed.toml");
+    std::fs::write(&path, scene.to_string()).unwrap();
+    let path = path.to_str().unwrap();
+    let run = tamshy(&["run", path, "--time", "0.05"], None);
+    let run_stderr = String::from_utf8_lossy(&run.stderr);
+    let diagnostic = run_stderr.lines().find(|l| l.contains("the run stopped")).expect("run stops").to_owned();
+    let output =
+        tamshy(&["view", path, "--particles", "1280", "--size", "160x120", "--frames", "40"], Some(&display.name));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "the window's exit fails after a fault: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.contains("the window is paused"), "{stderr}");
+    // The same diagnostic, from the same report; its figures differ, as the window paces its steps
+    // to wall time and caps speeds at 0.5 c0.
+    let cause = diagnostic.split_once("demanded by").unwrap().1;
+    for part in ["tamshy view: the run stopped: the stable time step", "fell below time.dt_min = 1.000e-7 s", cause] {
+        assert!(stderr.contains(part), "`{part}` missing; run said:\n{diagnostic}\nthe window:\n{stderr}");
+    }
+    assert!(stderr.contains("tamshy: error: the run stopped"), "the exit error is the diagnostic: {stderr}");
 }

@@ -1,5 +1,5 @@
-//! What each key and mouse button does in the window. The table is printed by H and copied into
-//! the README, so the two cannot drift apart silently (a unit test checks every key is listed).
+//! What each key and mouse button does in the window. The table is printed by H (a unit test
+//! checks every key in it does something); the README's Controls table is a copy of it, kept by hand.
 
 use winit::keyboard::{Key, NamedKey};
 

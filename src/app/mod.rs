@@ -3,14 +3,15 @@
 
 pub mod controls;
 pub mod pacing;
+pub mod sizing;
 mod viewer;
 
-use crate::gpu::context::windowed_instance;
+use crate::gpu::context::{list_adapters, windowed_instance};
 use crate::gpu::AdapterChoice;
 use crate::interaction::StirScript;
 use crate::render::ColourMode;
 use crate::scene::Scene;
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, bail, Result};
 use controls::action_for_key;
 use glam::Vec2;
 use std::path::PathBuf;
@@ -30,6 +31,9 @@ pub struct ViewOptions {
     pub size: (u32, u32),
     pub colour: ColourMode,
     pub max_substeps: u32,
+    /// The particle count asked for (`--particles`); without one, every scene opened is
+    /// respaced to the count that suits the adapter (see `sizing`).
+    pub particles: Option<usize>,
     /// Scenes the number keys open, in order.
     pub catalogue: Vec<PathBuf>,
     /// A scripted cursor that replaces the mouse's stir (for demos and tests).
@@ -45,8 +49,10 @@ pub struct ViewOptions {
 const NO_DISPLAY: &str = "no display to open a window on (is DISPLAY or WAYLAND_DISPLAY set?). Without a \
     display, simulate with `tamshy run SCENE` and write frames with `tamshy render SCENE --out DIR`";
 
-/// Opens the window on `scene` and runs until it is closed.
+/// Opens the window on `scene` and runs until it is closed. A run that stopped on a fault
+/// (shown in the window, which pauses) ends with that diagnostic as the error.
 pub fn run(scene: Scene, options: ViewOptions) -> Result<()> {
+    check_window_sizes(&options)?;
     let event_loop = EventLoop::new().map_err(|e| anyhow!("{NO_DISPLAY}\n  (winit: {e})"))?;
     let mut app = App { scene: Some(scene), options, viewer: None, error: None };
     event_loop.run_app(&mut app).map_err(|e| anyhow!("the window's event loop failed: {e}"))?;
@@ -54,6 +60,26 @@ pub fn run(scene: Scene, options: ViewOptions) -> Result<()> {
         Some(error) => Err(error),
         None => Ok(()),
     }
+}
+
+/// Refuses a window size (`--size`, `--resize`) over the largest texture of the adapter the
+/// window will use, before a window exists: a surface that large cannot be configured.
+fn check_window_sizes(options: &ViewOptions) -> Result<()> {
+    let (_instance, adapters) = list_adapters(&options.adapter);
+    let Some(adapter) = adapters.get(options.adapter.index.unwrap_or(0)) else {
+        // No adapter: opening the window reports that, with the install hint.
+        return Ok(());
+    };
+    let largest = adapter.limits().max_texture_dimension_2d;
+    let sizes = [("--size", Some(options.size)), ("--resize", options.resize)];
+    for (flag, size) in sizes {
+        if let Some((width, height)) = size {
+            if width > largest || height > largest {
+                bail!("{flag} {width}x{height} exceeds the adapter's largest texture, {largest}x{largest}");
+            }
+        }
+    }
+    Ok(())
 }
 
 struct App {
@@ -130,7 +156,13 @@ impl ApplicationHandler for App {
         let Some(viewer) = self.viewer.as_mut() else { return };
         match handle(viewer, event) {
             Ok(true) => {}
-            Ok(false) => event_loop.exit(),
+            Ok(false) => match viewer.fault() {
+                Some(stopped) => self.fail(event_loop, anyhow!(stopped)),
+                None => {
+                    println!("{}", viewer.summary());
+                    event_loop.exit();
+                }
+            },
             Err(error) => self.fail(event_loop, error),
         }
     }

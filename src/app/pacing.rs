@@ -1,12 +1,16 @@
 //! Real-time pacing: simulated time follows wall time, with at most `max_substeps` steps per
-//! frame and no more steps than fit in a frame budget at the measured cost of a step. When the
-//! machine cannot keep up, simulated time slows down instead of the frame rate dropping: the UI
-//! stays responsive and the step never falls ever further behind.
+//! frame and no more steps than leave the frame within FRAME_TIME (22 fps) at the measured costs.
+//! A frame costs its steps plus the rest (drawing, presenting): the step's cost is measured on
+//! its own when a scene opens (drawing excluded, see `sizing::measure`), the rest is tracked from
+//! each frame's wall time minus its steps. When the machine cannot keep up, simulated time slows
+//! down instead of the frame rate dropping: the UI stays responsive and the step never falls ever
+//! further behind.
 
 /// Frames longer than this (a stall, a drag of the window) advance the simulation by this much.
 pub const MAX_FRAME_ADVANCE: f64 = 1.0 / 20.0;
-/// Wall time per frame the steps may take (30 fps).
-pub const FRAME_BUDGET: f64 = 1.0 / 30.0;
+/// Wall time a frame may take, its steps and its drawing together: 22 fps, a margin above the 20
+/// the window keeps, so that the steps get what drawing leaves of it.
+pub const FRAME_TIME: f64 = 1.0 / 22.0;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FramePlan {
@@ -21,28 +25,42 @@ pub struct FramePlan {
 pub struct Pacing {
     target: f64,
     pub max_substeps: u32,
-    /// Wall seconds per step, a running average of what frames measured (0 before any).
+    /// Wall seconds per step, measured without drawing (0 while unknown).
     step_cost: f64,
+    /// Wall seconds of a frame besides its steps, a running average (0 before any frame).
+    frame_overhead: f64,
 }
 
 impl Pacing {
-    pub fn new(time: f64, max_substeps: u32) -> Self {
-        Self { target: time, max_substeps: max_substeps.max(1), step_cost: 0.0 }
+    /// Pacing from `time` on, with a step measured to cost `step_cost` wall seconds (0: unknown,
+    /// learnt from the frames).
+    pub fn new(time: f64, max_substeps: u32, step_cost: f64) -> Self {
+        Self { target: time, max_substeps: max_substeps.max(1), step_cost: step_cost.max(0.0), frame_overhead: 0.0 }
     }
 
-    /// Records that a frame with `steps` steps took `wall_dt` seconds (rendering included, so
-    /// the budget leaves room for it).
+    /// Records that a frame with `steps` steps took `wall_dt` seconds in all. The steps' share is
+    /// the measured cost; what is left is the frame's overhead. A frame faster than its steps
+    /// at that cost shows the steps are cheaper than measured.
     pub fn measure(&mut self, wall_dt: f64, steps: u32) {
         if steps == 0 || wall_dt.is_nan() || wall_dt <= 0.0 {
             return;
         }
-        let cost = wall_dt / steps as f64;
-        self.step_cost = if self.step_cost == 0.0 { cost } else { 0.8 * self.step_cost + 0.2 * cost };
+        let per_step = wall_dt / steps as f64;
+        if self.step_cost == 0.0 || per_step < self.step_cost {
+            self.step_cost = per_step;
+        }
+        let overhead = (wall_dt - steps as f64 * self.step_cost).max(0.0);
+        self.frame_overhead = 0.8 * self.frame_overhead + 0.2 * overhead;
     }
 
-    /// Most steps this frame: the substep cap, lowered to what fits in the frame budget.
+    /// Most steps this frame: the substep cap, lowered to what leaves the frame within
+    /// FRAME_TIME, and at least one.
     fn step_limit(&self) -> f64 {
-        let affordable = if self.step_cost > 0.0 { (FRAME_BUDGET / self.step_cost).floor() } else { f64::INFINITY };
+        let affordable = if self.step_cost > 0.0 {
+            ((FRAME_TIME - self.frame_overhead) / self.step_cost).floor()
+        } else {
+            f64::INFINITY
+        };
         affordable.min(self.max_substeps as f64).max(1.0)
     }
 
@@ -84,7 +102,7 @@ mod tests {
 
     #[test]
     fn a_fast_machine_runs_in_real_time() {
-        let mut pacing = Pacing::new(0.0, 100);
+        let mut pacing = Pacing::new(0.0, 100, 0.0);
         let plan = pacing.plan(1.0 / 60.0, 1e-3);
         assert_eq!(plan.steps, 17);
         assert!((plan.target - 1.0 / 60.0).abs() < 1e-12);
@@ -93,7 +111,7 @@ mod tests {
 
     #[test]
     fn a_slow_machine_slows_simulated_time() {
-        let mut pacing = Pacing::new(0.0, 4);
+        let mut pacing = Pacing::new(0.0, 4, 0.0);
         let plan = pacing.plan(1.0 / 30.0, 1e-3);
         assert_eq!(plan.steps, 4);
         assert!((plan.target - 4e-3).abs() < 1e-12);
@@ -101,22 +119,29 @@ mod tests {
     }
 
     #[test]
-    fn expensive_steps_are_limited_to_the_frame_budget() {
-        let mut pacing = Pacing::new(0.0, 100);
-        pacing.measure(0.2, 10);
-        let plan = pacing.plan(1.0 / 30.0, 1e-4);
-        assert_eq!(plan.steps, 1);
-        pacing.measure(FRAME_BUDGET, 4);
-        pacing.measure(FRAME_BUDGET, 4);
-        assert!(pacing.plan(1.0 / 30.0, 1e-4).steps >= 1);
-        let mut fast = Pacing::new(0.0, 100);
+    fn steps_fill_what_drawing_leaves_of_the_frame() {
+        // Steps of 6 ms and 20 ms of drawing: four steps fit in 45 ms, not one as the whole frame
+        // time per step would say.
+        let mut pacing = Pacing::new(0.0, 100, 6e-3);
+        for _ in 0..30 {
+            let steps = pacing.plan(FRAME_TIME, 1e-4).steps;
+            pacing.measure(20e-3 + steps as f64 * 6e-3, steps);
+        }
+        assert!((pacing.frame_overhead - 20e-3).abs() < 1e-4, "{pacing:?}");
+        assert_eq!(pacing.plan(FRAME_TIME, 1e-4).steps, 4);
+        // Steps dearer than the whole frame: still one per frame.
+        let mut slow = Pacing::new(0.0, 100, 0.2);
+        slow.measure(0.25, 1);
+        assert_eq!(slow.plan(FRAME_TIME, 1e-4).steps, 1);
+        // Unmeasured steps are learnt from the frames.
+        let mut fast = Pacing::new(0.0, 100, 0.0);
         fast.measure(0.01, 100);
-        assert_eq!(fast.plan(1.0 / 30.0, 1e-4).steps, 100);
+        assert_eq!(fast.plan(FRAME_TIME, 1e-4).steps, 100);
     }
 
     #[test]
     fn stalls_and_lag_are_bounded() {
-        let mut pacing = Pacing::new(1.0, 1000);
+        let mut pacing = Pacing::new(1.0, 1000, 0.0);
         let plan = pacing.plan(3.0, 1e-3);
         assert!((plan.target - 1.0 - MAX_FRAME_ADVANCE).abs() < 1e-12);
         pacing.plan(MAX_FRAME_ADVANCE, 1e-3);

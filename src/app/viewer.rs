@@ -1,9 +1,12 @@
 //! The window's state and its per-frame work: pace the simulation to wall time, apply the stir
 //! under the cursor, draw, and keep the title's figures up to date. Set-up (window, surface,
-//! device) happens once in `Viewer::new`; everything else is per frame or per input.
+//! device, the particle count for the adapter) happens once in `Viewer::new`; everything else is
+//! per frame or per input. A fault the step records pauses the window with the diagnostic in
+//! the title and on stderr, exactly as `tamshy run` prints it, and the window's exit then fails.
 
 use super::controls::{help_text, Action};
 use super::pacing::Pacing;
+use super::sizing::{fit_to_adapter, measure, Choice};
 use super::ViewOptions;
 use crate::gpu::GpuContext;
 use crate::interaction::StirSettings;
@@ -12,6 +15,7 @@ use crate::render::{
     SceneRenderer,
 };
 use crate::scene::Scene;
+use crate::show::count;
 use crate::sim::{FrameStats, World};
 use anyhow::{Context, Result};
 use glam::Vec2;
@@ -38,14 +42,47 @@ struct Simulation {
     world: World,
     renderer: SceneRenderer,
     stir: StirSettings,
+    /// How the particle count was picked for the adapter (None: the count was asked for).
+    sizing: Option<Choice>,
+    /// Wall seconds of one step on this adapter, measured without drawing, for the pacing.
+    step_cost: f64,
+    /// The diagnostic of the fault the step recorded, once it has.
+    stopped: Option<String>,
 }
 
 impl Simulation {
-    fn new(ctx: &GpuContext, format: wgpu::TextureFormat, scene: Scene) -> Result<Self> {
+    fn new(
+        ctx: &GpuContext,
+        format: wgpu::TextureFormat,
+        scene: Scene,
+        sizing: Option<Choice>,
+        step_cost: f64,
+    ) -> Result<Self> {
         let world = World::new(ctx, &interactive(scene.clone()))?;
         let renderer = SceneRenderer::new(&ctx.device, format, &world);
         let stir = StirSettings::for_scene(&scene);
-        Ok(Self { scene, world, renderer, stir })
+        Ok(Self { scene, world, renderer, stir, sizing, step_cost, stopped: None })
+    }
+
+    /// `scene` at the count asked for on the command line, else at the one that suits the
+    /// adapter (said on the terminal).
+    fn sized(ctx: &GpuContext, format: wgpu::TextureFormat, scene: Scene, asked: Option<usize>) -> Result<Self> {
+        match asked {
+            Some(n) => {
+                let scene = scene.with_particle_count(n)?;
+                let cost = measure(ctx, &scene, n)?.seconds_per_step;
+                Self::new(ctx, format, scene, None, cost)
+            }
+            None => {
+                let (scene, choice) = fit_to_adapter(ctx, &scene)?;
+                Self::new(ctx, format, scene, Some(choice), choice.step_seconds)
+            }
+        }
+    }
+
+    fn describe(&self) -> String {
+        let sizing = self.sizing.map(|choice| format!(", {}", choice.describe())).unwrap_or_default();
+        format!("{} of {}{sizing}", count(self.world.particle_count() as u64, "particle"), self.scene.name)
     }
 
     fn camera(&self) -> OrbitCamera {
@@ -88,6 +125,9 @@ pub struct Viewer {
     speed: f64,
     counter: FrameCounter,
     frames_drawn: u64,
+    /// When the scene on display started (opened or reset) and the frames drawn before, for the
+    /// closing summary.
+    shown_since: (Instant, u64),
     options: ViewOptions,
 }
 
@@ -109,8 +149,10 @@ impl Viewer {
         let config = wgpu::SurfaceConfiguration {
             usage,
             format,
-            width: size.width.max(1),
-            height: size.height.max(1),
+            // Never larger than the adapter's largest texture (the command line checked the size
+            // asked for; the window system may still give more).
+            width: size.width.clamp(1, ctx.limits.max_texture_dimension_2d),
+            height: size.height.clamp(1, ctx.limits.max_texture_dimension_2d),
             present_mode: wgpu::PresentMode::AutoVsync,
             desired_maximum_frame_latency: 2,
             alpha_mode: capabilities.alpha_modes[0],
@@ -119,11 +161,11 @@ impl Viewer {
         };
         surface.configure(&ctx.device, &config);
         let depth = DepthTarget::new(&ctx.device, config.width, config.height);
-        let sim = Simulation::new(&ctx, format, scene)?;
+        let sim = Simulation::sized(&ctx, format, scene, options.particles)?;
         let camera = sim.camera();
-        println!("tamshy view: {} particles of {} on {}", sim.world.particle_count(), sim.scene.name, ctx.describe());
+        println!("tamshy view: {} on {}", sim.describe(), ctx.describe());
         println!("press H for the controls");
-        let pacing = Pacing::new(0.0, options.max_substeps);
+        let pacing = Pacing::new(0.0, options.max_substeps, sim.step_cost);
         Ok(Self {
             window,
             surface,
@@ -142,6 +184,7 @@ impl Viewer {
             speed: 1.0,
             counter: FrameCounter { since: Instant::now(), frames: 0, fps: 0.0 },
             frames_drawn: 0,
+            shown_since: (Instant::now(), 0),
             options,
         })
     }
@@ -155,6 +198,9 @@ impl Viewer {
         if width == 0 || height == 0 {
             return;
         }
+        // A window dragged larger than the adapter's largest texture keeps that size of surface.
+        let largest = self.ctx.limits.max_texture_dimension_2d;
+        let (width, height) = (width.min(largest), height.min(largest));
         self.config.width = width;
         self.config.height = height;
         self.surface.configure(&self.ctx.device, &self.config);
@@ -187,6 +233,9 @@ impl Viewer {
     pub fn act(&mut self, action: Action) -> Result<bool> {
         match action {
             Action::Quit => return Ok(false),
+            Action::TogglePause | Action::SingleStep if self.sim.stopped.is_some() => {
+                println!("the run stopped on a fault and cannot go on: R resets the scene");
+            }
             Action::TogglePause => {
                 self.paused = !self.paused;
                 self.pacing.restart(self.simulated_time());
@@ -223,24 +272,68 @@ impl Viewer {
         Ok(true)
     }
 
-    /// Opens a scene file; a bad file is reported and the current scene stays.
+    /// Opens a scene file at the count asked for or the adapter's; a bad file is reported and
+    /// the current scene stays.
     fn open(&mut self, path: &Path) {
-        let loaded = Scene::load(path).map_err(anyhow::Error::from).and_then(|scene| self.load(scene));
+        let (ctx, format, asked) = (&self.ctx, self.config.format, self.options.particles);
+        let loaded = Scene::load(path)
+            .map_err(anyhow::Error::from)
+            .and_then(|scene| Simulation::sized(ctx, format, scene, asked));
         match loaded {
-            Ok(()) => println!("opened {} ({} particles)", self.sim.scene.name, self.sim.world.particle_count()),
+            Ok(sim) => {
+                self.show(sim);
+                println!("opened {}", self.sim.describe());
+            }
             Err(error) => eprintln!("tamshy: could not open {}: {error:#}", path.display()),
         }
     }
 
+    /// Starts the current scene again from its start, at the same count.
     fn load(&mut self, scene: Scene) -> Result<()> {
-        let new_scene = scene.name != self.sim.scene.name;
-        self.sim = Simulation::new(&self.ctx, self.config.format, scene)?;
+        let (sizing, cost) = (self.sim.sizing, self.sim.step_cost);
+        let sim = Simulation::new(&self.ctx, self.config.format, scene, sizing, cost)?;
+        self.show(sim);
+        Ok(())
+    }
+
+    fn show(&mut self, sim: Simulation) {
+        let new_scene = sim.scene.name != self.sim.scene.name;
+        self.sim = sim;
         if new_scene {
             self.camera = self.sim.camera();
         }
-        self.pacing.restart(0.0);
+        self.paused = false;
+        self.pacing = Pacing::new(0.0, self.options.max_substeps, self.sim.step_cost);
         self.stats = None;
-        Ok(())
+        self.shown_since = (Instant::now(), self.frames_drawn);
+    }
+
+    /// What the scene on display achieved: frames, frame rate, simulated time and its speed.
+    pub fn summary(&self) -> String {
+        let (since, frames_before) = self.shown_since;
+        let (wall, frames) = (since.elapsed().as_secs_f64(), self.frames_drawn - frames_before);
+        let simulated = self.sim.world.read_state().time();
+        format!(
+            "tamshy view: {} in {wall:.1} s ({:.1} fps), {simulated:.3} s simulated ({:.3}x real time) with {}",
+            count(frames, "frame"),
+            frames as f64 / wall,
+            simulated / wall,
+            count(self.sim.world.particle_count() as u64, "particle")
+        )
+    }
+
+    /// The diagnostic of the fault the simulation on display stopped on, if it did.
+    pub fn fault(&self) -> Option<String> {
+        self.sim.stopped.clone()
+    }
+
+    /// Pauses on the first fault the statistics show, printing the same diagnostic `run` does.
+    fn notice_fault(&mut self, stats: &FrameStats) {
+        let Some(fault) = stats.fault.filter(|_| self.sim.stopped.is_none()) else { return };
+        let stopped = self.sim.world.fault_report(fault).stopped();
+        eprintln!("tamshy view: {stopped}\n  the window is paused; R resets the scene, Esc quits");
+        self.sim.stopped = Some(stopped);
+        self.paused = true;
     }
 
     fn simulated_time(&self) -> f64 {
@@ -267,6 +360,7 @@ impl Viewer {
         self.pacing.measure(wall_dt, self.substeps);
         if let Some(stats) = self.sim.world.poll_statistics() {
             self.pacing.observe(stats.time);
+            self.notice_fault(&stats);
             self.stats = Some(stats);
         }
         if self.paused {
@@ -350,9 +444,14 @@ impl Viewer {
     fn title(&self) -> String {
         let (time, dt, density_error) =
             self.stats.as_ref().map_or((0.0, 0.0, 0.0), |s| (s.time, s.dt, s.density_error_max));
-        let state = if self.paused { "paused" } else { "" };
+        let state = match (&self.sim.stopped, self.paused) {
+            (Some(stopped), _) => format!("STOPPED, paused: {}", stopped.lines().next().unwrap_or_default()),
+            (None, true) => "paused".to_string(),
+            (None, false) => String::new(),
+        };
+        let auto = if self.sim.sizing.is_some() { " (for this adapter)" } else { "" };
         format!(
-            "Tamshy: {} | {:.0} fps | {} particles | {} substeps | dt {:.2e} s | t {:.3} s ({:.2}x) | ρ err {:+.2}% | {} | stir {} {state}",
+            "Tamshy: {} | {:.0} fps | {} particles{auto} | {} substeps | dt {:.2e} s | t {:.3} s ({:.2}x) | ρ err {:+.2}% | {} | stir {} {state}",
             self.sim.scene.name,
             self.counter.fps,
             self.sim.world.particle_count(),

@@ -50,15 +50,14 @@ pub struct CursorState {
 impl StirScript {
     /// Errors name the file, the key and the allowed range, as a scene's do.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SceneError::new(&file, None, format!("cannot read {file}: {e}")))?;
-        Self::parse(&text, &file)
+        let text = crate::scene::read_text_file(path, "stir script")?;
+        Self::parse(&text, &path.display().to_string())
     }
 
     pub fn parse(text: &str, file: &str) -> Result<Self, SceneError> {
         let error = |key: String, message: String| SceneError::new(file, Some(&key), message);
-        let script: StirScript = toml::from_str(text).map_err(|e| error("(syntax)".into(), e.message().to_string()))?;
+        // The toml crate's own text gives the line, the column and the offending snippet.
+        let script: StirScript = toml::from_str(text).map_err(|e| crate::scene::toml_error(file, text, &e))?;
         let [width, height] = script.viewport;
         if !(width >= 1.0 && height >= 1.0 && width.is_finite() && height.is_finite()) {
             return Err(error("viewport".into(), format!("must be two sizes >= 1 pixel, got {:?}", script.viewport)));
@@ -211,12 +210,20 @@ pressed = false
             ("viewport = [10, 10]\n[[key]]\ntime=1\ncursor=[0,0]\npressed=true\n[[key]]\ntime=0.5\ncursor=[0,0]\npressed=true", "key[1].time"),
             ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[11,0]\npressed=true", "key[0].cursor"),
             ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nspeed=-1", "key[0].speed"),
-            ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nmode=\"spin\"", "(syntax)"),
+            ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nmode=\"spin\"", "key[0].mode"),
         ];
         for (text, key) in cases {
             let error = StirScript::parse(text, "s.toml").unwrap_err();
             assert_eq!(error.key.as_deref(), Some(key), "{error}");
             assert!(error.to_string().starts_with("s.toml: "));
         }
+        // A syntax error says where it is.
+        let error = StirScript::parse(
+            "viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nmode=\"spin\"",
+            "s.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(error.contains("line 6, column 6"), "{error}");
     }
 }

@@ -7,11 +7,12 @@ use super::colour::ColourMode;
 use super::scene_renderer::SceneRenderer;
 use super::target::{write_png, OffscreenTarget};
 use crate::gpu::GpuContext;
+use crate::output::{prepare_directory, NumberedFiles};
+use crate::progress::Progress;
 use crate::scene::Scene;
 use crate::sim::World;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use glam::Vec3;
-use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::time::Instant;
@@ -56,6 +57,9 @@ pub fn frame_times(end_time: f64, fps: f64) -> Result<Vec<f64>> {
     }
     Ok((0..=intervals as usize).map(|k| k as f64 / fps).collect())
 }
+
+/// The frames `tamshy render` writes, for `--overwrite` and the stale-frame check.
+pub const FRAME_FILES: NumberedFiles = NumberedFiles { prefix: "frame_", digits: 5, extensions: &["png"] };
 
 /// Name of frame `index` in an output directory: frame_00000.png, frame_00001.png, …
 pub fn frame_path(dir: &Path, index: usize) -> PathBuf {
@@ -116,7 +120,15 @@ pub fn render_sequence(
         let started = Instant::now();
         hook.before_frame(world, view, frame)?;
         // advance_to returns after reading the step state, so the steps have finished here.
-        world.advance_to(time);
+        let state = world.advance_to(time);
+        if let Some(report) = world.fault_in(&state) {
+            let written = match index {
+                0 => "no frame was written".to_string(),
+                1 => "frame 0 (t = 0 s) was written before it".to_string(),
+                n => format!("frames 0 to {} (t = 0 to {:.4} s) were written before it", n - 1, times[n - 1]),
+            };
+            bail!("{}\n  {written}", report.stopped());
+        }
         let simulated = Instant::now();
         let rgba = render_frame(&ctx.device, &ctx.queue, world, renderer, target, &view.camera, view.mode);
         output(frame, &rgba)?;
@@ -155,10 +167,10 @@ impl std::fmt::Display for FrameSize {
 }
 
 /// Three comma-separated finite numbers.
-fn parse_three(s: &str, what: &str) -> Result<[f32; 3], String> {
+fn parse_three(s: &str, what: &str) -> Result<[f64; 3], String> {
     let bad = || format!("expected {what}, three comma-separated numbers, got `{s}`");
-    let values: Vec<f32> =
-        s.split(',').map(|v| v.trim().parse::<f32>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+    let values: Vec<f64> =
+        s.split(',').map(|v| v.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
     match values[..] {
         [a, b, c] if values.iter().all(|v| v.is_finite()) => Ok([a, b, c]),
         _ => Err(bad()),
@@ -177,7 +189,11 @@ impl FromStr for CameraOrbit {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, String> {
-        let [yaw_degrees, pitch_degrees, distance] = parse_three(s, "yaw,pitch,distance (degrees, degrees, metres)")?;
+        let [yaw_degrees, pitch_degrees, distance] =
+            parse_three(s, "yaw,pitch,distance (degrees, degrees, metres)")?.map(|v| v as f32);
+        if !distance.is_finite() || !yaw_degrees.is_finite() {
+            return Err(format!("camera yaw and distance must be finite in f32, got `{s}`"));
+        }
         if pitch_degrees.abs() >= 89.0 {
             return Err(format!("camera pitch must lie within ±89°, got {pitch_degrees}"));
         }
@@ -188,15 +204,16 @@ impl FromStr for CameraOrbit {
     }
 }
 
-/// `--target x,y,z`: the point the camera orbits, in metres.
+/// `--target x,y,z`: the point the camera orbits, in metres, in the scene file's coordinates (f64,
+/// so that a domain far from the file's zero can still be aimed at).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Point3(pub Vec3);
+pub struct Point3(pub glam::DVec3);
 
 impl FromStr for Point3 {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, String> {
-        parse_three(s, "x,y,z in metres").map(|p| Point3(Vec3::from_array(p)))
+        parse_three(s, "x,y,z in metres").map(|p| Point3(glam::DVec3::from_array(p)))
     }
 }
 
@@ -222,15 +239,28 @@ pub struct RenderOptions {
     pub end_time: f64,
     pub fps: f64,
     pub view: FrameView,
+    /// Replace the frames an earlier render left in `out` (otherwise they are refused).
+    pub overwrite: bool,
 }
 
 #[derive(Clone, Debug)]
 pub struct RenderSummary {
     pub frames: usize,
+    /// Simulated time of the last frame (s): `end_time` rounded down to a whole frame.
+    pub last_time: f64,
     pub particles: u32,
     /// Everything, from building the World to writing the last frame.
     pub wall_seconds: f64,
     pub timing: SequenceTiming,
+}
+
+/// Refuses a frame size over the adapter's largest texture, naming both.
+pub fn check_frame_size(ctx: &GpuContext, flag: &str, size: FrameSize) -> Result<()> {
+    let largest = ctx.limits.max_texture_dimension_2d;
+    if size.width > largest || size.height > largest {
+        bail!("{flag} {size} exceeds the adapter's largest texture, {largest}x{largest}");
+    }
+    Ok(())
 }
 
 /// Renders `scene` from t = 0 to `options.end_time` into `options.out`, one PNG per frame.
@@ -242,31 +272,24 @@ pub fn render_to_directory(
 ) -> Result<RenderSummary> {
     let times = frame_times(options.end_time, options.fps)?;
     let FrameSize { width, height } = options.size;
-    let largest = ctx.limits.max_texture_dimension_2d;
-    if width > largest || height > largest {
-        bail!("--size {} exceeds the adapter's largest texture, {largest}x{largest}", options.size);
-    }
-    std::fs::create_dir_all(&options.out).with_context(|| format!("cannot create {}", options.out.display()))?;
+    check_frame_size(ctx, "--size", options.size)?;
+    prepare_directory(&options.out, "--out", Some(FRAME_FILES), options.overwrite)?;
     let started = Instant::now();
     let mut world = World::new(ctx, scene)?;
     let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
     let target = OffscreenTarget::new(&ctx.device, width, height);
-    let progress = std::io::stderr().is_terminal();
+    let mut progress = Progress::new();
     let mut write_frame = |frame: FrameTime, rgba: &[u8]| -> Result<()> {
         write_png(&frame_path(&options.out, frame.index), width, height, rgba)?;
-        if progress {
-            eprint!("\r\x1b[Kframe {}/{} (t = {:.4} s)", frame.index + 1, times.len(), frame.time);
-            let _ = std::io::stderr().flush();
-        }
+        progress.update(|| format!("frame {}/{} (t = {:.4} s)", frame.index + 1, times.len(), frame.time));
         Ok(())
     };
     let mut view = options.view;
     let result = render_sequence(ctx, &mut world, &mut renderer, &target, &mut view, &times, hook, &mut write_frame);
-    if progress {
-        eprintln!();
-    }
+    progress.finish();
     Ok(RenderSummary {
         frames: times.len(),
+        last_time: times.last().copied().unwrap_or(0.0),
         particles: world.particle_count(),
         wall_seconds: started.elapsed().as_secs_f64(),
         timing: result?,
@@ -311,7 +334,8 @@ mod tests {
         assert!("30,10,0".parse::<CameraOrbit>().unwrap_err().contains("distance"));
         assert!("30,95,1".parse::<CameraOrbit>().unwrap_err().contains("pitch"));
         assert!("1,nan,1".parse::<CameraOrbit>().is_err());
-        assert_eq!("0.1,0.2,0.3".parse::<Point3>().unwrap().0, Vec3::new(0.1, 0.2, 0.3));
+        assert_eq!("0.1,0.2,0.3".parse::<Point3>().unwrap().0, glam::DVec3::new(0.1, 0.2, 0.3));
+        assert!("1,2,nan".parse::<Point3>().is_err());
         assert!("0.1,0.2".parse::<Point3>().is_err());
     }
 

@@ -18,8 +18,9 @@ pub use camera::{OrbitCamera, Ray};
 pub use colour::{ColourMode, ColourRange};
 pub use frame::FrameUniforms;
 pub use frames::{
-    camera_for, frame_path, frame_times, render_frame, render_sequence, render_to_directory, CameraOrbit, FrameHook,
-    FrameSize, FrameTime, FrameView, NoHook, Point3, RenderOptions, RenderSummary, SequenceTiming,
+    camera_for, check_frame_size, frame_path, frame_times, render_frame, render_sequence, render_to_directory,
+    CameraOrbit, FrameHook, FrameSize, FrameTime, FrameView, NoHook, Point3, RenderOptions, RenderSummary,
+    SequenceTiming, FRAME_FILES,
 };
 pub use layer::{DrawTarget, Layer, ViewState};
 pub use scene_renderer::{SceneRenderer, BACKGROUND_SRGB};

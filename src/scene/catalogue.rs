@@ -1,6 +1,7 @@
 //! Where scenes are found by name: `dam_break` is assets/scenes/dam_break.toml, looked up under
 //! the current directory first, then under the crate directory the binary was built from; a path
-//! that exists is taken as it is. The catalogue is the window's numbered scene list.
+//! that exists is taken as it is. The catalogue is the window's numbered scene list. A name that
+//! matches nothing gets the list of shipped scenes and the closest name.
 
 use std::path::{Path, PathBuf};
 
@@ -34,4 +35,52 @@ pub fn resolve(arg: &str) -> PathBuf {
 /// Where scene names are looked up, in order.
 fn scene_directories() -> impl Iterator<Item = PathBuf> {
     [Path::new("."), Path::new(env!("CARGO_MANIFEST_DIR"))].into_iter().map(|root| root.join("assets/scenes"))
+}
+
+/// Every shipped scene's name as `resolve` takes it (`dam_break`, `validation/poiseuille`), sorted.
+pub fn shipped_names() -> Vec<String> {
+    let Some(root) = scene_directories().find(|dir| dir.is_dir()) else { return vec![] };
+    let mut names = Vec::new();
+    for dir in [root.clone(), root.join("validation")] {
+        for path in std::fs::read_dir(&dir).into_iter().flatten().flatten().map(|entry| entry.path()) {
+            if path.extension().is_some_and(|e| e == "toml") {
+                if let Ok(relative) = path.with_extension("").strip_prefix(&root) {
+                    names.push(relative.to_string_lossy().replace('\\', "/"));
+                }
+            }
+        }
+    }
+    names.sort();
+    names
+}
+
+/// The message for a SCENE argument that is neither a file nor a shipped scene's name: the
+/// closest shipped name (when one is close) and all of them.
+pub fn unknown_scene(arg: &str) -> String {
+    let names = shipped_names();
+    let typed = arg.trim_end_matches(".toml").to_lowercase();
+    let closest = names
+        .iter()
+        .map(|name| (strsim::normalized_damerau_levenshtein(&typed, &name.to_lowercase()), name))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .filter(|(similarity, _)| *similarity >= 0.5)
+        .map(|(_, name)| format!(" Did you mean `{name}`?"))
+        .unwrap_or_default();
+    format!(
+        "no scene `{arg}`: it is not a file, nor the name of a scene in assets/scenes.{closest} The shipped scenes: {}",
+        names.join(", ")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_typo_gets_the_closest_shipped_name() {
+        let message = unknown_scene("dambreak");
+        assert!(message.contains("Did you mean `dam_break`?"), "{message}");
+        assert!(message.contains("hydrostatic") && message.contains("validation/poiseuille"), "{message}");
+        assert!(!unknown_scene("zzzzzzzzzzzz").contains("Did you mean"));
+    }
 }

@@ -8,6 +8,7 @@
 
 use super::model::*;
 use crate::kernel::KernelKind;
+use crate::show::number;
 use glam::DVec3;
 use serde::Deserialize;
 use std::fmt;
@@ -51,10 +52,8 @@ impl std::error::Error for SceneError {}
 impl Scene {
     /// Reads and validates the scene file at `path`; errors name the path as given.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SceneError::new(&file, None, format!("cannot read {file}: {e}")))?;
-        Scene::from_toml_str(&text, &file)
+        let text = read_text_file(path, "scene")?;
+        Scene::from_toml_str(&text, &path.display().to_string())
     }
 
     /// Parses and validates a scene from TOML text; `origin` is the file name used in errors and
@@ -65,6 +64,43 @@ impl Scene {
         scene.check_spawn(origin)?;
         Ok(scene)
     }
+}
+
+/// Largest scene or script file read (bytes): a scene is a few kilobytes, so anything near this
+/// is not one, and the limit keeps `/dev/zero` or a mistyped path to a video from being slurped.
+pub const MAX_TEXT_FILE_BYTES: u64 = 1 << 20;
+
+/// The text of a small TOML file (`what` is "scene" or "stir script" in messages): a regular file
+/// of at most [`MAX_TEXT_FILE_BYTES`], valid UTF-8. Devices, pipes and directories are refused
+/// before reading, and the read itself stops at the limit, whatever the file system reported.
+pub(crate) fn read_text_file(path: &Path, what: &str) -> Result<String, SceneError> {
+    use std::io::Read;
+    let file = path.display().to_string();
+    let fail = |message: String| SceneError::new(&file, None, message);
+    let metadata = std::fs::metadata(path).map_err(|e| fail(format!("cannot read {file}: {e}")))?;
+    if !metadata.is_file() {
+        let kind = if metadata.is_dir() { "a directory" } else { "not a regular file (a device, pipe or socket)" };
+        return Err(fail(format!("cannot read {file} as a {what} file: it is {kind}")));
+    }
+    let too_large = |size: u64| {
+        fail(format!(
+            "{file} is {size} bytes; a {what} file is at most {MAX_TEXT_FILE_BYTES} bytes (1 MiB): is this the right file?"
+        ))
+    };
+    if metadata.len() > MAX_TEXT_FILE_BYTES {
+        return Err(too_large(metadata.len()));
+    }
+    let mut bytes = Vec::new();
+    let opened = std::fs::File::open(path).map_err(|e| fail(format!("cannot read {file}: {e}")))?;
+    opened
+        .take(MAX_TEXT_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fail(format!("cannot read {file}: {e}")))?;
+    if bytes.len() as u64 > MAX_TEXT_FILE_BYTES {
+        return Err(too_large(bytes.len() as u64));
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| fail(format!("{file} is not a text file: invalid UTF-8 at byte {}", e.utf8_error().valid_up_to())))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -106,6 +142,16 @@ enum RawAxis {
     X,
     Y,
     Z,
+}
+
+impl RawAxis {
+    fn name(self) -> &'static str {
+        match self {
+            RawAxis::X => "x",
+            RawAxis::Y => "y",
+            RawAxis::Z => "z",
+        }
+    }
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -239,7 +285,7 @@ enum RawMode {
 
 /// Keeps the toml crate's own text (it shows the line and what was expected) and adds the dotted
 /// key path, found by locating the error's byte offset in a spanned parse of the same text.
-fn toml_error(file: &str, text: &str, error: &toml::de::Error) -> SceneError {
+pub(crate) fn toml_error(file: &str, text: &str, error: &toml::de::Error) -> SceneError {
     let message = error.to_string().trim_end().to_owned();
     let key = match missing_field(error.message()) {
         // A missing field is reported on the span of its enclosing table.
@@ -351,16 +397,24 @@ impl Range {
         match self {
             Range::Finite => "must be a finite number".into(),
             Range::Positive => "must be > 0".into(),
-            Range::Closed(lo, hi) => format!("must be in [{lo}, {hi}]"),
-            Range::UpToBelow(lo, hi) => format!("must be in [{lo}, {hi})"),
-            Range::AboveUpTo(lo, hi) => format!("must be in ({lo}, {hi}]"),
-            Range::Magnitude(limit) => format!("must be between -{limit} and {limit}"),
+            Range::Closed(lo, hi) => format!("must be in [{}, {}]", number(lo), number(hi)),
+            Range::UpToBelow(lo, hi) => format!("must be in [{}, {})", number(lo), number(hi)),
+            Range::AboveUpTo(lo, hi) => format!("must be in ({}, {}]", number(lo), number(hi)),
+            Range::Magnitude(limit) => format!("must be between -{} and {}", number(limit), number(limit)),
         }
     }
 }
 
 /// Bound on every acceleration component (m/s²): keeps dt from collapsing and f32 sane.
 const MAX_ACCELERATION: f64 = 1e4;
+/// Bound on every initial velocity component (m/s): ten kilometres a second is no liquid flow.
+const MAX_SPEED: f64 = 1e4;
+/// Rest densities from a light gas to beyond the densest metal (kg/m³). Far outside, ρ² in the
+/// pressure force leaves f32's range (a rest density of 1e30 overflowed it on the first step).
+const REST_DENSITY_RANGE: Range = Range::Closed(0.1, 1e5);
+/// Most spacings the domain may span on an axis: its f32 positions (relative to the domain's
+/// lower corner) then resolve a thousandth of the spacing, 2^24 / 1000 of them.
+pub const MAX_SPACINGS_PER_AXIS: f64 = 16_777.0;
 /// Fastest drag of a damping field (1/s): explicit steps stay stable while dt < 2 / rate.
 const MAX_DAMPING_RATE: f64 = 1e3;
 
@@ -390,9 +444,9 @@ impl Checker<'_> {
                 Range::Finite => unit_suffix(unit),
                 _ => format!(": {rule}"),
             };
-            Err(self.error(key, format!("{key} = {value} is not a finite number{rule}")))
+            Err(self.error(key, format!("{key} = {} is not a finite number{rule}", number(value))))
         } else if !range.contains(value) {
-            Err(self.error(key, format!("{key} = {value} is out of range: {rule}")))
+            Err(self.error(key, format!("{key} = {} is out of range: {rule}", number(value))))
         } else {
             Ok(value)
         }
@@ -449,7 +503,11 @@ impl Checker<'_> {
             if h <= l {
                 return Err(self.error(
                     max_key,
-                    format!("{max_key}.{axis} = {h} is out of range: must be > {min_key}.{axis} = {l}"),
+                    format!(
+                        "{max_key}.{axis} = {} is out of range: must be > {min_key}.{axis} = {}",
+                        number(*h),
+                        number(*l)
+                    ),
                 ));
             }
         }
@@ -468,15 +526,27 @@ impl Checker<'_> {
             forces: self.forces(&raw.forces.unwrap_or_default())?,
             time: self.time(&raw.time.unwrap_or_default())?,
             limits: self.limits(&raw.limits.unwrap_or_default())?,
+            origin: DVec3::ZERO,
         };
         self.blocks_inside_domain(&scene)?;
+        self.resolvable_in_f32(&scene)?;
         self.no_slip_has_viscosity(&scene)?;
         self.fixed_dt_within_cfl(&scene)?;
-        Ok(scene)
+        self.adaptive_dt_above_dt_min(&scene)?;
+        self.frames_hold_a_step(&scene)?;
+        Ok(scene.relative_to_domain())
     }
 
     fn domain(&self, raw: &RawDomain) -> Result<Domain, SceneError> {
         let (min, max) = self.ordered_box("domain.min", "domain.max", raw.min, raw.max, "m")?;
+        for (i, axis) in raw.periodic.iter().enumerate() {
+            if raw.periodic[..i].contains(axis) {
+                return Err(self.error(
+                    "domain.periodic",
+                    format!("domain.periodic names the {} axis twice: list each axis at most once", axis.name()),
+                ));
+            }
+        }
         Ok(Domain {
             min,
             max,
@@ -493,7 +563,8 @@ impl Checker<'_> {
 
     fn fluid(&self, raw: &RawFluid) -> Result<Fluid, SceneError> {
         let spacing = self.number("fluid.spacing", raw.spacing, Range::Positive, "metres")?;
-        let rest_density = self.optional("fluid.rest_density", raw.rest_density, 1000.0, Range::Positive, "kg/m^3")?;
+        let rest_density =
+            self.optional("fluid.rest_density", raw.rest_density, 1000.0, REST_DENSITY_RANGE, "kg/m^3")?;
         let jitter =
             self.optional("fluid.jitter", raw.jitter, 0.0, Range::UpToBelow(0.0, 0.5), "fraction of fluid.spacing")?;
         if raw.blocks.is_empty() {
@@ -552,7 +623,7 @@ impl Checker<'_> {
             }
         };
         let velocity = match raw.velocity {
-            Some(v) => self.vec3(&key("velocity"), v, Range::Finite, "m/s")?,
+            Some(v) => self.vec3(&key("velocity"), v, Range::Magnitude(MAX_SPEED), "m/s")?,
             None => DVec3::ZERO,
         };
         Ok(FluidBlock { shape, velocity })
@@ -592,8 +663,10 @@ impl Checker<'_> {
                 KEY,
                 format!(
                     "{KEY} = {support} is out of range: {} (h / spacing): the support radius \
-                     h = support * spacing = {h} m must be > fluid.spacing = {spacing} m",
-                    range.describe()
+                     h = support * spacing = {} m must be > fluid.spacing = {} m",
+                    range.describe(),
+                    number(h),
+                    number(spacing)
                 ),
             ));
         }
@@ -706,16 +779,30 @@ impl Checker<'_> {
                 StepMode::Adaptive
             }
             RawMode::Fixed => {
+                self.forbid(
+                    "time.dt_max",
+                    &raw.dt_max,
+                    "mode = \"fixed\"",
+                    "mode = \"adaptive\" (a fixed step is time.dt)",
+                )?;
                 let dt = self.require("time.dt", raw.dt, "mode = \"fixed\" (0 < dt <= 1 s)")?;
                 StepMode::Fixed { dt: self.number("time.dt", dt, Range::AboveUpTo(0.0, 1.0), "s")? }
             }
         };
         let dt_min = self.optional("time.dt_min", raw.dt_min, 1e-7, Range::Positive, "s")?;
-        let dt_max = self.optional("time.dt_max", raw.dt_max, 2e-3, Range::Positive, "s")?;
+        // A fixed step is also the largest one, which is what the host plans frames with.
+        let dt_max = match mode {
+            StepMode::Fixed { dt } => dt,
+            StepMode::Adaptive => self.optional("time.dt_max", raw.dt_max, 2e-3, Range::Positive, "s")?,
+        };
         if dt_max < dt_min {
             return Err(self.error(
                 "time.dt_max",
-                format!("time.dt_max = {dt_max} is out of range: must be >= time.dt_min = {dt_min} (s)"),
+                format!(
+                    "time.dt_max = {} is out of range: must be >= time.dt_min = {} (s)",
+                    number(dt_max),
+                    number(dt_min)
+                ),
             ));
         }
         Ok(TimeControl {
@@ -737,18 +824,113 @@ impl Checker<'_> {
     /// rather than let the run explode.
     fn fixed_dt_within_cfl(&self, scene: &Scene) -> Result<(), SceneError> {
         let StepMode::Fixed { dt } = scene.time.mode else { return Ok(()) };
-        let bound = scene.time.cfl * scene.smoothing_length() / scene.sound_speed();
+        let (speed, bound) = (initial_speed(scene), initial_cfl_step(scene));
+        let moving = if speed > 0.0 { format!(" + {} m/s initial speed", number(speed)) } else { String::new() };
         if dt > bound {
             return Err(self.error(
                 "time.dt",
                 format!(
-                    "time.dt = {dt} s is above the CFL bound time.cfl h / c0 = {} x {:.4} / {:.4} = {bound:.3e} s \
-                     of this scene at rest: it must be <= {bound:.3e} s (or use mode = \"adaptive\")",
+                    "time.dt = {} s is above the CFL bound time.cfl h / (c0 + v0) = {} x {:.4} / ({:.4}{moving}) = \
+                     {bound:.3e} s of this scene at its start: it must be <= {bound:.3e} s (or use mode = \"adaptive\")",
+                    number(dt),
                     scene.time.cfl,
                     scene.smoothing_length(),
                     scene.sound_speed()
                 ),
             ));
+        }
+        Ok(())
+    }
+
+    /// An adaptive run whose very first stable step is already below time.dt_min would stop at
+    /// step 1 blaming the CFL or viscous condition; refuse it here naming the key that made the
+    /// step so short: the sound speed, the initial speed or the viscosity.
+    fn adaptive_dt_above_dt_min(&self, scene: &Scene) -> Result<(), SceneError> {
+        if scene.time.mode != StepMode::Adaptive {
+            return Ok(());
+        }
+        let dt_min = scene.time.dt_min;
+        let (c0, speed, cfl_step) = (scene.sound_speed(), initial_speed(scene), initial_cfl_step(scene));
+        if cfl_step < dt_min {
+            let (key, cause) = if speed > c0 {
+                let block = scene.fluid.blocks.iter().position(|b| b.velocity.length() == speed).unwrap_or(0);
+                (format!("fluid.blocks[{block}].velocity"), format!("the initial speed {} m/s", number(speed)))
+            } else {
+                let key = match scene.solver.method {
+                    SolverMethod::Sesph { .. } => "solver.stiffness",
+                    SolverMethod::Wcsph { .. } => "solver.sound_speed",
+                };
+                (key.to_owned(), format!("the sound speed c0 = {} m/s", number(c0)))
+            };
+            return Err(self.error(
+                &key,
+                format!(
+                    "{cause} makes the first stable step time.cfl h / (c0 + v0) = {cfl_step:.3e} s, below \
+                     time.dt_min = {} s: the run could not take a single step. Lower it, or lower time.dt_min",
+                    number(dt_min)
+                ),
+            ));
+        }
+        let nu = scene.viscosity.kinematic;
+        let half_h = 0.5 * scene.smoothing_length();
+        let viscous_step = if nu > 0.0 { 0.125 * half_h * half_h / nu } else { f64::INFINITY };
+        if viscous_step < dt_min {
+            return Err(self.error(
+                "viscosity.kinematic",
+                format!(
+                    "viscosity.kinematic = {} m^2/s makes the viscous step 0.125 (h/2)^2 / nu = {viscous_step:.3e} s, \
+                     below time.dt_min = {} s: the run could not take a single step. Lower the viscosity, \
+                     or lower time.dt_min",
+                    number(nu),
+                    number(dt_min)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A frame (a statistics row, a rendered frame) shorter than the smallest step would cut
+    /// every step to the frame and silently change the time stepping: refuse it.
+    fn frames_hold_a_step(&self, scene: &Scene) -> Result<(), SceneError> {
+        let interval = scene.time.frame_interval;
+        let (smallest, key) = match scene.time.mode {
+            StepMode::Fixed { dt } => (dt, "time.dt"),
+            StepMode::Adaptive => (scene.time.dt_min, "time.dt_min"),
+        };
+        if interval < smallest {
+            return Err(self.error(
+                "time.frame_interval",
+                format!(
+                    "time.frame_interval = {} s is out of range: a frame must hold at least one step, so it \
+                     must be >= {key} = {} s",
+                    number(interval),
+                    number(smallest)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Positions are f32 relative to the domain's lower corner: along an axis of more than
+    /// [`MAX_SPACINGS_PER_AXIS`] spacings they would no longer resolve a thousandth of one.
+    fn resolvable_in_f32(&self, scene: &Scene) -> Result<(), SceneError> {
+        let spacing = scene.fluid.spacing;
+        let size = scene.domain.size();
+        for axis in 0..3 {
+            let spacings = size[axis] / spacing;
+            if spacings > MAX_SPACINGS_PER_AXIS {
+                let name = ["x", "y", "z"][axis];
+                return Err(self.error(
+                    "domain.max",
+                    format!(
+                        "the domain is {} m long in {name}, {spacings:.0} times fluid.spacing = {} m: at most \
+                         {MAX_SPACINGS_PER_AXIS} spacings are allowed on an axis, where f32 positions still \
+                         resolve 1/1000 of the spacing. Shrink the domain or raise the spacing",
+                        number(size[axis]),
+                        number(spacing)
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -798,6 +980,16 @@ impl Checker<'_> {
     }
 }
 
+/// The fastest initial block speed (m/s).
+fn initial_speed(scene: &Scene) -> f64 {
+    scene.fluid.blocks.iter().map(|b| b.velocity.length()).fold(0.0, f64::max)
+}
+
+/// The CFL step of the first step, time.cfl h / (c0 + v0), with v0 the fastest initial speed.
+fn initial_cfl_step(scene: &Scene) -> f64 {
+    scene.time.cfl * scene.smoothing_length() / (scene.sound_speed() + initial_speed(scene))
+}
+
 fn both_or_neither(key: &str) -> String {
     format!("{key} is missing: give both region_min and region_max, or neither (the whole space)")
 }
@@ -836,7 +1028,10 @@ impl Scene {
             return Err(SceneError::new(
                 file,
                 Some("fluid.spacing"),
-                format!("fluid.spacing = {spacing} spawns zero particles: spacing {spacing} is larger than every fluid block"),
+                format!(
+                    "fluid.spacing = {0} spawns zero particles: spacing {0} is larger than every fluid block",
+                    number(spacing)
+                ),
             ));
         }
         if count > MAX_PARTICLES {
@@ -844,8 +1039,9 @@ impl Scene {
                 file,
                 Some("fluid.spacing"),
                 format!(
-                    "fluid.spacing = {spacing} spawns {} particles, more than the limit of 2^28 = \
+                    "fluid.spacing = {} spawns {} particles, more than the limit of 2^28 = \
                      {MAX_PARTICLES}: use a larger spacing",
+                    number(spacing),
                     self.describe_large_count()
                 ),
             ));
@@ -1017,26 +1213,30 @@ mod tests {
             dt = 1e-4
             cfl = 0.5
             dt_min = 1e-6
-            dt_max = 1e-3
             frame_interval = 0.02
         "#;
         let s = Scene::from_toml_str(text, "all.toml").unwrap();
         assert_eq!(s.name, "Everything");
         assert_eq!(s.domain.grid, GridKind::Hash);
         assert_eq!(s.fluid.seed, 7);
-        assert_eq!(s.fluid.blocks[0].shape, Shape::Sphere { center: DVec3::new(0.0, 1.0, 0.5), radius: 0.3 });
+        // Stored relative to the domain's lower corner, which the file puts at x = -1.
+        assert_eq!(
+            (s.origin, s.domain.min, s.domain.max),
+            (DVec3::new(-1.0, 0.0, 0.0), DVec3::ZERO, DVec3::new(2.0, 2.0, 1.0))
+        );
+        assert_eq!(s.fluid.blocks[0].shape, Shape::Sphere { center: DVec3::new(1.0, 1.0, 0.5), radius: 0.3 });
         assert_eq!(s.solver.method, SolverMethod::Sesph { stiffness: 500.0 });
         assert_eq!(s.solver.kernel, KernelKind::WendlandC2);
         assert!(!s.solver.clamp_negative_pressure);
         assert_eq!(
             s.forces.fields,
             vec![
-                ForceField::Uniform { acceleration: DVec3::X, region: Some((DVec3::ZERO, DVec3::ONE)) },
-                ForceField::Point { center: DVec3::Y, strength: -5.0, radius: 0.5 },
+                ForceField::Uniform { acceleration: DVec3::X, region: Some((DVec3::X, DVec3::new(2.0, 1.0, 1.0))) },
+                ForceField::Point { center: DVec3::new(1.0, 1.0, 0.0), strength: -5.0, radius: 0.5 },
             ]
         );
         assert_eq!(s.time.mode, StepMode::Fixed { dt: 1e-4 });
-        assert_eq!((s.time.cfl, s.time.dt_min, s.time.dt_max, s.time.frame_interval), (0.5, 1e-6, 1e-3, 0.02));
+        assert_eq!((s.time.cfl, s.time.dt_min, s.time.dt_max, s.time.frame_interval), (0.5, 1e-6, 1e-4, 0.02));
     }
 
     #[test]

@@ -11,7 +11,10 @@ mod model;
 mod spawn;
 pub mod text;
 
-pub use file::{SceneError, MAX_DENSE_CELLS, MAX_FORCE_FIELDS, MAX_PARTICLES};
+pub(crate) use file::{read_text_file, toml_error};
+pub use file::{
+    SceneError, MAX_DENSE_CELLS, MAX_FORCE_FIELDS, MAX_PARTICLES, MAX_SPACINGS_PER_AXIS, MAX_TEXT_FILE_BYTES,
+};
 pub use model::*;
 pub use spawn::InitialParticles;
 pub use text::SceneText;

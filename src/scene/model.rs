@@ -18,6 +18,47 @@ pub struct Scene {
     pub forces: Forces,
     pub time: TimeControl,
     pub limits: Limits,
+    /// Where the domain's lower corner lies in the scene file's coordinates. Every position of
+    /// the scene (domain, blocks, force fields) is stored relative to it, so the simulation's f32
+    /// positions resolve the spacing wherever the file places the domain; what a user reads
+    /// (dumps, diagnostics) adds it back.
+    pub origin: DVec3,
+}
+
+impl Scene {
+    /// The scene with every position relative to the domain's lower corner, that corner in
+    /// `origin`. A scene already there (the lower corner at 0) is returned unchanged, bit for bit.
+    pub(crate) fn relative_to_domain(mut self) -> Scene {
+        let shift = self.domain.min;
+        if shift == DVec3::ZERO {
+            return self;
+        }
+        self.origin += shift;
+        self.domain.min -= shift;
+        self.domain.max -= shift;
+        for block in &mut self.fluid.blocks {
+            match &mut block.shape {
+                Shape::Box { min, max } => {
+                    *min -= shift;
+                    *max -= shift;
+                }
+                Shape::Sphere { center, .. } => *center -= shift,
+            }
+        }
+        let shift_region = |region: &mut Option<(DVec3, DVec3)>| {
+            if let Some((min, max)) = region {
+                *min -= shift;
+                *max -= shift;
+            }
+        };
+        for field in &mut self.forces.fields {
+            match field {
+                ForceField::Uniform { region, .. } | ForceField::Damping { region, .. } => shift_region(region),
+                ForceField::Point { center, .. } => *center -= shift,
+            }
+        }
+        self
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -210,7 +210,31 @@ impl Scene {
         let spacing = self.spacing_for_count(n);
         let scene = self.with_spacing(spacing);
         scene.check_spawn(&self.name)?;
+        scene.check_support_fits_domain(n)?;
         Ok(scene)
+    }
+
+    /// A respaced scene whose support radius h is as large as the domain's smallest side has no
+    /// interior: every particle would see the walls and the whole fluid at once. The message
+    /// names the smallest count that gives h below half that side.
+    fn check_support_fits_domain(&self, asked: usize) -> Result<(), SceneError> {
+        let (h, side) = (self.smoothing_length(), self.domain.size().min_element());
+        if h < side {
+            return Ok(());
+        }
+        let fitting = self.with_spacing(0.5 * side / self.solver.support).particle_count();
+        Err(SceneError::new(
+            &self.name,
+            None,
+            format!(
+                "{} would make the spacing {} m and the support radius h = {} m, not below the domain's \
+                 smallest side of {} m: ask for at least about {fitting} particles",
+                crate::show::count(asked as u64, "particle"),
+                crate::show::number(self.fluid.spacing),
+                crate::show::number(h),
+                crate::show::number(side)
+            ),
+        ))
     }
 
     /// The spacing search: multiplicative steps by cbrt(count / n) from the volume estimate
@@ -266,7 +290,15 @@ impl Scene {
     }
 
     fn lattices(&self) -> Vec<Lattice> {
-        self.fluid.blocks.iter().map(|b| Lattice::new(&b.shape, self.fluid.spacing)).collect()
+        let slack = self.lattice_slack();
+        self.fluid.blocks.iter().map(|b| Lattice::new(&b.shape, self.fluid.spacing, slack)).collect()
+    }
+
+    /// [`LATTICE_SLACK`], widened by what the file's f64 coordinates could resolve where it put
+    /// the domain: 1e7 + 0.1 is stored as 1e7 + 0.0999999996, which must still hold 8 layers of
+    /// 0.0125. A scene at the origin keeps the plain slack, so its lattice is unchanged.
+    fn lattice_slack(&self) -> f64 {
+        LATTICE_SLACK + 8.0 * f64::EPSILON * self.origin.abs().max_element() / self.fluid.spacing
     }
 
     /// Calls `visit` for every run of kept points on an x-row, in spawn order; `Break` stops.
@@ -334,10 +366,10 @@ enum Extent {
 }
 
 impl Lattice {
-    fn new(shape: &Shape, spacing: f64) -> Self {
+    fn new(shape: &Shape, spacing: f64, slack: f64) -> Self {
         match *shape {
             Shape::Box { min, max } => {
-                let n = ((max - min) / spacing + LATTICE_SLACK).floor().to_array().map(|n| n.min(MAX_INDEX) as i64);
+                let n = ((max - min) / spacing + slack).floor().to_array().map(|n| n.min(MAX_INDEX) as i64);
                 Lattice { origin: min, offset: 0.5, spacing, extent: Extent::Box(n) }
             }
             Shape::Sphere { center, radius } => {
@@ -548,7 +580,7 @@ mod tests {
 
     #[test]
     fn indices_within_matches_the_coordinate_test() {
-        let lattice = Lattice::new(&Shape::Box { min: DVec3::ZERO, max: DVec3::ONE }, 0.1);
+        let lattice = Lattice::new(&Shape::Box { min: DVec3::ZERO, max: DVec3::ONE }, 0.1, LATTICE_SLACK);
         for (lo, hi) in [(0.05, 0.45), (0.0, 1.0), (0.3, 0.31), (-5.0, 0.05), (0.95, 9.0), (0.5, 0.4)] {
             let expected: Vec<i64> =
                 (0..10).filter(|&i| lo <= lattice.coord(0, i) && lattice.coord(0, i) <= hi).collect();

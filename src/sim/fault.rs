@@ -110,7 +110,8 @@ impl Fault {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParticleReport {
     pub id: u32,
-    pub position: [f32; 3],
+    /// In the scene file's coordinates.
+    pub position: [f64; 3],
     pub velocity: [f32; 3],
     pub density: f32,
     pub pressure: f32,
@@ -126,6 +127,8 @@ pub struct ParticleReport {
 #[derive(Clone, Debug, PartialEq)]
 pub struct FaultReport {
     pub fault: Fault,
+    /// The scene's c0, for the advice when cuts could not keep the fluid weakly compressible.
+    pub sound_speed: f64,
     /// Simulated time at the start of the faulty step (the state the run stopped in).
     pub time: f64,
     /// dt_min and the last stability bound, for a time-step fault.
@@ -149,6 +152,19 @@ impl fmt::Display for FaultReport {
             )?,
             _ => write!(f, "non-finite {} at step {step} (t = {:.6} s)", self.fault.quantity(), self.time)?,
         }
+        if let FaultKind::DtBelowMin(limit @ (DtLimit::DensityCut | DtLimit::SpeedCut)) = kind {
+            let outran = match limit {
+                DtLimit::DensityCut => "the density error outran limits.max_density_error",
+                _ => "the flow outran limits.max_mach c0",
+            };
+            write!(
+                f,
+                "\n  {outran} however short the step: the sound speed c0 = {} m/s is too soft for this flow. \
+                 Raise solver.sound_speed (or solver.stiffness = c0^2) to about 10x the fastest speed, \
+                 or lower time.cfl / time.dt_max",
+                crate::show::number(self.sound_speed)
+            )?;
+        }
         if let Some(p) = &self.particle {
             write!(
                 f,
@@ -166,6 +182,13 @@ impl fmt::Display for FaultReport {
             )?;
         }
         Ok(())
+    }
+}
+
+impl FaultReport {
+    /// What every command that steps says when the step recorded a fault.
+    pub fn stopped(&self) -> String {
+        format!("the run stopped: {self}")
     }
 }
 

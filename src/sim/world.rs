@@ -33,12 +33,25 @@ const STIR: &str = "stir";
 pub struct ParticleSnapshot {
     pub time: f64,
     pub id: Vec<u32>,
+    /// Relative to the domain's lower corner, as the simulation stores them; add `origin` (or use
+    /// [`ParticleSnapshot::file_position`]) for the scene file's coordinates.
     pub position: Vec<[f32; 4]>,
     pub velocity: Vec<[f32; 4]>,
     /// Density of the last step (computed before its integration).
     pub density: Vec<f32>,
     /// Pressure of the last step, from that density.
     pub pressure: Vec<f32>,
+    /// The scene's origin: the domain's lower corner in the scene file's coordinates.
+    pub origin: glam::DVec3,
+}
+
+impl ParticleSnapshot {
+    /// Particle `i`'s position in the scene file's coordinates, in f64 so a far origin keeps the
+    /// f32 offset's resolution.
+    pub fn file_position(&self, i: usize) -> glam::DVec3 {
+        let p = self.position[i];
+        self.origin + glam::DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+    }
 }
 
 /// One evaluation of density, pressure and acceleration, with the inputs it used, all in the
@@ -343,7 +356,14 @@ impl World {
             velocity: self.read("velocity"),
             density: self.read("density"),
             pressure: self.read("pressure"),
+            origin: self.scene.origin,
         }
+    }
+
+    /// The diagnostic of the fault `state` records, if any (`state` as `advance_to` or
+    /// `read_state` returned it).
+    pub fn fault_in(&self, state: &StepState) -> Option<FaultReport> {
+        Fault::decode(state).map(|fault| self.fault_report(fault))
     }
 
     /// The diagnostic for `fault`: when and what, and the state of the particle it happened to
@@ -367,7 +387,7 @@ impl World {
             }
             ParticleReport {
                 id: snapshot.id[i],
-                position: xyz(snapshot.position[i]),
+                position: snapshot.file_position(i).to_array(),
                 velocity: xyz(snapshot.velocity[i]),
                 density: snapshot.density[i],
                 pressure: snapshot.pressure[i],
@@ -378,6 +398,7 @@ impl World {
         });
         FaultReport {
             fault,
+            sound_speed: self.scene.sound_speed(),
             time: state.time(),
             dt_min: self.params.dt_min as f64,
             dt_bound: state.last_dt_bound as f64,

@@ -141,6 +141,10 @@ pub fn all() -> Vec<Case> {
     let c0 = 10.0 * (2.0f64 * 9.81 * 2.0 * a).sqrt();
     let v_max = (2.0f64 * 9.81 * 2.0 * a).sqrt();
     let base = || Column::new(a, res).text();
+    let spacing = a / res;
+    let lone = |points: f64| {
+        base().clear_blocks().add_box([0.0, 2.0 * a - spacing, 0.0], [points * spacing, 2.0 * a, spacing])
+    };
     vec![
         case(
             "sesph_stiff_100x",
@@ -242,8 +246,11 @@ pub fn all() -> Vec<Case> {
             0.1,
             Expect::Stable,
         ),
-        Case { particles: Some(1), ..case("one_particle", "a single particle", base(), 0.3, Expect::Stable) },
-        Case { particles: Some(2), ..case("two_particles", "two particles", base(), 0.3, Expect::Stable) },
+        // Blocks of one and two lattice points at the column's top, falling 2a onto the floor:
+        // the particles keep the column's h (respacing the column to one particle would make h
+        // larger than the box, which is refused).
+        case("one_particle", "a single particle dropped from 2a", lone(1.0), 0.3, Expect::Stable),
+        case("two_particles", "two particles dropped from 2a", lone(2.0), 0.3, Expect::Stable),
         case("domain_1mm", "the column in a 4 mm box (a = 1 mm)", Column::new(0.001, res).text(), 0.02, Expect::Stable),
         case(
             "domain_100m",

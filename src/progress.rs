@@ -1,0 +1,73 @@
+//! Progress of a long headless command on stderr. On a terminal one line is rewritten in place
+//! at every update; otherwise (a script, a CI log, a pipe) a line is printed every few seconds
+//! (`TAMSHY_PROGRESS_SECONDS`, default 5), so that a run which is slow or stuck is visible there.
+
+use std::io::{IsTerminal, Write};
+use std::time::{Duration, Instant};
+
+/// Seconds between progress lines when stderr is not a terminal, unless
+/// `TAMSHY_PROGRESS_SECONDS` sets another interval.
+pub const LOG_INTERVAL: Duration = Duration::from_secs(5);
+
+/// The interval between progress lines off a terminal.
+fn log_interval() -> Duration {
+    std::env::var("TAMSHY_PROGRESS_SECONDS")
+        .ok()
+        .and_then(|text| text.trim().parse::<f64>().ok())
+        .filter(|seconds| seconds.is_finite() && *seconds >= 0.0)
+        .map_or(LOG_INTERVAL, Duration::from_secs_f64)
+}
+
+pub struct Progress {
+    terminal: bool,
+    interval: Duration,
+    /// When the last line was printed (off a terminal).
+    last_line: Instant,
+    /// Whether the terminal's line holds progress text that a plain print must clear first.
+    line_shown: bool,
+}
+
+impl Progress {
+    pub fn new() -> Self {
+        Self {
+            terminal: std::io::stderr().is_terminal(),
+            interval: log_interval(),
+            last_line: Instant::now(),
+            line_shown: false,
+        }
+    }
+
+    /// Shows `text()`: always on a terminal, at most once an interval elsewhere.
+    pub fn update(&mut self, text: impl FnOnce() -> String) {
+        if self.terminal {
+            eprint!("\r\x1b[K{}", text());
+            let _ = std::io::stderr().flush();
+            self.line_shown = true;
+        } else if self.last_line.elapsed() >= self.interval {
+            eprintln!("progress: {}", text());
+            self.last_line = Instant::now();
+        }
+    }
+
+    /// Clears the terminal's progress line, before printing something else.
+    pub fn clear(&mut self) {
+        if self.line_shown {
+            eprint!("\r\x1b[K");
+            self.line_shown = false;
+        }
+    }
+
+    /// Ends the terminal's progress line, leaving it on screen.
+    pub fn finish(&mut self) {
+        if self.line_shown {
+            eprintln!();
+            self.line_shown = false;
+        }
+    }
+}
+
+impl Default for Progress {
+    fn default() -> Self {
+        Self::new()
+    }
+}
