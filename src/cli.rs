@@ -13,6 +13,10 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 pub const DEFAULT_SCENE: &str = "dam_break";
+/// Most steps in one timed batch of `bench-step` (one submission) and untimed warm-up steps.
+const MAX_BENCH_STEPS: u32 = 10_000;
+/// Most timed batches of `bench-step`.
+const MAX_BENCH_BATCHES: u32 = 1_000;
 
 #[derive(Parser, Debug)]
 #[command(name = "tamshy", version, about = "Real-time 3D SPH fluid simulation on the GPU")]
@@ -163,11 +167,11 @@ pub struct RunArgs {
     /// Write particle dumps into this directory.
     #[arg(long)]
     pub dump: Option<PathBuf>,
-    /// Dump every K-th frame (K >= 1).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Dump every K-th frame (K >= 1; with --dump).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..), requires = "dump")]
     pub every: u32,
-    /// Dump format.
-    #[arg(long, value_enum, default_value = "csv")]
+    /// Dump format (with --dump).
+    #[arg(long, value_enum, default_value = "csv", requires = "dump")]
     pub format: DumpFormat,
     /// Print every statistics row (default: about 20 per run).
     #[arg(long)]
@@ -226,8 +230,8 @@ pub struct ViewArgs {
     /// A scripted cursor (TOML, see README) that stirs instead of the mouse.
     #[arg(long)]
     pub stir: Option<PathBuf>,
-    /// Quit after this many frames.
-    #[arg(long)]
+    /// Quit after this many frames (>= 1).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub frames: Option<u64>,
     /// Write the last frame to this PNG file (needs --frames).
     #[arg(long, requires = "frames")]
@@ -269,8 +273,14 @@ fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
     use crate::bench::{
         measure, report, Machine, MeasurementPlan, Outcome, StepTimingPlan, PROFILED_STEPS, RENDER_FRAMES,
     };
-    if args.steps == 0 || args.batches == 0 {
-        bail!("--steps and --batches must be at least 1");
+    for (flag, value, range) in [
+        ("--steps", args.steps, 1..=MAX_BENCH_STEPS),
+        ("--batches", args.batches, 1..=MAX_BENCH_BATCHES),
+        ("--warmup", args.warmup, 0..=MAX_BENCH_STEPS),
+    ] {
+        if !range.contains(&value) {
+            bail!("{flag} {value} is out of range: must be in [{}, {}]", range.start(), range.end());
+        }
     }
     let scene = load_scene(&args.scene)?;
     if let Some(path) = &args.json {
@@ -295,7 +305,9 @@ fn bench_step(gpu: &GpuArgs, args: &BenchStepArgs) -> Result<()> {
     let plan = MeasurementPlan { step, reference_steps: 0, render_frames };
     let measurement = match measure(&ctx, &scene, args.particles, &plan)? {
         Outcome::Measured(measurement) => measurement,
-        Outcome::Skipped(skipped) => bail!("{} particles were not measured: {}", args.particles, skipped.reason),
+        Outcome::Skipped(skipped) => {
+            bail!("{} were not measured: {}", crate::show::count(args.particles as u64, "particle"), skipped.reason)
+        }
     };
     print!("{}", report::measurement_text(&measurement));
     if let Some(path) = &args.json {
@@ -322,6 +334,10 @@ fn workgroup_sweep(ctx: &mut GpuContext, scene: &Scene, args: &BenchStepArgs) ->
 fn report(gpu: &GpuArgs, args: &ReportArgs) -> Result<()> {
     use crate::report::{run_report, write_report, Mode};
     let mode = if args.full { Mode::Full } else { Mode::Quick };
+    let ids = crate::report::case_ids();
+    if let Some(filter) = args.case.as_deref().filter(|f| !ids.iter().any(|id| id.contains(f))) {
+        bail!("no validation case matches `{filter}`; the cases: {}", ids.join(", "));
+    }
     crate::output::prepare_directory(&args.out, "--out", None, false)?;
     let ctx = GpuContext::headless(&gpu.choice())?;
     println!("validation report ({}) on {}", mode.name(), ctx.describe());
@@ -354,7 +370,8 @@ fn stress(gpu: &GpuArgs, args: &StressArgs) -> Result<()> {
     let selected: Vec<_> =
         cases::all().into_iter().filter(|c| args.case.as_deref().is_none_or(|name| c.name.contains(name))).collect();
     if selected.is_empty() {
-        bail!("no stress case matches `{}`", args.case.as_deref().unwrap_or_default());
+        let names: Vec<&str> = cases::all().iter().map(|c| c.name).collect();
+        bail!("no stress case matches `{}`; the cases: {}", args.case.as_deref().unwrap_or_default(), names.join(", "));
     }
     if let Some(dir) = &args.out {
         crate::output::prepare_directory(dir, "--out", None, false)?;
@@ -462,7 +479,7 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
         scene.name,
         crate::show::count(summary.particles as u64, "particle"),
         args.color.label(),
-        crate::show::number(summary.last_time),
+        crate::show::rounded(summary.last_time, 6),
         args.size,
         args.out.display(),
         ctx.describe(),

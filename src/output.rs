@@ -72,12 +72,12 @@ pub fn prepare_directory(dir: &Path, flag: &str, files: Option<NumberedFiles>, o
     let (Some(first), Some(last)) = (stale.first(), stale.last()) else { return Ok(()) };
     if !overwrite {
         let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let (which, them) =
+            if stale.len() == 1 { (name(first), "it") } else { (format!("{} .. {}", name(first), name(last)), "them") };
         bail!(
-            "{flag} {shown}: already holds {} of an earlier run ({} .. {}); pass --overwrite to replace \
-             them, or choose an empty directory",
+            "{flag} {shown}: already holds {} of an earlier run ({which}); pass --overwrite to replace \
+             {them}, or choose an empty directory",
             crate::show::count(stale.len() as u64, "file"),
-            name(first),
-            name(last)
         );
     }
     for path in &stale {

@@ -9,13 +9,21 @@ use std::time::{Duration, Instant};
 /// `TAMSHY_PROGRESS_SECONDS` sets another interval.
 pub const LOG_INTERVAL: Duration = Duration::from_secs(5);
 
-/// The interval between progress lines off a terminal.
+/// The interval between progress lines off a terminal: `TAMSHY_PROGRESS_SECONDS` when it is a
+/// number of seconds in [0, 1e6] (anything else is said once and the default used).
 fn log_interval() -> Duration {
-    std::env::var("TAMSHY_PROGRESS_SECONDS")
-        .ok()
-        .and_then(|text| text.trim().parse::<f64>().ok())
-        .filter(|seconds| seconds.is_finite() && *seconds >= 0.0)
-        .map_or(LOG_INTERVAL, Duration::from_secs_f64)
+    let Ok(text) = std::env::var("TAMSHY_PROGRESS_SECONDS") else { return LOG_INTERVAL };
+    match text.trim().parse::<f64>() {
+        Ok(seconds) if (0.0..=1e6).contains(&seconds) => Duration::from_secs_f64(seconds),
+        _ => {
+            eprintln!(
+                "tamshy: warning: TAMSHY_PROGRESS_SECONDS = `{text}` is not a number of seconds in [0, 1e6]; \
+                 progress lines come every {} s",
+                LOG_INTERVAL.as_secs()
+            );
+            LOG_INTERVAL
+        }
+    }
 }
 
 pub struct Progress {

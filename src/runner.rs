@@ -61,7 +61,7 @@ impl Duration {
                          {MAX_ROWS} are allowed: raise time.frame_interval in the scene or shorten --time",
                         number(time),
                         number(frame_interval),
-                        rows
+                        number(rows)
                     );
                 }
                 Ok(rows as u64)
@@ -93,6 +93,17 @@ struct Output {
     progress: Progress,
     verbose: bool,
     print_every: u64,
+    /// Rows under a millisecond apart: times in scientific notation, so they do not all read 0.
+    fine_time: bool,
+}
+
+/// A simulated time as the table and the progress line show it.
+fn time_text(time: f64, fine: bool) -> String {
+    if fine {
+        format!("{time:.3e}")
+    } else {
+        format!("{time:.4}")
+    }
 }
 
 impl Output {
@@ -103,8 +114,8 @@ impl Output {
         if self.verbose || index.is_multiple_of(self.print_every) || last {
             self.progress.clear();
             println!(
-                "{:>9.4} {:>10.3e} {:>6} {:>9.4} {:>+10.3e} {:>10.3e} {:>11.4e} {:>8} {:>6}",
-                stats.time,
+                "{:>9} {:>10.3e} {:>6} {:>9.4} {:>+10.3e} {:>10.3e} {:>11.4e} {:>8} {:>6}",
+                time_text(stats.time, self.fine_time),
                 stats.dt,
                 stats.substeps,
                 stats.max_speed,
@@ -125,9 +136,9 @@ impl Output {
         };
         self.progress.update(|| {
             format!(
-                "[{:>5.1}%] t = {:.4} s, {}, {:.1} s wall",
+                "[{:>5.1}%] t = {} s, {}, {:.1} s wall",
                 100.0 * fraction.min(1.0),
-                stats.time,
+                time_text(stats.time, self.fine_time),
                 count(stats.steps, "step"),
                 started.elapsed().as_secs_f64()
             )
@@ -155,13 +166,22 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     let rows_expected = options.duration.rows(scene.time.frame_interval)?;
     let csv = open_outputs(options)?;
     let mut world = World::new(ctx, scene)?;
-    let mut out =
-        Output { csv, progress: Progress::new(), verbose: options.verbose, print_every: (rows_expected / 20).max(1) };
+    let row_interval = match options.duration {
+        Duration::Time(_) => scene.time.frame_interval,
+        Duration::Steps(_) => STEPS_PER_ROW as f64 * scene.time.dt_max,
+    };
+    let mut out = Output {
+        csv,
+        progress: Progress::new(),
+        verbose: options.verbose,
+        print_every: (rows_expected / 20).max(1),
+        fine_time: row_interval < 1e-3,
+    };
     println!(
-        "{}: {}, h = {:.4} m, {} on {}",
+        "{}: {}, h = {} m, {} on {}",
         scene.name,
         count(world.particle_count() as u64, "particle"),
-        scene.smoothing_length(),
+        crate::show::rounded(scene.smoothing_length(), 4),
         describe_solver(scene),
         ctx.describe()
     );
@@ -219,8 +239,8 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     }
     let summary = RunSummary { rows, wall_seconds: started.elapsed().as_secs_f64(), particles: world.particle_count() };
     println!(
-        "done: {:.4} s simulated in {}, {:.2} s wall, {:.3e} particle-steps/s",
-        summary.last().time,
+        "done: {} s simulated in {}, {:.2} s wall, {:.3e} particle-steps/s",
+        time_text(summary.last().time, out.fine_time),
         count(summary.last().steps, "step"),
         summary.wall_seconds,
         summary.throughput()

@@ -1,6 +1,6 @@
 //! How numbers and counts read in messages: a value a user typed comes back as they would write
-//! it (`0.025`, `1e-30`, `1e30`, never thirty zeros), and a count agrees with its noun
-//! (`1 particle`, `2 particles`).
+//! it (`0.025`, `1e-30`, `1e30`, never thirty zeros), a derived value to a few significant digits
+//! in the same style, and a count agrees with its noun (`1 particle`, `2 particles`).
 
 /// `value` as a person writes it: plain decimals between 1e-4 and 1e6, scientific notation
 /// (the shortest that reads back as the same f64) outside, `0` for zero.
@@ -11,6 +11,16 @@ pub fn number(value: f64) -> String {
     } else {
         format!("{value:e}")
     }
+}
+
+/// A derived value (not one the user typed) to `digits` significant digits, then as [`number`]
+/// writes it: `rounded(0.15000000009, 4)` is `0.15`, `rounded(17320.508, 4)` is `17320`.
+pub fn rounded(value: f64, digits: usize) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return number(value);
+    }
+    let text = format!("{value:.*e}", digits.saturating_sub(1));
+    number(text.parse().unwrap_or(value))
 }
 
 /// `count` followed by `noun`, with an `s` unless the count is one: `count(1, "frame")` is
@@ -39,6 +49,16 @@ mod tests {
         assert_eq!(number(1e6), "1e6");
         assert_eq!(number(f64::INFINITY), "inf");
         assert_eq!(number(f64::NAN), "NaN");
+    }
+
+    #[test]
+    fn derived_values_are_rounded_to_their_digits() {
+        assert_eq!(rounded(0.15000000009227357, 4), "0.15");
+        assert_eq!(rounded(17320.508075688773, 4), "17320");
+        assert_eq!(rounded(-0.010000000000000009, 4), "-0.01");
+        assert_eq!(rounded(0.03333333333333333, 4), "0.03333");
+        assert_eq!(rounded(9.99944e-5, 6), "9.99944e-5");
+        assert_eq!(rounded(0.0, 4), "0");
     }
 
     #[test]

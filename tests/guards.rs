@@ -4,19 +4,9 @@
 
 mod common;
 
-use common::gpu;
+use common::{column, gpu};
 use tamshy::scene::SceneText;
 use tamshy::sim::{DtLimit, FaultKind, World};
-
-/// A 0.1 × 0.2 × 0.1 m column in a 0.4 m box, 1 280 particles.
-fn column() -> SceneText {
-    SceneText::new()
-        .set("domain.max", [0.4, 0.25, 0.1])
-        .set("fluid.spacing", 0.0125)
-        .clear_blocks()
-        .add_box([0.0, 0.0, 0.0], [0.1, 0.2, 0.1])
-        .set("viscosity.artificial", 0.05)
-}
 
 #[test]
 fn a_nan_is_caught_with_its_particle_and_the_state_stays_the_last_good_one() {

@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{assert_clean_failure, gpu, stderr, tamshy};
+use common::{assert_clean_failure, column, gpu, stderr, tamshy};
 use std::path::{Path, PathBuf};
 use tamshy::scene::text::entry;
 use tamshy::scene::SceneText;
@@ -18,14 +18,14 @@ fn temp_dir(name: &str) -> PathBuf {
     common::temp_dir(&format!("robustness-{name}"))
 }
 
-/// A 0.1 × 0.2 × 0.1 m column in a 0.4 m box at spacing 0.0125: 1 280 particles.
-fn column() -> SceneText {
-    SceneText::new()
-        .set("domain.max", [0.4, 0.25, 0.1])
-        .set("fluid.spacing", 0.0125)
+/// The column with its domain, and the fluid in it, moved by `offset`.
+fn column_at(offset: [f64; 3]) -> SceneText {
+    let add = |p: [f64; 3]| [p[0] + offset[0], p[1] + offset[1], p[2] + offset[2]];
+    column()
+        .set("domain.min", offset)
+        .set("domain.max", add([0.4, 0.25, 0.1]))
         .clear_blocks()
-        .add_box([0.0, 0.0, 0.0], [0.1, 0.2, 0.1])
-        .set("viscosity.artificial", 0.05)
+        .add_box(offset, add([0.1, 0.2, 0.1]))
 }
 
 /// Writes `text` as `name` in `dir` and returns its path as a string.
@@ -56,11 +56,14 @@ fn a_frame_interval_below_a_step_or_a_million_rows_is_refused() {
     let dir = temp_dir("rows");
     let tiny = write_scene(&dir, "tiny.toml", &column().set("time.frame_interval", 1e-30));
     let output = tamshy(&["run", &tiny, "--time", "0.01"]);
-    assert_clean_failure(&output, &["tiny.toml", "time.frame_interval = 1e-30", "time.dt_min = 1e-7"]);
-    // At dt_min itself frames are allowed, but 1 s of them is ten million rows.
-    let many = write_scene(&dir, "many.toml", &column().set("time.frame_interval", 1e-7));
-    let output = tamshy(&["run", &many, "--time", "1"]);
-    assert_clean_failure(&output, &["10000000 statistics rows", "at most 1000000", "time.frame_interval"]);
+    assert_clean_failure(&output, &["tiny.toml", "time.frame_interval = 1e-30", ">= 1e-5"]);
+    let below_step = column().set("time.frame_interval", 2e-5).set("time.dt_min", 5e-5);
+    let path = write_scene(&dir, "below_step.toml", &below_step);
+    assert_clean_failure(&tamshy(&["run", &path]), &["time.frame_interval = 2e-5", ">= time.dt_min = 5e-5"]);
+    // The shortest frames are allowed, but 100 s of them is ten million rows.
+    let many = write_scene(&dir, "many.toml", &column().set("time.frame_interval", 1e-5));
+    let output = tamshy(&["run", &many, "--time", "100"]);
+    assert_clean_failure(&output, &["1e7 statistics rows", "at most 1000000", "time.frame_interval"]);
     let output = tamshy(&["run", "hydrostatic", "--steps", "100000000000"]);
     assert_clean_failure(&output, &["--steps", "at most 10000000 steps"]);
     assert_clean_failure(&tamshy(&["run", "hydrostatic", "--steps", "0"]), &["--steps must be at least 1"]);
@@ -120,19 +123,8 @@ fn render_stops_on_a_fault_with_the_run_diagnostic() {
 
 #[test]
 fn a_shifted_domain_gives_the_same_physics() {
-    let shifted = |offset: f64| {
-        let o = [offset, offset, offset];
-        let add = |p: [f64; 3]| [p[0] + o[0], p[1] + o[1], p[2] + o[2]];
-        column()
-            .set("domain.min", o)
-            .set("domain.max", add([0.4, 0.25, 0.1]))
-            .clear_blocks()
-            .add_box(o, add([0.1, 0.2, 0.1]))
-            .scene()
-            .unwrap()
-    };
     let run = |offset: f64| {
-        let scene = shifted(offset);
+        let scene = column_at([offset; 3]).scene().unwrap();
         let mut world = World::new(gpu(), &scene).unwrap();
         world.advance_to(0.05);
         (world.statistics(), world.read_particles())
@@ -169,12 +161,7 @@ fn a_shifted_domain_gives_the_same_physics() {
 fn dumps_of_a_far_domain_are_in_file_coordinates() {
     let dir = temp_dir("far-dump");
     let o = 1e7;
-    let scene = column()
-        .set("domain.min", [o, 0.0, 0.0])
-        .set("domain.max", [o + 0.4, 0.25, 0.1])
-        .clear_blocks()
-        .add_box([o, 0.0, 0.0], [o + 0.1, 0.2, 0.1]);
-    let path = write_scene(&dir, "far.toml", &scene);
+    let path = write_scene(&dir, "far.toml", &column_at([o, 0.0, 0.0]));
     let dumps = dir.join("dumps");
     let output = tamshy(&["run", &path, "--steps", "1", "--dump", dumps.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
@@ -380,4 +367,79 @@ fn progress_is_logged_when_stderr_is_not_a_terminal() {
     assert!(output.status.success(), "{}", stderr(&output));
     let lines = stderr(&output).lines().filter(|l| l.starts_with("progress: [")).count();
     assert!(lines >= 3, "a progress line per row: {}", stderr(&output));
+}
+
+// What a second look with bad input found.
+
+#[test]
+fn respaced_scenes_pass_the_same_checks_as_loaded_ones() {
+    let dir = temp_dir("respaced");
+    // A fixed dt at 0.9x the CFL bound at rest of the column's spacing: finer spacings undercut it.
+    let fixed = column().set("time.mode", "fixed").set("time.dt", 0.9 * 0.3 * 0.025 / 20.0);
+    let path = write_scene(&dir, "fixed.toml", &fixed);
+    assert!(tamshy(&["run", &path, "--steps", "1"]).status.success());
+    assert_clean_failure(&tamshy(&["run", &path, "--particles", "20000", "--steps", "1"]), &["time.dt", "CFL bound"]);
+    let slow = write_scene(&dir, "dt_min.toml", &column().set("time.dt_min", 3.6e-4));
+    assert_clean_failure(
+        &tamshy(&["run", &slow, "--particles", "20000", "--steps", "1"]),
+        &["time.dt_min", "first stable step"],
+    );
+}
+
+#[test]
+fn far_coordinates_fields_and_tiny_frames_are_refused() {
+    let dir = temp_dir("far");
+    let path = write_scene(&dir, "far.toml", &column_at([1e15, 0.0, 0.0]));
+    assert_clean_failure(&tamshy(&["run", &path]), &["domain.min", "no longer resolve", "fluid.spacing"]);
+    let point = |center: [f64; 3], radius: f64| {
+        column().add_field(vec![
+            entry("kind", "point"),
+            entry("center", center),
+            entry("strength", 5.0),
+            entry("radius", radius),
+        ])
+    };
+    let path = write_scene(&dir, "point.toml", &point([1e20, 0.1, 0.05], 1e21));
+    assert_clean_failure(&tamshy(&["run", &path]), &["forces.fields[0].center", "domain diagonals"]);
+    let path = write_scene(&dir, "short.toml", &point([2.0, 0.1, 0.05], 0.5));
+    assert_clean_failure(&tamshy(&["run", &path]), &["forces.fields[0].radius", "does not reach the domain"]);
+    let region = column().add_field(vec![
+        entry("kind", "damping"),
+        entry("rate", 1.0),
+        entry("region_min", [5.0, 5.0, 5.0]),
+        entry("region_max", [6.0, 6.0, 6.0]),
+    ]);
+    let path = write_scene(&dir, "region.toml", &region);
+    assert_clean_failure(&tamshy(&["run", &path]), &["region_min", "outside the domain"]);
+    let tiny = column().set("time.frame_interval", 1e-6).set("time.dt_min", 1e-9);
+    let path = write_scene(&dir, "tiny.toml", &tiny);
+    assert_clean_failure(&tamshy(&["run", &path]), &["time.frame_interval = 1e-6", ">= 1e-5"]);
+    let fixed = column().set("time.mode", "fixed").set("time.dt", 1e-4).set("time.dt_min", 1e-3);
+    let path = write_scene(&dir, "fixed.toml", &fixed);
+    assert_clean_failure(&tamshy(&["run", &path]), &["time.dt: time.dt = 0.0001 is out of range", "time.dt_min"]);
+}
+
+#[test]
+fn short_frames_print_their_times_and_options_need_what_they_modify() {
+    let dir = temp_dir("short-frames");
+    let path = write_scene(&dir, "short.toml", &column().set("time.frame_interval", 1e-5));
+    let output = tamshy(&["run", &path, "--time", "3e-5"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(
+        stdout(&output).contains("2.000e-5") && stdout(&output).contains("done: 3.000e-5 s"),
+        "{}",
+        stdout(&output)
+    );
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--every", "2"]), &["--dump"]);
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--format", "bin"]), &["--dump"]);
+    assert_clean_failure(&tamshy(&["view", "--frames", "0"]), &["--frames", "0"]);
+    let output = tamshy(&["render", "hydrostatic", "--camera", "0,89,1"]);
+    assert_clean_failure(&output, &["strictly between -89° and 89°"]);
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_tamshy"))
+        .args(["run", "hydrostatic", "--particles", "300", "--steps", "10"])
+        .env("TAMSHY_PROGRESS_SECONDS", "1e20")
+        .output()
+        .unwrap();
+    assert!(output.status.success() && !stderr(&output).contains("panicked"), "{}", stderr(&output));
+    assert!(stderr(&output).contains("TAMSHY_PROGRESS_SECONDS = `1e20`"), "{}", stderr(&output));
 }

@@ -253,7 +253,7 @@ fn missing_file() {
     let e = Scene::load(&path).unwrap_err();
     let file = path.display().to_string();
     assert_eq!((e.file.as_str(), e.key.as_deref()), (file.as_str(), None));
-    assert!(e.to_string().starts_with(&format!("{file}: cannot read {file}: ")), "{e}");
+    assert!(e.to_string().starts_with(&format!("{file}: cannot read it: ")), "{e}");
 }
 
 // ---- spawn ----------------------------------------------------------------------------------

@@ -20,7 +20,8 @@ struct VirtualDisplay {
 impl Drop for VirtualDisplay {
     fn drop(&mut self) {
         if let Some(server) = &mut self.server {
-            let _ = server.kill();
+            // SIGTERM lets Xvfb remove its lock file (a SIGKILL would leave it behind).
+            let _ = Command::new("kill").arg(server.id().to_string()).status();
             let _ = server.wait();
         }
         // The guard is released after the server has gone (fields drop after this body).
@@ -40,9 +41,18 @@ fn virtual_display() -> VirtualDisplay {
     display
 }
 
+/// Whether display `number` has a live server: its lock file names a process that exists (a lock
+/// left by a killed server does not count, and Xvfb replaces it).
+fn display_in_use(number: u32) -> bool {
+    match std::fs::read_to_string(format!("/tmp/.X{number}-lock")) {
+        Ok(pid) => Path::new(&format!("/proc/{}", pid.trim())).exists() || !Path::new("/proc/self").exists(),
+        Err(_) => false,
+    }
+}
+
 fn start_display() -> VirtualDisplay {
     for number in 91..120 {
-        if Path::new(&format!("/tmp/.X{number}-lock")).exists() {
+        if display_in_use(number) {
             continue;
         }
         let spawned = Command::new("Xvfb")
@@ -156,12 +166,7 @@ fn a_fault_pauses_the_window_with_the_run_diagnostic_and_fails_the_exit() {
     let display = virtual_display();
     let dir = common::temp_dir("window-fault");
     // Gravity at its bound with c0 = 20 m/s: the density cuts drive dt below dt_min at once.
-    let scene = tamshy::scene::SceneText::new()
-        .set("domain.max", [0.4, 0.25, 0.1])
-        .set("fluid.spacing", 0.0125)
-        .clear_blocks()
-        .add_box([0.0, 0.0, 0.0], [0.1, 0.2, 0.1])
-        .set("forces.gravity", [0.0, -1e4, 0.0]);
+    let scene = common::column().set("forces.gravity", [0.0, -1e4, 0.0]);
     let path = dir.join("crushed.toml");
     std::fs::write(&path, scene.to_string()).unwrap();
     let path = path.to_str().unwrap();
@@ -177,7 +182,7 @@ fn a_fault_pauses_the_window_with_the_run_diagnostic_and_fails_the_exit() {
     // The same diagnostic, from the same report; its figures differ, as the window paces its steps
     // to wall time and caps speeds at 0.5 c0.
     let cause = diagnostic.split_once("demanded by").unwrap().1;
-    for part in ["tamshy view: the run stopped: the stable time step", "fell below time.dt_min = 1.000e-7 s", cause] {
+    for part in ["tamshy view: the run stopped: the stable time step", "fell below time.dt_min = 1e-7 s", cause] {
         assert!(stderr.contains(part), "`{part}` missing; run said:\n{diagnostic}\nthe window:\n{stderr}");
     }
     assert!(stderr.contains("tamshy: error: the run stopped"), "the exit error is the diagnostic: {stderr}");

@@ -126,10 +126,10 @@ pub fn choose(measurements: &[StepCost], dt_max: f64) -> Choice {
         .unwrap_or(choices[0])
 }
 
-/// Measures a step of `scene` respaced to about `n` particles on `ctx`.
-pub fn measure(ctx: &GpuContext, scene: &Scene, n: usize) -> Result<StepCost> {
-    let probe = scene.with_particle_count(n)?;
-    let mut world = World::new(ctx, &probe)?;
+/// Measures a step of `scene` as it is on `ctx` (in a World of its own, so the one on display is
+/// not stepped).
+pub fn measure(ctx: &GpuContext, scene: &Scene) -> Result<StepCost> {
+    let mut world = World::new(ctx, scene)?;
     world.step(WARMUP_STEPS);
     world.read_state();
     let started = Instant::now();
@@ -143,7 +143,7 @@ pub fn measure(ctx: &GpuContext, scene: &Scene, n: usize) -> Result<StepCost> {
 /// `scene` respaced to the count this adapter runs best, with the choice.
 pub fn fit_to_adapter(ctx: &GpuContext, scene: &Scene) -> Result<(Scene, Choice)> {
     let start = scene.particle_count().clamp(MIN_PARTICLES, 16 * MIN_PARTICLES);
-    let choice = search(start, scene.time.dt_max, |n| measure(ctx, scene, n))?;
+    let choice = search(start, scene.time.dt_max, |n| measure(ctx, &scene.with_particle_count(n)?))?;
     Ok((scene.with_particle_count(choice.particles)?, choice))
 }
 

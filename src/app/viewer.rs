@@ -68,16 +68,27 @@ impl Simulation {
     /// adapter (said on the terminal).
     fn sized(ctx: &GpuContext, format: wgpu::TextureFormat, scene: Scene, asked: Option<usize>) -> Result<Self> {
         match asked {
-            Some(n) => {
-                let scene = scene.with_particle_count(n)?;
-                let cost = measure(ctx, &scene, n)?.seconds_per_step;
-                Self::new(ctx, format, scene, None, cost)
-            }
-            None => {
-                let (scene, choice) = fit_to_adapter(ctx, &scene)?;
-                Self::new(ctx, format, scene, Some(choice), choice.step_seconds)
-            }
+            Some(n) => Self::measured(ctx, format, scene.with_particle_count(n)?),
+            None => match fit_to_adapter(ctx, &scene) {
+                Ok((scene, choice)) => Self::new(ctx, format, scene, Some(choice), choice.step_seconds),
+                // Some scenes hold only at their own spacing (a dt_min that a finer one would
+                // undercut, say): those run as written.
+                Err(error) => {
+                    println!(
+                        "tamshy view: {} runs at its own {} particles: respacing it for the adapter failed: {error:#}",
+                        scene.name,
+                        scene.particle_count()
+                    );
+                    Self::measured(ctx, format, scene)
+                }
+            },
         }
+    }
+
+    /// `scene` as it is, with its step measured for the pacing.
+    fn measured(ctx: &GpuContext, format: wgpu::TextureFormat, scene: Scene) -> Result<Self> {
+        let cost = measure(ctx, &scene)?.seconds_per_step;
+        Self::new(ctx, format, scene, None, cost)
     }
 
     fn describe(&self) -> String {

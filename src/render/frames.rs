@@ -125,7 +125,11 @@ pub fn render_sequence(
             let written = match index {
                 0 => "no frame was written".to_string(),
                 1 => "frame 0 (t = 0 s) was written before it".to_string(),
-                n => format!("frames 0 to {} (t = 0 to {:.4} s) were written before it", n - 1, times[n - 1]),
+                n => format!(
+                    "frames 0 to {} (t = 0 to {} s) were written before it",
+                    n - 1,
+                    crate::show::rounded(times[n - 1], 6)
+                ),
             };
             bail!("{}\n  {written}", report.stopped());
         }
@@ -194,11 +198,11 @@ impl FromStr for CameraOrbit {
         if !distance.is_finite() || !yaw_degrees.is_finite() {
             return Err(format!("camera yaw and distance must be finite in f32, got `{s}`"));
         }
-        if pitch_degrees.abs() >= 89.0 {
-            return Err(format!("camera pitch must lie within ±89°, got {pitch_degrees}"));
-        }
         if distance <= 0.0 {
-            return Err(format!("camera distance must be > 0 m, got {distance}"));
+            return Err(format!("camera distance must be > 0 m, got `{s}`"));
+        }
+        if pitch_degrees.abs() >= 89.0 {
+            return Err(format!("camera pitch must lie strictly between -89° and 89°, got `{s}`"));
         }
         Ok(Self { yaw_degrees, pitch_degrees, distance })
     }

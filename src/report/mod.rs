@@ -91,6 +91,11 @@ pub struct Report {
 }
 
 /// Runs every case whose id contains `filter` (all when None), calling `progress` after each run.
+/// The validation cases' ids, in report order (what `--case` filters on).
+pub fn case_ids() -> Vec<&'static str> {
+    cases::all().iter().map(|c| c.id()).collect()
+}
+
 pub fn run_report(
     ctx: &GpuContext,
     mode: Mode,

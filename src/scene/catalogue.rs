@@ -61,9 +61,16 @@ pub fn unknown_scene(arg: &str) -> String {
     let typed = arg.trim_end_matches(".toml").to_lowercase();
     let closest = names
         .iter()
-        .map(|name| (strsim::normalized_damerau_levenshtein(&typed, &name.to_lowercase()), name))
-        .max_by(|a, b| a.0.total_cmp(&b.0))
-        .filter(|(similarity, _)| *similarity >= 0.5)
+        .map(|name| {
+            // A validation scene also matches by its own name (`poiseuille`).
+            let lower = name.to_lowercase();
+            let own = lower.rsplit('/').next().unwrap_or(&lower);
+            let similarity = |other: &str| strsim::normalized_damerau_levenshtein(&typed, other);
+            // Ties (`dam_break`, `validation/dam_break`) go to the closer full name.
+            ((similarity(&lower).max(similarity(own)), similarity(&lower)), name)
+        })
+        .max_by(|a, b| a.0 .0.total_cmp(&b.0 .0).then(a.0 .1.total_cmp(&b.0 .1)))
+        .filter(|((similarity, _), _)| *similarity >= 0.5)
         .map(|(_, name)| format!(" Did you mean `{name}`?"))
         .unwrap_or_default();
     format!(
@@ -82,5 +89,6 @@ mod tests {
         assert!(message.contains("Did you mean `dam_break`?"), "{message}");
         assert!(message.contains("hydrostatic") && message.contains("validation/poiseuille"), "{message}");
         assert!(!unknown_scene("zzzzzzzzzzzz").contains("Did you mean"));
+        assert!(unknown_scene("poiseuille").contains("Did you mean `validation/poiseuille`?"));
     }
 }

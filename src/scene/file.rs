@@ -8,7 +8,7 @@
 
 use super::model::*;
 use crate::kernel::KernelKind;
-use crate::show::number;
+use crate::show::{number, rounded};
 use glam::DVec3;
 use serde::Deserialize;
 use std::fmt;
@@ -77,30 +77,27 @@ pub(crate) fn read_text_file(path: &Path, what: &str) -> Result<String, SceneErr
     use std::io::Read;
     let file = path.display().to_string();
     let fail = |message: String| SceneError::new(&file, None, message);
-    let metadata = std::fs::metadata(path).map_err(|e| fail(format!("cannot read {file}: {e}")))?;
+    let metadata = std::fs::metadata(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
     if !metadata.is_file() {
         let kind = if metadata.is_dir() { "a directory" } else { "not a regular file (a device, pipe or socket)" };
-        return Err(fail(format!("cannot read {file} as a {what} file: it is {kind}")));
+        return Err(fail(format!("cannot read it as a {what} file: it is {kind}")));
     }
     let too_large = |size: u64| {
         fail(format!(
-            "{file} is {size} bytes; a {what} file is at most {MAX_TEXT_FILE_BYTES} bytes (1 MiB): is this the right file?"
+            "it is {size} bytes; a {what} file is at most {MAX_TEXT_FILE_BYTES} bytes (1 MiB): is this the right file?"
         ))
     };
     if metadata.len() > MAX_TEXT_FILE_BYTES {
         return Err(too_large(metadata.len()));
     }
     let mut bytes = Vec::new();
-    let opened = std::fs::File::open(path).map_err(|e| fail(format!("cannot read {file}: {e}")))?;
-    opened
-        .take(MAX_TEXT_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| fail(format!("cannot read {file}: {e}")))?;
+    let opened = std::fs::File::open(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
+    opened.take(MAX_TEXT_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(|e| fail(format!("cannot read it: {e}")))?;
     if bytes.len() as u64 > MAX_TEXT_FILE_BYTES {
         return Err(too_large(bytes.len() as u64));
     }
     String::from_utf8(bytes)
-        .map_err(|e| fail(format!("{file} is not a text file: invalid UTF-8 at byte {}", e.utf8_error().valid_up_to())))
+        .map_err(|e| fail(format!("it is not a text file: invalid UTF-8 at byte {}", e.utf8_error().valid_up_to())))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -412,6 +409,12 @@ const MAX_SPEED: f64 = 1e4;
 /// Rest densities from a light gas to beyond the densest metal (kg/m³). Far outside, ρ² in the
 /// pressure force leaves f32's range (a rest density of 1e30 overflowed it on the first step).
 const REST_DENSITY_RANGE: Range = Range::Closed(0.1, 1e5);
+/// Shortest frame (statistics row, rendered frame): the step's f32 clock lands on a frame's time
+/// within 1e-7 s, which is then at most 1 % of the frame.
+pub const MIN_FRAME_INTERVAL: f64 = 1e-5;
+/// How far from the domain a force field may reach, in domain diagonals: beyond it a field is no
+/// part of the scene, and its f32 distances would overflow.
+const MAX_FIELD_REACH: f64 = 1e4;
 /// Most spacings the domain may span on an axis: its f32 positions (relative to the domain's
 /// lower corner) then resolve a thousandth of the spacing, 2^24 / 1000 of them.
 pub const MAX_SPACINGS_PER_AXIS: f64 = 16_777.0;
@@ -529,12 +532,93 @@ impl Checker<'_> {
             origin: DVec3::ZERO,
         };
         self.blocks_inside_domain(&scene)?;
-        self.resolvable_in_f32(&scene)?;
-        self.no_slip_has_viscosity(&scene)?;
-        self.fixed_dt_within_cfl(&scene)?;
-        self.adaptive_dt_above_dt_min(&scene)?;
-        self.frames_hold_a_step(&scene)?;
+        self.coordinates_resolvable_in_f64(&scene)?;
+        self.fields_reach_the_domain(&scene)?;
+        self.steps_and_frames(&scene)?;
         Ok(scene.relative_to_domain())
+    }
+
+    /// The checks that depend on the spacing, run again on a respaced scene: positions that f32
+    /// resolves, a first step no shorter than dt_min (or a fixed dt within the CFL bound), frames
+    /// that hold a step, and no-slip walls with a viscosity to act through.
+    fn steps_and_frames(&self, scene: &Scene) -> Result<(), SceneError> {
+        self.resolvable_in_f32(scene)?;
+        self.no_slip_has_viscosity(scene)?;
+        self.fixed_dt_within_cfl(scene)?;
+        self.adaptive_dt_above_dt_min(scene)?;
+        self.frames_hold_a_step(scene)
+    }
+
+    /// The file's own f64 coordinates must resolve a thousandth of the spacing where it puts the
+    /// domain, or the lattice of a block would already be wrong when read (1e15 + 0.03 is not
+    /// 0.03 away from 1e15).
+    fn coordinates_resolvable_in_f64(&self, scene: &Scene) -> Result<(), SceneError> {
+        let spacing = scene.fluid.spacing;
+        let bound = spacing * 1e-3 / f64::EPSILON;
+        let farthest = scene.domain.min.abs().max(scene.domain.max.abs()).max_element();
+        if farthest > bound {
+            return Err(self.error(
+                "domain.min",
+                format!(
+                    "the domain lies {} m from the file's zero, where f64 coordinates no longer resolve \
+                     1/1000 of fluid.spacing = {} m: keep its coordinates within {} m (fluid.spacing x \
+                     2^52 / 1000), e.g. by moving the scene's zero to the domain",
+                    rounded(farthest, 4),
+                    number(spacing),
+                    rounded(bound, 3)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A force field that acts on no part of the domain would be accepted and ignored; one far
+    /// beyond it ([`MAX_FIELD_REACH`] diagonals) would overflow f32 distances. Both are refused.
+    fn fields_reach_the_domain(&self, scene: &Scene) -> Result<(), SceneError> {
+        let (dmin, dmax) = (scene.domain.min, scene.domain.max);
+        let reach = MAX_FIELD_REACH * (dmax - dmin).length();
+        for (i, field) in scene.forces.fields.iter().enumerate() {
+            let key = |name: &str| format!("forces.fields[{i}].{name}");
+            let outside = |min: DVec3, max: DVec3| (min.max(dmin) - max.min(dmax)).max_element() > 0.0;
+            match *field {
+                ForceField::Uniform { region: Some((min, max)), .. }
+                | ForceField::Damping { region: Some((min, max)), .. }
+                    if outside(min, max) =>
+                {
+                    return Err(self.error(
+                        &key("region_min"),
+                        "the region lies entirely outside the domain, so the field would act on no particle: \
+                         move it into the domain or remove the field",
+                    ));
+                }
+                ForceField::Point { center, radius, .. } => {
+                    let gap = center.clamp(dmin, dmax).distance(center);
+                    if gap > reach || radius > reach {
+                        return Err(self.error(
+                            &key(if gap > reach { "center" } else { "radius" }),
+                            format!(
+                                "a point field must lie within {MAX_FIELD_REACH} domain diagonals ({} m) of the \
+                                 domain, in its centre and its radius",
+                                rounded(reach, 4)
+                            ),
+                        ));
+                    }
+                    if gap >= radius {
+                        return Err(self.error(
+                            &key("radius"),
+                            format!(
+                                "the field's radius {} m does not reach the domain ({} m from its centre), so \
+                                 it would act on no particle",
+                                number(radius),
+                                rounded(gap, 4)
+                            ),
+                        ));
+                    }
+                }
+                _ => {}
+            }
+        }
+        Ok(())
     }
 
     fn domain(&self, raw: &RawDomain) -> Result<Domain, SceneError> {
@@ -731,8 +815,9 @@ impl Checker<'_> {
                 let reason = "kind = \"point\"";
                 self.forbid(&key("rate"), &raw.rate, reason, "kind = \"damping\"")?;
                 self.forbid(&key("acceleration"), &raw.acceleration, reason, "kind = \"uniform\"")?;
-                self.forbid(&key("region_min"), &raw.region_min, reason, "kind = \"uniform\"")?;
-                self.forbid(&key("region_max"), &raw.region_max, reason, "kind = \"uniform\"")?;
+                let regions = "kind = \"uniform\" or \"damping\"";
+                self.forbid(&key("region_min"), &raw.region_min, reason, regions)?;
+                self.forbid(&key("region_max"), &raw.region_max, reason, regions)?;
                 let center = self.require(&key("center"), raw.center, reason)?;
                 let strength = self.require(&key("strength"), raw.strength, reason)?;
                 let radius = self.require(&key("radius"), raw.radius, reason)?;
@@ -796,13 +881,11 @@ impl Checker<'_> {
             StepMode::Adaptive => self.optional("time.dt_max", raw.dt_max, 2e-3, Range::Positive, "s")?,
         };
         if dt_max < dt_min {
+            // In fixed mode dt_max is the fixed step itself.
+            let key = if matches!(mode, StepMode::Fixed { .. }) { "time.dt" } else { "time.dt_max" };
             return Err(self.error(
-                "time.dt_max",
-                format!(
-                    "time.dt_max = {} is out of range: must be >= time.dt_min = {} (s)",
-                    number(dt_max),
-                    number(dt_min)
-                ),
+                key,
+                format!("{key} = {} is out of range: must be >= time.dt_min = {} (s)", number(dt_max), number(dt_min)),
             ));
         }
         Ok(TimeControl {
@@ -854,7 +937,7 @@ impl Checker<'_> {
         if cfl_step < dt_min {
             let (key, cause) = if speed > c0 {
                 let block = scene.fluid.blocks.iter().position(|b| b.velocity.length() == speed).unwrap_or(0);
-                (format!("fluid.blocks[{block}].velocity"), format!("the initial speed {} m/s", number(speed)))
+                (format!("fluid.blocks[{block}].velocity"), format!("the initial speed {} m/s", rounded(speed, 4)))
             } else {
                 let key = match scene.solver.method {
                     SolverMethod::Sesph { .. } => "solver.stiffness",
@@ -893,6 +976,17 @@ impl Checker<'_> {
     /// every step to the frame and silently change the time stepping: refuse it.
     fn frames_hold_a_step(&self, scene: &Scene) -> Result<(), SceneError> {
         let interval = scene.time.frame_interval;
+        if interval < MIN_FRAME_INTERVAL {
+            return Err(self.error(
+                "time.frame_interval",
+                format!(
+                    "time.frame_interval = {} s is out of range: must be >= {} s, as frames land on their \
+                     times within 1e-7 s (the tolerance of the step's f32 clock)",
+                    number(interval),
+                    number(MIN_FRAME_INTERVAL)
+                ),
+            ));
+        }
         let (smallest, key) = match scene.time.mode {
             StepMode::Fixed { dt } => (dt, "time.dt"),
             StepMode::Adaptive => (scene.time.dt_min, "time.dt_min"),
@@ -956,7 +1050,7 @@ impl Checker<'_> {
             let (bmin, bmax) = block.shape.bounding_box();
             for axis in 0..3 {
                 let name = ["x", "y", "z"][axis];
-                let range = format!("the domain's {name} range is [{}, {}]", dmin[axis], dmax[axis]);
+                let range = format!("the domain's {name} range is [{}, {}]", number(dmin[axis]), number(dmax[axis]));
                 let face = if bmin[axis] < dmin[axis] - tolerance {
                     Some(("min", bmin[axis]))
                 } else if bmax[axis] > dmax[axis] + tolerance {
@@ -969,8 +1063,9 @@ impl Checker<'_> {
                         &format!("fluid.blocks[{i}]"),
                         format!(
                             "the {} leaves the domain through its {name}-{side} face: it reaches \
-                             {name} = {value} but {range}",
-                            block.shape.describe()
+                             {name} = {} but {range}",
+                            block.shape.describe(),
+                            rounded(value, 6)
                         ),
                     ));
                 }
@@ -978,6 +1073,12 @@ impl Checker<'_> {
         }
         Ok(())
     }
+}
+
+/// The spacing-dependent checks of [`Checker::steps_and_frames`] for a scene built in code (a
+/// respaced one); `file` names it in errors.
+pub(crate) fn check_steps_and_frames(scene: &Scene, file: &str) -> Result<(), SceneError> {
+    Checker { file }.steps_and_frames(scene)
 }
 
 /// The fastest initial block speed (m/s).

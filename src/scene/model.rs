@@ -211,8 +211,8 @@ impl SolverMethod {
     /// One line for logs, e.g. "WCSPH c0 = 35 m/s".
     pub fn describe(&self) -> String {
         match *self {
-            SolverMethod::Sesph { stiffness } => format!("SESPH k = {stiffness}"),
-            SolverMethod::Wcsph { sound_speed } => format!("WCSPH c0 = {sound_speed} m/s"),
+            SolverMethod::Sesph { stiffness } => format!("SESPH k = {}", crate::show::number(stiffness)),
+            SolverMethod::Wcsph { sound_speed } => format!("WCSPH c0 = {} m/s", crate::show::number(sound_speed)),
         }
     }
 }

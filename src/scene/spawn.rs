@@ -211,18 +211,20 @@ impl Scene {
         let scene = self.with_spacing(spacing);
         scene.check_spawn(&self.name)?;
         scene.check_support_fits_domain(n)?;
+        super::file::check_steps_and_frames(&scene, &self.name)?;
         Ok(scene)
     }
 
     /// A respaced scene whose support radius h is as large as the domain's smallest side has no
     /// interior: every particle would see the walls and the whole fluid at once. The message
-    /// names the smallest count that gives h below half that side.
+    /// names about the smallest count that gives h below that side.
     fn check_support_fits_domain(&self, asked: usize) -> Result<(), SceneError> {
         let (h, side) = (self.smoothing_length(), self.domain.size().min_element());
         if h < side {
             return Ok(());
         }
-        let fitting = self.with_spacing(0.5 * side / self.solver.support).particle_count();
+        // The count at which h just fits (a little under the side).
+        let fitting = self.with_spacing(0.99 * side / self.solver.support).particle_count();
         Err(SceneError::new(
             &self.name,
             None,
@@ -230,9 +232,9 @@ impl Scene {
                 "{} would make the spacing {} m and the support radius h = {} m, not below the domain's \
                  smallest side of {} m: ask for at least about {fitting} particles",
                 crate::show::count(asked as u64, "particle"),
-                crate::show::number(self.fluid.spacing),
-                crate::show::number(h),
-                crate::show::number(side)
+                crate::show::rounded(self.fluid.spacing, 4),
+                crate::show::rounded(h, 4),
+                crate::show::rounded(side, 4)
             ),
         ))
     }

@@ -3,6 +3,7 @@
 //! particle it happened to.
 
 use super::params::{StepState, NO_FAULT};
+use crate::show::rounded;
 use std::fmt;
 
 /// What limited the time step (`StepState::dt_limit`, the LIMIT_* codes of common.wgsl).
@@ -129,6 +130,8 @@ pub struct FaultReport {
     pub fault: Fault,
     /// The scene's c0, for the advice when cuts could not keep the fluid weakly compressible.
     pub sound_speed: f64,
+    /// Whether the scene steps with a fixed dt (the advice then names time.dt).
+    pub fixed_step: bool,
     /// Simulated time at the start of the faulty step (the state the run stopped in).
     pub time: f64,
     /// dt_min and the last stability bound, for a time-step fault.
@@ -143,26 +146,26 @@ impl fmt::Display for FaultReport {
         match kind {
             FaultKind::DtBelowMin(limit) => write!(
                 f,
-                "the stable time step {:.3e} s fell below time.dt_min = {:.3e} s at step {step} (t = {:.6} s), \
-                 demanded by {}",
-                self.dt_bound,
-                self.dt_min,
-                self.time,
+                "the stable time step {} s fell below time.dt_min = {} s at step {step} (t = {} s), demanded by {}",
+                rounded(self.dt_bound, 6),
+                rounded(self.dt_min, 6),
+                rounded(self.time, 7),
                 limit.describe()
             )?,
-            _ => write!(f, "non-finite {} at step {step} (t = {:.6} s)", self.fault.quantity(), self.time)?,
+            _ => write!(f, "non-finite {} at step {step} (t = {} s)", self.fault.quantity(), rounded(self.time, 7))?,
         }
         if let FaultKind::DtBelowMin(limit @ (DtLimit::DensityCut | DtLimit::SpeedCut)) = kind {
             let outran = match limit {
                 DtLimit::DensityCut => "the density error outran limits.max_density_error",
                 _ => "the flow outran limits.max_mach c0",
             };
+            let step = if self.fixed_step { "time.dt" } else { "time.cfl / time.dt_max" };
             write!(
                 f,
                 "\n  {outran} however short the step: the sound speed c0 = {} m/s is too soft for this flow. \
                  Raise solver.sound_speed (or solver.stiffness = c0^2) to about 10x the fastest speed, \
-                 or lower time.cfl / time.dt_max",
-                crate::show::number(self.sound_speed)
+                 or lower {step}",
+                rounded(self.sound_speed, 6)
             )?;
         }
         if let Some(p) = &self.particle {

@@ -100,7 +100,7 @@ kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,dt_l
 
     pub fn csv_row(&self) -> String {
         format!(
-            "{:.6},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{},{},{}",
+            "{:.9},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{},{},{}",
             self.time,
             self.dt,
             self.substeps,

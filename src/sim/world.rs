@@ -399,6 +399,7 @@ impl World {
         FaultReport {
             fault,
             sound_speed: self.scene.sound_speed(),
+            fixed_step: matches!(self.scene.time.mode, crate::scene::StepMode::Fixed { .. }),
             time: state.time(),
             dt_min: self.params.dt_min as f64,
             dt_bound: state.last_dt_bound as f64,

@@ -4,7 +4,7 @@
 
 use std::sync::OnceLock;
 use tamshy::gpu::{AdapterChoice, GpuContext};
-use tamshy::scene::Scene;
+use tamshy::scene::{Scene, SceneText};
 
 /// One device for all tests of a binary: device creation on lavapipe costs ~100 ms.
 pub fn gpu() -> &'static GpuContext {
@@ -57,4 +57,15 @@ pub fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = fresh_path(name);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// A 0.1 × 0.2 × 0.1 m column in a 0.4 × 0.25 × 0.1 m box at spacing 0.0125 (1 280 particles),
+/// WCSPH at c0 = 20 m/s with artificial viscosity 0.05: small enough for any test that steps.
+pub fn column() -> SceneText {
+    SceneText::new()
+        .set("domain.max", [0.4, 0.25, 0.1])
+        .set("fluid.spacing", 0.0125)
+        .clear_blocks()
+        .add_box([0.0, 0.0, 0.0], [0.1, 0.2, 0.1])
+        .set("viscosity.artificial", 0.05)
 }
