@@ -187,3 +187,19 @@ fn a_fault_pauses_the_window_with_the_run_diagnostic_and_fails_the_exit() {
     }
     assert!(stderr.contains("tamshy: error: the run stopped"), "the exit error is the diagnostic: {stderr}");
 }
+
+#[test]
+fn a_scene_that_holds_only_at_its_own_spacing_runs_at_its_own_count() {
+    let display = virtual_display();
+    let dir = common::temp_dir("window-own-count");
+    // 128 particles at spacing 0.025 with dt_min just under their CFL bound, 0.3 * 0.05 / 20 s:
+    // the finer spacing of any count the window would pick undercuts dt_min, and is refused.
+    let scene = common::column().set("fluid.spacing", 0.025).set("time.dt_min", 7e-4);
+    let path = dir.join("coarse.toml");
+    std::fs::write(&path, scene.to_string()).unwrap();
+    let output = tamshy(&["view", path.to_str().unwrap(), "--size", "160x120", "--frames", "3"], Some(&display.name));
+    let (stdout, stderr) = (String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
+    assert!(output.status.success(), "tamshy view failed: {stderr}");
+    assert!(stdout.contains("runs at its own 128 particles") && stdout.contains("time.dt_min"), "{stdout}");
+    assert!(stdout.contains("tamshy view: 128 particles of"), "{stdout}");
+}
