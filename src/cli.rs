@@ -401,12 +401,9 @@ fn stress(gpu: &GpuArgs, args: &StressArgs) -> Result<()> {
 }
 
 fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
-    // The window respaces every scene it opens itself (to --particles, or for the adapter); the
-    // count is checked here, before a window opens.
-    let scene = load_scene(&args.scene.scene)?;
-    if let Some(n) = args.scene.particles {
-        scene.with_particle_count(n)?;
-    }
+    // Respaced to --particles here, so a bad count is refused before a window opens; the window
+    // respaces the scenes it opens later itself.
+    let scene = args.scene.load()?;
     let script = args.stir.as_deref().map(StirScript::load).transpose()?;
     let options = ViewOptions {
         adapter: gpu.choice(),

@@ -9,9 +9,9 @@ mod viewer;
 use crate::gpu::context::{list_adapters, windowed_instance};
 use crate::gpu::AdapterChoice;
 use crate::interaction::StirScript;
-use crate::render::ColourMode;
+use crate::render::{check_frame_size, ColourMode, FrameSize};
 use crate::scene::Scene;
-use anyhow::{anyhow, bail, Result};
+use anyhow::{anyhow, Result};
 use controls::action_for_key;
 use glam::Vec2;
 use std::path::PathBuf;
@@ -31,8 +31,9 @@ pub struct ViewOptions {
     pub size: (u32, u32),
     pub colour: ColourMode,
     pub max_substeps: u32,
-    /// The particle count asked for (`--particles`); without one, every scene opened is
-    /// respaced to the count that suits the adapter (see `sizing`).
+    /// The particle count asked for (`--particles`; the first scene arrives respaced to it, the
+    /// scenes opened later are respaced here); without one, every scene opened is respaced to the
+    /// count that suits the adapter (see `sizing`).
     pub particles: Option<usize>,
     /// Scenes the number keys open, in order.
     pub catalogue: Vec<PathBuf>,
@@ -71,12 +72,9 @@ fn check_window_sizes(options: &ViewOptions) -> Result<()> {
         return Ok(());
     };
     let largest = adapter.limits().max_texture_dimension_2d;
-    let sizes = [("--size", Some(options.size)), ("--resize", options.resize)];
-    for (flag, size) in sizes {
+    for (flag, size) in [("--size", Some(options.size)), ("--resize", options.resize)] {
         if let Some((width, height)) = size {
-            if width > largest || height > largest {
-                bail!("{flag} {width}x{height} exceeds the adapter's largest texture, {largest}x{largest}");
-            }
+            check_frame_size(largest, flag, FrameSize { width, height })?;
         }
     }
     Ok(())

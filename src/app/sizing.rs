@@ -87,6 +87,8 @@ fn predict(measurements: &[StepCost], n: usize, dt_max: f64) -> (f64, f64) {
         }
         _ => reference.seconds_per_step / reference.particles as f64,
     };
+    // Extrapolated down to few particles, the line may reach zero; a step never costs less than
+    // a twentieth of a measured one (its fixed overhead).
     let cost = (reference.seconds_per_step + per_particle * (n as f64 - reference.particles as f64))
         .max(reference.seconds_per_step * 0.05);
     let dt = (reference.dt * (reference.particles as f64 / n as f64).cbrt()).min(dt_max);
@@ -115,15 +117,8 @@ pub fn choose(measurements: &[StepCost], dt_max: f64) -> Choice {
     if let Some(largest) = choices.iter().filter(fluent).rfind(|c| c.speed >= 1.0) {
         return *largest;
     }
-    // No count runs in real time: the fastest, the larger count on a tie.
-    choices
-        .iter()
-        .filter(fluent)
-        .fold(None, |best: Option<Choice>, c| match best {
-            Some(b) if b.speed > c.speed => Some(b),
-            _ => Some(*c),
-        })
-        .unwrap_or(choices[0])
+    // No count runs in real time: the fastest (`max_by` keeps the last, larger count on a tie).
+    choices.iter().filter(fluent).max_by(|a, b| a.speed.total_cmp(&b.speed)).copied().unwrap_or(choices[0])
 }
 
 /// Measures a step of `scene` as it is on `ctx` (in a World of its own, so the one on display is

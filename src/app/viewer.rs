@@ -172,7 +172,11 @@ impl Viewer {
         };
         surface.configure(&ctx.device, &config);
         let depth = DepthTarget::new(&ctx.device, config.width, config.height);
-        let sim = Simulation::sized(&ctx, format, scene, options.particles)?;
+        // A scene at the asked count arrives respaced already; otherwise the adapter picks it.
+        let sim = match options.particles {
+            Some(_) => Simulation::measured(&ctx, format, scene)?,
+            None => Simulation::sized(&ctx, format, scene, None)?,
+        };
         let camera = sim.camera();
         println!("tamshy view: {} on {}", sim.describe(), ctx.describe());
         println!("press H for the controls");

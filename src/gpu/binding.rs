@@ -99,12 +99,7 @@ impl Reflection {
     pub fn bindings_used_by(&self, entries: &[&str]) -> Result<Vec<ShaderBinding>, BindingError> {
         let mut used: Vec<ShaderBinding> = Vec::new();
         for &entry in entries {
-            let index = self
-                .module
-                .entry_points
-                .iter()
-                .position(|e| e.name == entry)
-                .ok_or_else(|| BindingError(format!("no entry point `{entry}`")))?;
+            let index = self.entry_point_index(entry)?;
             let stage = match self.module.entry_points[index].stage {
                 naga::ShaderStage::Vertex => wgpu::ShaderStages::VERTEX,
                 naga::ShaderStage::Fragment => wgpu::ShaderStages::FRAGMENT,
@@ -124,6 +119,15 @@ impl Reflection {
         }
         used.sort_by_key(|b| b.binding);
         Ok(used)
+    }
+
+    /// Index of the entry point named `entry` in the module (and in its validation info).
+    fn entry_point_index(&self, entry: &str) -> Result<usize, BindingError> {
+        self.module
+            .entry_points
+            .iter()
+            .position(|e| e.name == entry)
+            .ok_or_else(|| BindingError(format!("no entry point `{entry}`")))
     }
 
     fn buffer_binding(&self, global: &naga::GlobalVariable) -> Result<Option<ShaderBinding>, BindingError> {
@@ -158,12 +162,7 @@ impl Reflection {
     /// value of the pipeline constant it is declared with, `constant` (e.g. WORKGROUP_SIZE = 256).
     /// Only one-dimensional workgroups are used.
     pub fn workgroup_size(&self, entry: &str, constant: (&str, u32)) -> Result<u32, BindingError> {
-        let point = self
-            .module
-            .entry_points
-            .iter()
-            .find(|e| e.name == entry)
-            .ok_or_else(|| BindingError(format!("no entry point `{entry}`")))?;
+        let point = &self.module.entry_points[self.entry_point_index(entry)?];
         let overridden = point.workgroup_size_overrides.as_ref().and_then(|sizes| sizes[0]);
         let Some(expression) = overridden else {
             if point.workgroup_size[1..] != [1, 1] {

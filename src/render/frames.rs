@@ -258,9 +258,9 @@ pub struct RenderSummary {
     pub timing: SequenceTiming,
 }
 
-/// Refuses a frame size over the adapter's largest texture, naming both.
-pub fn check_frame_size(ctx: &GpuContext, flag: &str, size: FrameSize) -> Result<()> {
-    let largest = ctx.limits.max_texture_dimension_2d;
+/// Refuses a frame size (given with `flag`) over `largest`, the adapter's largest texture edge
+/// (`max_texture_dimension_2d`), naming both.
+pub fn check_frame_size(largest: u32, flag: &str, size: FrameSize) -> Result<()> {
     if size.width > largest || size.height > largest {
         bail!("{flag} {size} exceeds the adapter's largest texture, {largest}x{largest}");
     }
@@ -276,7 +276,7 @@ pub fn render_to_directory(
 ) -> Result<RenderSummary> {
     let times = frame_times(options.end_time, options.fps)?;
     let FrameSize { width, height } = options.size;
-    check_frame_size(ctx, "--size", options.size)?;
+    check_frame_size(ctx.limits.max_texture_dimension_2d, "--size", options.size)?;
     prepare_directory(&options.out, "--out", Some(FRAME_FILES), options.overwrite)?;
     let started = Instant::now();
     let mut world = World::new(ctx, scene)?;

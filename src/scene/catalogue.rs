@@ -10,15 +10,20 @@ pub fn catalogue() -> Vec<PathBuf> {
     let Some(directory) = scene_directories().find(|dir| dir.is_dir()) else {
         return vec![];
     };
-    let mut scenes: Vec<PathBuf> = std::fs::read_dir(directory)
+    let mut scenes = scene_files(&directory);
+    scenes.sort();
+    scenes
+}
+
+/// The `.toml` files directly in `dir` (none if it cannot be read).
+fn scene_files(dir: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(dir)
         .into_iter()
         .flatten()
         .flatten()
         .map(|entry| entry.path())
         .filter(|path| path.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    scenes.sort();
-    scenes
+        .collect()
 }
 
 /// A scene argument is a path if one exists there, else a name under assets/scenes (with or
@@ -40,16 +45,11 @@ fn scene_directories() -> impl Iterator<Item = PathBuf> {
 /// Every shipped scene's name as `resolve` takes it (`dam_break`, `validation/poiseuille`), sorted.
 pub fn shipped_names() -> Vec<String> {
     let Some(root) = scene_directories().find(|dir| dir.is_dir()) else { return vec![] };
-    let mut names = Vec::new();
-    for dir in [root.clone(), root.join("validation")] {
-        for path in std::fs::read_dir(&dir).into_iter().flatten().flatten().map(|entry| entry.path()) {
-            if path.extension().is_some_and(|e| e == "toml") {
-                if let Ok(relative) = path.with_extension("").strip_prefix(&root) {
-                    names.push(relative.to_string_lossy().replace('\\', "/"));
-                }
-            }
-        }
-    }
+    let mut names: Vec<String> = [root.clone(), root.join("validation")]
+        .iter()
+        .flat_map(|dir| scene_files(dir))
+        .filter_map(|path| Some(path.with_extension("").strip_prefix(&root).ok()?.to_string_lossy().replace('\\', "/")))
+        .collect();
     names.sort();
     names
 }
