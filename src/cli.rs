@@ -404,6 +404,9 @@ fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
     // Respaced to --particles here, so a bad count is refused before a window opens; the window
     // respaces the scenes it opens later itself.
     let scene = args.scene.load()?;
+    if let Some(path) = &args.screenshot {
+        crate::output::check_file(path, "--screenshot")?;
+    }
     let script = args.stir.as_deref().map(StirScript::load).transpose()?;
     let options = ViewOptions {
         adapter: gpu.choice(),

@@ -301,6 +301,9 @@ fn output_paths_are_checked_before_any_work() {
     );
     assert_clean_failure(&tamshy(&["run", "hydrostatic", "--dump", file]), &["--dump", "not a directory"]);
     assert_clean_failure(&tamshy(&["run", "hydrostatic", "--stats", json]), &["--stats", "is a directory"]);
+    let shot = dir.join("missing/shot.png");
+    let output = tamshy(&["view", "--frames", "2", "--screenshot", shot.to_str().unwrap()]);
+    assert_clean_failure(&output, &["--screenshot", "does not exist"]);
     assert!(started.elapsed().as_secs_f64() < 30.0, "refused before the work: {:?}", started.elapsed());
 }
 
