@@ -14,14 +14,16 @@ use tamshy::sim::World;
 // The bounds assets/scenes/hydrostatic.toml's header states (measured on lavapipe in brackets).
 /// From this time on (s) the tank counts as settled.
 const SETTLED_FROM: f64 = 1.0;
-/// Largest max speed of any frame from `SETTLED_FROM` on (m/s) [0.025].
+/// Largest max speed of any frame from `SETTLED_FROM` on (m/s) [0.029].
 const MAX_SPEED: f64 = 0.05;
-/// Largest kinetic energy of any frame from `SETTLED_FROM` on (J) [3.4e-4].
+/// Largest kinetic energy of any frame from `SETTLED_FROM` on (J) [3.3e-5].
 const MAX_KINETIC_ENERGY: f64 = 2e-3;
-/// Relative L2 error of the interior pressure at `end_time` [0.062].
+/// Relative L2 error of the interior pressure at `end_time` [0.018].
 const INTERIOR_PRESSURE_L2: f64 = 0.10;
-/// Relative error of the lowest interior layer's mean pressure at `end_time` [-0.022].
+/// Relative error of the lowest interior layer's mean pressure at `end_time` [-0.007].
 const BOTTOM_LAYER_PRESSURE: f64 = 0.05;
+/// Relative error of the mean pressure of the layer touching the floor at `end_time` [-0.005].
+const FLOOR_LAYER_PRESSURE: f64 = 0.05;
 
 /// The free surface H: the top of the tank's one block of water, spawned at rest up to it.
 fn surface(scene: &Scene) -> f64 {
@@ -89,7 +91,8 @@ fn the_hydrostatic_tank_settles_and_its_pressure_is_hydrostatic_away_from_the_wa
     };
     let bottom: Vec<usize> = interior.iter().copied().filter(|&i| y(i) < h + s).collect();
     let bottom_error = layer(&bottom);
-    // The layer touching the floor, away from the side walls: the wall model's known bias.
+    // The layer touching the floor, away from the side walls: what a pressure gauge on the floor
+    // would read.
     let floor: Vec<usize> = all
         .iter()
         .copied()
@@ -99,7 +102,7 @@ fn the_hydrostatic_tank_settles_and_its_pressure_is_hydrostatic_away_from_the_wa
     eprintln!(
         "{} particles, {frames} frames in {seconds:.1} s wall-clock: from t = {SETTLED_FROM} s max speed {speed:.4} m/s, \
          kinetic energy {kinetic:.2e} J; at t = {}: interior pressure L2 {:.1} % over {} particles, lowest \
-         interior layer {:+.1} % over {}, the layer on the floor {:+.0} % over {}",
+         interior layer {:+.1} % over {}, the layer on the floor {:+.1} % over {}",
         snapshot.position.len(),
         scene.end_time,
         100.0 * interior_l2,
@@ -120,6 +123,9 @@ fn the_hydrostatic_tank_settles_and_its_pressure_is_hydrostatic_away_from_the_wa
     }
     if interior_l2 >= INTERIOR_PRESSURE_L2 {
         misses.push(format!("interior pressure L2 error {interior_l2:.3} (bound {INTERIOR_PRESSURE_L2})"));
+    }
+    if floor_error.abs() >= FLOOR_LAYER_PRESSURE {
+        misses.push(format!("the floor layer's pressure off by {floor_error:+.3} (bound {FLOOR_LAYER_PRESSURE})"));
     }
     if bottom_error.abs() >= BOTTOM_LAYER_PRESSURE {
         misses.push(format!(

@@ -1,17 +1,23 @@
-// The box-walls boundary model (src/boundary/box_walls.rs): the walls as a continuation of the
-// fluid lattice. The fluid missing beyond each wall plane within h is restored from a per-scene
-// table, `box_walls_table`: 256 samples over q = d/h in [0, 1] of [Phi, h Gamma, h^2 Lambda, 0]. A
-// periodic axis has no walls.
-//   missing: 1 - prod_axes (1 - Phi_axis)                (box_walls_density = rho0 * this)
-//   push:    Gamma_axis n scaled by the other axes' (1 - Phi)
-//                                                        (1/m, into the box; box_walls_pressure_acceleration
-//                                                        = p rho0/rho^2 * this)
+// The box-walls boundary model (src/boundary/box_walls.rs): the walls as mirrored fluid continuing
+// the lattice. The fluid missing beyond each wall plane within h comes from a per-scene table,
+// `box_walls_table`: 256 samples over q = d/h in [0, 1] of [Phi, h Gamma, h^2 Lambda, Pi] and
+// [Sigma, 0, 0, 0] (the virtual lattice's sums of V W, V |grad W|, beta V L, and the normal and
+// lateral moments of the hydrostatic extrapolation). A periodic axis has no walls. Per point:
+//   missing: 1 - prod_axes (1 - Phi_axis)        (box_walls_coverage; density rho = S / (1 - this))
+//   push:    Gamma_axis n, lift: Pi_axis, shear: Sigma_axis, each scaled by the other axes' (1 - Phi)
+//            (box_walls_pressure_acceleration = (p + p_wall)/rho push - g_axis lift along the axis
+//            - (g - g_axis) shear across it)
 //   drag:    sum_axes Lambda_axis scaled by the other axes' (1 - Phi)
-//                                                        (1/m^2; no-slip: box_walls_drag.wgsl)
-// Hooks here: density (the density pass) and pressure acceleration (the forces pass).
+//                                                (1/m^2; no-slip: box_walls_drag.wgsl)
+// Hooks here: coverage (the density pass) and pressure acceleration (the forces pass).
 // in:  params, box_walls_table
 
-@group(0) @binding(auto) var<storage, read> box_walls_table: array<vec4<f32>>;
+struct BoxWallSample {
+    terms: vec4<f32>,
+    hydrostatic: vec4<f32>,
+}
+
+@group(0) @binding(auto) var<storage, read> box_walls_table: array<BoxWallSample>;
 
 const BOX_WALLS_TABLE_LAST: u32 = 255u;
 
@@ -19,50 +25,68 @@ struct BoxWallTerms {
     missing: f32,
     push: vec3<f32>,
     drag: f32,
+    lift: vec3<f32>,
+    shear: vec3<f32>,
 }
 
-fn box_walls_sample(d: f32) -> vec4<f32> {
+fn box_walls_sample(d: f32) -> BoxWallSample {
     let q = d * params.inv_h;
     if (q >= 1.0) {
-        return vec4<f32>(0.0);
+        return BoxWallSample(vec4<f32>(0.0), vec4<f32>(0.0));
     }
     let t = max(q, 0.0) * f32(BOX_WALLS_TABLE_LAST);
     let k = min(u32(t), BOX_WALLS_TABLE_LAST - 1u);
-    return mix(box_walls_table[k], box_walls_table[k + 1u], t - f32(k));
+    let a = box_walls_table[k];
+    let b = box_walls_table[k + 1u];
+    let f = t - f32(k);
+    return BoxWallSample(mix(a.terms, b.terms, f), mix(a.hydrostatic, b.hydrostatic, f));
 }
 
-// Per axis, from its two walls: the fraction missing, the push (1/m, into the box) and the drag
-// weight (1/m^2).
-fn box_walls_axis_terms(x: vec3<f32>, axis: i32) -> vec3<f32> {
+// Per axis, from its two walls: the fraction missing, the push (1/m, into the box), the drag
+// weight (1/m^2) and the lift (dimensionless).
+fn box_walls_axis_terms(x: vec3<f32>, axis: i32) -> BoxWallSample {
     if (params.inv_period[axis] > 0.0) {
-        return vec3<f32>(0.0);
+        return BoxWallSample(vec4<f32>(0.0), vec4<f32>(0.0));
     }
     let low = box_walls_sample(x[axis] - params.domain_min[axis]);
     let high = box_walls_sample(params.domain_max[axis] - x[axis]);
     let inv_h = params.inv_h;
-    return vec3<f32>(low.x + high.x, (low.y - high.y) * inv_h, (low.z + high.z) * inv_h * inv_h);
+    let l = low.terms;
+    let u = high.terms;
+    return BoxWallSample(
+        vec4<f32>(l.x + u.x, (l.y - u.y) * inv_h, (l.z + u.z) * inv_h * inv_h, l.w + u.w),
+        low.hydrostatic + high.hydrostatic,
+    );
 }
 
 fn box_walls_terms(x: vec3<f32>) -> BoxWallTerms {
-    let tx = box_walls_axis_terms(x, 0);
-    let ty = box_walls_axis_terms(x, 1);
-    let tz = box_walls_axis_terms(x, 2);
+    let sx = box_walls_axis_terms(x, 0);
+    let sy = box_walls_axis_terms(x, 1);
+    let sz = box_walls_axis_terms(x, 2);
+    let tx = sx.terms;
+    let ty = sy.terms;
+    let tz = sz.terms;
     let inside = vec3<f32>(1.0) - vec3<f32>(tx.x, ty.x, tz.x);
     let others = vec3<f32>(inside.y * inside.z, inside.x * inside.z, inside.x * inside.y);
     return BoxWallTerms(
         1.0 - inside.x * inside.y * inside.z,
         vec3<f32>(tx.y, ty.y, tz.y) * others,
         dot(vec3<f32>(tx.z, ty.z, tz.z), others),
+        vec3<f32>(tx.w, ty.w, tz.w) * others,
+        vec3<f32>(sx.hydrostatic.x, sy.hydrostatic.x, sz.hydrostatic.x) * others,
     );
 }
 
-// The density the walls add at x: rho0 times the kernel fraction beyond them.
-fn box_walls_density(x: vec3<f32>) -> f32 {
-    return params.rest_density * box_walls_terms(x).missing;
+// The kernel fraction the walls cover at x.
+fn box_walls_coverage(x: vec3<f32>) -> f32 {
+    return box_walls_terms(x).missing;
 }
 
-// The walls' pressure push at x on a particle of pressure p and density rho: the gradient of
-// their density share rho0 Phi, so the walls give back the energy they store.
-fn box_walls_pressure_acceleration(x: vec3<f32>, p: f32, rho: f32) -> vec3<f32> {
-    return p * params.rest_density / (rho * rho) * box_walls_terms(x).push;
+// The walls' pressure push at x on a particle of pressure p and density rho, the fluid's pressure
+// there being p_wall: the pair form with mirrored particles at rho and p_b = p_wall + rho g . (x_b - x).
+fn box_walls_pressure_acceleration(x: vec3<f32>, p: f32, p_wall: f32, rho: f32) -> vec3<f32> {
+    let terms = box_walls_terms(x);
+    let g = params.gravity;
+    let hydrostatic = -g * (terms.lift - terms.shear) - g * (terms.shear.x + terms.shear.y + terms.shear.z);
+    return ((p + p_wall) / rho) * terms.push + hydrostatic;
 }

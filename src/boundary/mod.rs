@@ -5,19 +5,19 @@
 //!
 //! | hook | WGSL the model defines | called by |
 //! |---|---|---|
-//! | `Density` | `fn {name}_density(x: vec3<f32>) -> f32`: the density it adds at x | the density pass: `boundary_density(x)` |
-//! | `PressureAcceleration` | `fn {name}_pressure_acceleration(x: vec3<f32>, p: f32, rho: f32) -> vec3<f32>` | the forces pass: `boundary_pressure_acceleration` |
+//! | `Density` | `fn {name}_coverage(x: vec3<f32>) -> f32`: the fraction of x's kernel (its rest-lattice sum) its solids cover | the density pass: ρ = m Σ W / (1 − `boundary_coverage(x)`) |
+//! | `PressureAcceleration` | `fn {name}_pressure_acceleration(x: vec3<f32>, p: f32, p_wall: f32, rho: f32) -> vec3<f32>`, p_wall the fluid's pressure interpolated at x | the forces pass under `BOUNDARY_PRESSURE`: `boundary_pressure_acceleration` |
 //! | `Drag` | `fn {name}_drag(x: vec3<f32>, v: vec3<f32>, rho: f32) -> vec3<f32>`, subtracted | the forces pass under `BOUNDARY_DRAG`: `boundary_drag` |
 //! | `Correct` | `fn {name}_correct(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool`: true when it had to move the particle | integration: `boundary_correct` |
 //!
-//! Several models' density, acceleration and drag add up; their corrections run in registration
+//! Several models' coverage, acceleration and drag add up; their corrections run in registration
 //! order. Today's models:
 //! - `periodic.rs`: periodic axes, whose two faces are joined (minimum-image distances for the
 //!   neighbour search, wrapping at integration);
-//! - `box_walls.rs`: the domain box's other faces, as a continuation of the particle lattice
-//!   beyond each wall plane (the density a particle near a wall is missing is restored, and its
-//!   pressure pushes it away from the wall, so fluid rests on the floor at rest density instead of
-//!   sinking into it), with optional no-slip drag.
+//! - `box_walls.rs`: the domain box's other faces, as mirrored fluid continuing the particle
+//!   lattice beyond each wall plane, at the particle's density and with the fluid's pressure
+//!   extrapolated hydrostatically into the wall (so the fluid at a wall holds the hydrostatic
+//!   pressure), with optional no-slip drag.
 //!
 //! Adding a model: its file here implementing `BoundaryModel`, its WGSL under shaders/boundary/,
 //! one line in `models`, and its scene keys.
@@ -64,7 +64,7 @@ impl Hook {
     /// The suffix of the model's function and the name of the generated one.
     fn suffix(self) -> &'static str {
         match self {
-            Hook::Density => "density",
+            Hook::Density => "coverage",
             Hook::PressureAcceleration => "pressure_acceleration",
             Hook::Drag => "drag",
             Hook::Correct => "correct",
@@ -75,7 +75,7 @@ impl Hook {
     fn signature(self) -> (&'static str, &'static str) {
         match self {
             Hook::Density => ("x: vec3<f32>", "f32"),
-            Hook::PressureAcceleration => ("x: vec3<f32>, p: f32, rho: f32", "vec3<f32>"),
+            Hook::PressureAcceleration => ("x: vec3<f32>, p: f32, p_wall: f32, rho: f32", "vec3<f32>"),
             Hook::Drag => ("x: vec3<f32>, v: vec3<f32>, rho: f32", "vec3<f32>"),
             Hook::Correct => ("x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>", "bool"),
         }
@@ -84,7 +84,7 @@ impl Hook {
     fn arguments(self) -> &'static str {
         match self {
             Hook::Density => "x",
-            Hook::PressureAcceleration => "x, p, rho",
+            Hook::PressureAcceleration => "x, p, p_wall, rho",
             Hook::Drag => "x, v, rho",
             Hook::Correct => "x, v",
         }
@@ -94,7 +94,9 @@ impl Hook {
     fn identity(self) -> &'static str {
         match self {
             Hook::Density => "0.0",
-            Hook::PressureAcceleration | Hook::Drag => "vec3<f32>(0.0)",
+            Hook::PressureAcceleration | Hook::Drag => {
+                unreachable!("the forces hooks are generated only when provided")
+            }
             Hook::Correct => "false",
         }
     }
@@ -178,8 +180,9 @@ impl BoundarySet {
         self.models.iter().any(|m| m.hooks().contains(&hook))
     }
 
-    /// Every model's flags (each declared off unless its model is here), and BOUNDARY_DRAG
-    /// when any model drags.
+    /// Every model's flags (each declared off unless its model is here), BOUNDARY_PRESSURE when
+    /// any model pushes (the forces pass then interpolates the pressure it needs) and
+    /// BOUNDARY_DRAG when any model drags.
     pub fn flags(&self, flags: &mut Flags) {
         for flag in MODEL_FLAGS {
             flags.set(flag, false);
@@ -187,6 +190,7 @@ impl BoundarySet {
         for model in &self.models {
             model.flags(flags);
         }
+        flags.set("BOUNDARY_PRESSURE", self.provides(Hook::PressureAcceleration));
         flags.set("BOUNDARY_DRAG", self.provides(Hook::Drag));
     }
 
@@ -202,13 +206,13 @@ impl BoundarySet {
 
     /// The generated WGSL of `site`'s hooks: for each, `boundary_{hook}` summing (or, for
     /// corrections, running in order) the models' own functions. A hook no model provides gives
-    /// its identity (no density, no force, no correction); `Drag` is generated only when some
-    /// model drags, since the forces pass calls it only under BOUNDARY_DRAG.
+    /// its identity (no coverage, no correction); the forces hooks are generated only when some
+    /// model provides them, since the forces pass calls them only under their flags.
     pub fn hooks(&self, site: HookSite) -> String {
         let mut out =
             format!("// The boundary hooks of the {site:?} site, generated for the models {:?}.\n", self.names());
         for hook in Hook::ALL.into_iter().filter(|h| h.site() == site) {
-            if hook == Hook::Drag && !self.provides(hook) {
+            if hook.site() == HookSite::Forces && !self.provides(hook) {
                 continue;
             }
             let providers: Vec<&str> =
@@ -265,9 +269,9 @@ mod tests {
     fn hooks_call_each_model_once_in_order() {
         let set = BoundarySet::new(&domain([true, false, false], true));
         let density = set.hooks(HookSite::Density);
-        assert!(density.contains("fn boundary_density(x: vec3<f32>) -> f32 {\n    return box_walls_density(x);\n}"));
+        assert!(density.contains("fn boundary_coverage(x: vec3<f32>) -> f32 {\n    return box_walls_coverage(x);\n}"));
         let forces = set.hooks(HookSite::Forces);
-        assert!(forces.contains("return box_walls_pressure_acceleration(x, p, rho);"), "{forces}");
+        assert!(forces.contains("return box_walls_pressure_acceleration(x, p, p_wall, rho);"), "{forces}");
         assert!(forces.contains("return box_walls_drag(x, v, rho);"), "{forces}");
         let integrate = set.hooks(HookSite::Integrate);
         let periodic = integrate.find("periodic_correct(x, v)").unwrap();
@@ -275,20 +279,23 @@ mod tests {
         assert!(periodic < walls, "{integrate}");
         let mut flags = Flags::new();
         set.flags(&mut flags);
-        assert!(flags.contains("PERIODIC") && flags.contains("BOUNDARY_DRAG"));
+        assert!(flags.contains("PERIODIC") && flags.contains("BOUNDARY_PRESSURE") && flags.contains("BOUNDARY_DRAG"));
     }
 
     #[test]
     fn without_a_model_a_hook_is_its_identity() {
         let set = BoundarySet::new(&domain([true; 3], false));
         assert!(set.hooks(HookSite::Density).contains("return 0.0;"));
-        assert!(set.hooks(HookSite::Forces).contains("return vec3<f32>(0.0);"));
-        assert!(!set.hooks(HookSite::Forces).contains("boundary_drag"), "no model drags");
+        assert!(!set.hooks(HookSite::Forces).contains("fn boundary_"), "no model pushes or drags");
         let mut flags = Flags::new();
         set.flags(&mut flags);
-        assert!(!flags.contains("BOUNDARY_DRAG"));
+        assert!(!flags.contains("BOUNDARY_PRESSURE") && !flags.contains("BOUNDARY_DRAG"));
         let mut walled = Flags::new();
         BoundarySet::new(&domain([false; 3], false)).flags(&mut walled);
-        assert_eq!(walled.declared().collect::<Vec<_>>(), ["BOUNDARY_DRAG", "PERIODIC"], "declared off, not left out");
+        assert_eq!(
+            walled.declared().collect::<Vec<_>>(),
+            ["BOUNDARY_DRAG", "BOUNDARY_PRESSURE", "PERIODIC"],
+            "declared off, not left out"
+        );
     }
 }

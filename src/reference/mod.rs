@@ -9,15 +9,17 @@
 //! - pressure  SESPH p = k (ρ − ρ0), WCSPH p = B((ρ/ρ0)^7 − 1) with B = ρ0 c0² / 7, optionally
 //!   clamped at 0;
 //! - pressure acceleration, SESPH (seed eq. 4 / ρ_i, the pair's pressures summed, not averaged,
-//!   so that it is ∇p)  a_i −= (m / ρ_i) Σ_j (p_i + p_j) / ρ_j ∇W;
-//!   WCSPH (Becker & Teschner 2007)  a_i −= m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇W;
+//!   so that it is ∇p)  a_i −= g (m / ρ_i) Σ_j (p_i + p_j) / ρ_j ∇W;
+//!   WCSPH (Becker & Teschner 2007)  a_i −= g m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇W, g the scene's
+//!   gradient calibration (`Scene::gradient_calibration`), which also scales the walls' push;
 //! - Laplacian viscosity (seed eq. 6), μ = ν ρ0 c  a_i += (μ m / ρ_i) Σ_j (v_j − v_i) / ρ_j L(r), c the
 //!   scene's lattice calibration (`Scene::viscosity_calibration`);
 //! - Monaghan artificial viscosity for approaching pairs (v_ij · x_ij < 0):
 //!   μ_ij = h v_ij·x_ij / (r² + 0.01 h²), Π_ij = −α c0 μ_ij / ρ̄_ij, a_i −= m Σ_j Π_ij ∇W;
-//! - box walls (src/boundary): ρ_i += ρ0 Σ_walls Φ(d), a_i += (p_i ρ0 / ρ_i²) Σ_walls Γ(d) n̂ (the
-//!   gradient of the walls' density share), and
-//!   with no-slip walls a_i −= (μ / ρ_i) Σ_walls Λ(d) v_i;
+//! - box walls (src/boundary, mirrored fluid beyond each wall): ρ_i = m Σ_j W / (1 − Σ_walls Φ(d)),
+//!   a_i += ((p_i + p̄_i) / ρ_i) Σ_walls Γ(d) n̂ + hydrostatic(g) with p̄_i the Shepard pressure
+//!   Σ_j V_j p_j W_ij / Σ_j V_j W_ij (V_j = m/ρ_j, i included), and with no-slip walls
+//!   a_i −= (μ / ρ_i) Σ_walls Λ(d) v_i (the corners' overlaps as in `WallTable::box_terms`);
 //! - periodic axes: x_ij is the separation from j's nearest image, and no walls;
 //! - gravity and force fields, then symplectic Euler, wrapping and wall reflection.
 //!
@@ -67,6 +69,8 @@ pub struct ReferenceParams {
     pub walls: WallTable,
     /// Factor on μ = ν ρ0 making the viscous sum exact on the rest lattice (1: none).
     pub viscosity_calibration: f64,
+    /// Factor on the pressure acceleration making the gradient exact on the rest lattice (1: none).
+    pub gradient_calibration: f64,
     /// Axes whose faces are joined instead of walled.
     pub periodic: [bool; 3],
     /// Walls hold the fluid at rest through the Laplacian viscosity.
@@ -94,6 +98,7 @@ impl ReferenceParams {
             time: scene.time,
             walls: WallTable::new(scene.solver.kernel, h, scene.fluid.spacing),
             viscosity_calibration: scene.viscosity_calibration(),
+            gradient_calibration: scene.gradient_calibration(),
             periodic: scene.domain.periodic,
             no_slip: scene.domain.no_slip,
         }
@@ -134,13 +139,6 @@ impl ReferenceParams {
             SolverMethod::Sesph { .. } => (p_i + p_j) / (rho_i * rho_j),
             SolverMethod::Wcsph { .. } => p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j),
         }
-    }
-
-    /// The factor on the walls' push Σ Γ n̂ in a_i: p_i ρ0 / ρ_i², the gradient of the walls' share
-    /// ρ0 Φ of the density. A wall force that is not this gradient does work on a fluid at rest:
-    /// p_i / ρ_i heated a hydrostatic tank until it sloshed.
-    pub fn wall_pressure_factor(&self, p_i: f64, rho_i: f64) -> f64 {
-        p_i * self.rest_density / (rho_i * rho_i)
     }
 
     /// Gravity plus every force field acting at `x`.
@@ -241,19 +239,26 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         let density = self.densities(neighbours, positions);
         let pressure: Vec<f64> = density.iter().map(|&rho| self.params.pressure_at(rho)).collect();
         let m = self.params.mass;
-        let internal: Vec<DVec3> = (0..positions.len())
+        let internal: Vec<Internal> = (0..positions.len())
             .map(|i| self.internal_acceleration(i, neighbours.of(i), positions, velocities, &density, &pressure))
             .collect();
         let no_slip = self.params.no_slip && self.mu > 0.0;
+        let calibration = self.params.gradient_calibration;
         let acceleration = (0..positions.len())
             .map(|i| {
                 let x = positions[i];
                 let walls = self.wall_terms(x);
                 let drag = if no_slip { velocities[i] * (-self.mu * walls.drag / density[i]) } else { DVec3::ZERO };
-                let push = walls.push * self.params.wall_pressure_factor(pressure[i], density[i]);
-                internal[i] + push + drag + self.params.external_acceleration(x, velocities[i])
+                let Internal { pressure: fluid_pressure, viscous, shepard_pressure } = internal[i];
+                let push = walls.push * ((pressure[i] + shepard_pressure) / density[i])
+                    + walls.hydrostatic(self.params.gravity);
+                calibration * (fluid_pressure + push)
+                    + viscous
+                    + drag
+                    + self.params.external_acceleration(x, velocities[i])
             })
             .collect();
+        let internal: Vec<DVec3> = internal.iter().map(|a| calibration * a.pressure + a.viscous).collect();
         let internal_force = internal.iter().map(|&a| m * a).collect();
         Evaluation { density, pressure, acceleration, internal_force }
     }
@@ -270,7 +275,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                     .iter()
                     .map(|&j| self.kernel.w(periodic.separation(xi, positions[j as usize]).length()))
                     .sum();
-                m * (self_weight + sum) + self.params.rest_density * self.wall_terms(xi).missing
+                m * (self_weight + sum) / (1.0 - self.wall_terms(xi).missing)
             })
             .collect()
     }
@@ -280,7 +285,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         p.walls.box_terms(x, p.domain_min, p.domain_max, p.h, p.periodic)
     }
 
-    /// Pressure plus viscosity acceleration of particle `i`.
+    /// The fluid's pressure and viscosity accelerations of particle `i`, and its Shepard pressure.
     fn internal_acceleration(
         &self,
         i: usize,
@@ -289,13 +294,16 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         velocities: &[DVec3],
         density: &[f64],
         pressure: &[f64],
-    ) -> DVec3 {
+    ) -> Internal {
         let h = self.params.h;
         let (xi, vi, rho_i, p_i) = (positions[i], velocities[i], density[i], pressure[i]);
         let viscous = self.mu > 0.0;
         let artificial = self.alpha_c0 > 0.0;
         // Σ_j (pair pressure weight) ∇W, Σ_j v_ij / ρ_j L(r), Σ_j Π_ij ∇W.
         let (mut pressure_sum, mut viscous_sum, mut artificial_sum) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        // Σ_j p_j W / ρ_j and Σ_j W / ρ_j, i included.
+        let self_weight = self.kernel.w(0.0) / rho_i;
+        let (mut shepard_pressure, mut shepard_weight) = (self_weight * p_i, self_weight);
         let periodic = self.params.periodic_box();
         for &j in neighbours {
             let j = j as usize;
@@ -305,6 +313,9 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                 continue;
             }
             let rho_j = density[j];
+            let weight = self.kernel.w(r) / rho_j;
+            shepard_pressure += weight * pressure[j];
+            shepard_weight += weight;
             let grad = x_ij * (self.kernel.dw(r) / r);
             let v_ij = vi - velocities[j];
             pressure_sum += grad * self.params.pair_pressure(p_i, rho_i, pressure[j], rho_j);
@@ -317,7 +328,11 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         }
         let m = self.params.mass;
         // v_j − v_i = −v_ij, hence the sign of the viscous term.
-        -pressure_sum * m - viscous_sum * (self.mu * m / rho_i) - artificial_sum * m
+        Internal {
+            pressure: -pressure_sum * m,
+            viscous: -viscous_sum * (self.mu * m / rho_i) - artificial_sum * m,
+            shepard_pressure: shepard_pressure / shepard_weight,
+        }
     }
 
     /// Monaghan's Π_ij: non-zero only for approaching pairs, where it acts as a bulk viscosity
@@ -331,6 +346,15 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         let mu_ij = h * approach / (r * r + ARTIFICIAL_EPSILON * h * h);
         -self.alpha_c0 * mu_ij / (0.5 * (rho_i + rho_j))
     }
+}
+
+/// One particle's share of the fluid's own forces (before the gradient calibration).
+#[derive(Clone, Copy)]
+struct Internal {
+    pressure: DVec3,
+    viscous: DVec3,
+    /// Σ_j V_j p_j W_ij / Σ_j V_j W_ij: the pressure the walls mirror.
+    shepard_pressure: f64,
 }
 
 /// The time step for the state with these velocities and accelerations.

@@ -25,6 +25,7 @@ fn params(kernel: KernelKind) -> ReferenceParams {
         time: TimeControl { mode: StepMode::Adaptive, cfl: 0.4, dt_min: 1e-6, dt_max: 1.0, frame_interval: 0.01 },
         walls: crate::boundary::WallTable::new(kernel, 2.0 * SPACING, SPACING),
         viscosity_calibration: 1.0,
+        gradient_calibration: 1.0,
         periodic: [false; 3],
         no_slip: false,
     }

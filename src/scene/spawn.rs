@@ -176,6 +176,24 @@ impl Scene {
         2.0 / (volume * second_moment)
     }
 
+    /// Factor on the pressure acceleration that makes the SPH gradient exact on the rest
+    /// lattice: for a linear pressure, −Σ_j (m/ρ0) (p_j − p_i) ∇W_ij gives −C ∇p with C =
+    /// (m/ρ0) Σ (−W'(r)/r) x² over the lattice, 1 in the continuum but 0.950 for Wendland C2 at
+    /// support 2, so a tank at rest would hold 5% more pressure than ρ0 g depth. The factor is 1/C.
+    pub fn gradient_calibration(&self) -> f64 {
+        let kernel = self.solver.kernel.with_support(self.smoothing_length());
+        let volume = self.particle_mass() / self.fluid.rest_density;
+        let moment = self.lattice_sum(|offset| {
+            let r = offset.length();
+            if r > 0.0 {
+                -kernel.dw(r) / r * offset.x * offset.x
+            } else {
+                0.0
+            }
+        });
+        1.0 / (volume * moment)
+    }
+
     /// Σ f(offset) over the offsets of the cubic lattice of this spacing within h of the origin
     /// (the origin included).
     fn lattice_sum(&self, f: impl Fn(DVec3) -> f64) -> f64 {
@@ -640,6 +658,24 @@ mod tests {
                     particles.positions.iter().position(|p| (*p - DVec3::splat(0.15)).length() < 0.01).unwrap();
                 let a = evaluate(&params, &particles.positions, &velocities).acceleration[centre];
                 assert!((a.x / 0.02 - 1.0).abs() < 1e-9, "{kernel} {support}: ν∇²v = {} for 0.02", a.x);
+            }
+        }
+    }
+
+    #[test]
+    fn the_gradient_calibration_is_the_lattice_moment() {
+        for kernel in ["muller", "cubic_spline", "wendland_c2"] {
+            let text = format!(
+                "end_time = 1\n[domain]\nmin = [0, 0, 0]\nmax = [0.3, 0.3, 0.3]\n[fluid]\nspacing = 0.02\n\
+                 [[fluid.blocks]]\nshape = \"box\"\nmin = [0, 0, 0]\nmax = [0.3, 0.3, 0.3]\n[solver]\n\
+                 method = \"wcsph\"\nsound_speed = 20\nkernel = \"{kernel}\"\nsupport = 2\n"
+            );
+            let s = Scene::from_toml_str(&text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+            let factor = s.gradient_calibration();
+            assert!((0.9..1.2).contains(&factor), "{kernel}: calibration {factor}");
+            if kernel == "wendland_c2" {
+                // C = 0.9501 (computed independently over the 5³ lattice).
+                assert!((factor * 0.950149 - 1.0).abs() < 1e-5, "{factor}");
             }
         }
     }

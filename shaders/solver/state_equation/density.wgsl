@@ -1,8 +1,8 @@
 // The state-equation solver's density and pressure (fused: pressure needs only the particle's
 // own density).
-// rho_i = sum_j m W_ij over all j within h, i included (seed eq. 2), plus the density the
-// boundary models add (boundary_density: the box walls' rho0 times the kernel fraction beyond
-// them), then the equation of state:
+// rho_i = sum_j m W_ij over all j within h, i included (seed eq. 2), divided by the kernel
+// fraction the boundary models leave to the fluid (1 - boundary_coverage: the walls are mirrored
+// fluid at rho_i, src/boundary/box_walls.rs), then the equation of state:
 //   EOS_TAIT:  p = B ((rho / rho0)^7 - 1)   (WCSPH)
 //   otherwise: p = k (rho - rho0)           (the seed's SESPH law)
 //   CLAMP_NEGATIVE_PRESSURE: p = max(p, 0)  (no tension at the free surface)
@@ -60,7 +60,7 @@ fn particle_density(i: u32) -> f32 {
         record_fault(i, FAULT_POSITION, step);
     }
     visit_neighbours(i, x_i);
-    let rho = params.mass * kernel_sum + boundary_density(x_i);
+    let rho = params.mass * kernel_sum / (1.0 - boundary_coverage(x_i));
     let p = equation_of_state(rho);
     density[i] = rho;
     pressure[i] = p;

@@ -7,9 +7,15 @@
 //   pressure, EOS_TAIT (WCSPH, Becker & Teschner 2007): a_i -= sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij,
 //                                   the variational form (the gradient of sum_k m e(rho_k)), which
 //                                   with the box walls' push conserves energy
-//   boundaries (boundary_pressure_acceleration, boundary_drag): the box walls push with the
-//                                   gradient of their density share, and (BOUNDARY_DRAG, no-slip
-//                                   walls) drag with the mirrored velocity (boundary/box_walls.wgsl)
+//   both pressure forms are scaled by solver.gradient_calibration, which makes the gradient exact
+//                                   on the rest lattice (src/scene/spawn.rs `gradient_calibration`)
+//   boundaries (BOUNDARY_PRESSURE, boundary_pressure_acceleration): the walls push as mirrored
+//                                   fluid whose pressure the fluid's sets: p_wall, the Shepard
+//                                   interpolation of the pressure at x_i, sum_j V_j p_j W_ij /
+//                                   sum_j V_j W_ij (V_j = m/rho_j, i itself included), which the
+//                                   walls extrapolate hydrostatically into the wall
+//                                   (boundary/box_walls.wgsl); (BOUNDARY_DRAG, no-slip walls) they
+//                                   drag with the mirrored velocity
 //   viscosities (forces/viscosity.wgsl), gravity, and FORCE_FIELDS (forces/fields.wgsl)
 // Pairs closer than 1e-6 h are skipped (their direction is undefined); they still count in density.
 // in:  params, forces, sorted_position, sorted_velocity, cell_start, density, pressure, the
@@ -30,6 +36,11 @@ var<private> p_i: f32;
 var<private> p_over_rho2_i: f32;
 #endif
 var<private> pressure_sum: vec3<f32>;
+#if BOUNDARY_PRESSURE
+// sum_j p_j W_ij / rho_j and sum_j W_ij / rho_j (the m cancels): p_wall's two sums.
+var<private> shepard_pressure: f32;
+var<private> shepard_weight: f32;
+#endif
 
 var<workgroup> workgroup_max_speed: atomic<u32>;
 var<workgroup> workgroup_max_acceleration: atomic<u32>;
@@ -45,6 +56,11 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
     let q = r2 * inv_r * params.inv_h;
     let grad_w = (kernel_dw(q) * inv_r) * x_ij;
     let rho_j = density[j];
+#if BOUNDARY_PRESSURE
+    let weight = kernel_w(q) / rho_j;
+    shepard_pressure += weight * pressure[j];
+    shepard_weight += weight;
+#endif
 #if EOS_TAIT
     pressure_sum += (p_over_rho2_i + pressure[j] / (rho_j * rho_j)) * grad_w;
 #else
@@ -62,14 +78,21 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
     p_over_rho2_i = p_i / (rho_i * rho_i);
 #endif
     pressure_sum = vec3<f32>(0.0);
+#if BOUNDARY_PRESSURE
+    shepard_weight = kernel_w(0.0) / rho_i;
+    shepard_pressure = shepard_weight * p_i;
+#endif
     clear_viscosity();
     visit_neighbours(i, x_i);
-    let boundary_pressure = boundary_pressure_acceleration(x_i, p_i, rho_i);
 #if EOS_TAIT
-    var a = boundary_pressure - params.mass * pressure_sum + params.gravity;
+    var pressure_acceleration = -params.mass * pressure_sum;
 #else
-    var a = boundary_pressure - params.mass * pressure_sum / rho_i + params.gravity;
+    var pressure_acceleration = -params.mass * pressure_sum / rho_i;
 #endif
+#if BOUNDARY_PRESSURE
+    pressure_acceleration += boundary_pressure_acceleration(x_i, p_i, shepard_pressure / shepard_weight, rho_i);
+#endif
+    var a = solver.gradient_calibration * pressure_acceleration + params.gravity;
 #if VISCOSITY_LAPLACIAN
     a += laplacian_viscosity_acceleration();
 #endif

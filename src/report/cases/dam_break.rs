@@ -56,6 +56,37 @@ fn at_times(curve: &[(f64, f64)], reference: &[(f64, f64)]) -> (Vec<f64>, Vec<f6
         .unzip()
 }
 
+/// The curve's value at `t` by linear interpolation, its first value before its start and its
+/// last after its end.
+fn interpolate(curve: &[(f64, f64)], t: f64) -> f64 {
+    match curve.iter().position(|&(ct, _)| ct >= t) {
+        Some(0) => curve[0].1,
+        Some(k) => {
+            let ((t0, v0), (t1, v1)) = (curve[k - 1], curve[k]);
+            v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+        }
+        None => curve.last().map_or(f64::NAN, |p| p.1),
+    }
+}
+
+/// The shift ΔT in [0, 1] (steps of 0.005) that brings the simulated front closest to the
+/// reference when the experiment is taken to start ΔT late, Z_exp(T) ≈ Z(T − ΔT) (the gate's
+/// release time, which the simulation, starting from a column at rest with no gate, lacks), and
+/// the RMS relative error at that shift. The front is Z = 1 before the release.
+fn fit_delay(front: &[(f64, f64)], reference: &[(f64, f64)]) -> (f64, f64) {
+    let mut curve = vec![(0.0, 1.0)];
+    curve.extend(front.iter().copied().filter(|p| p.0 > 0.0));
+    (0..=200)
+        .map(|k| {
+            let delay = 0.005 * k as f64;
+            let (simulated, expected): (Vec<f64>, Vec<f64>) =
+                reference.iter().map(|&(t, z)| (interpolate(&curve, (t - delay).max(0.0)), z)).unzip();
+            (delay, relative_rms(&simulated, &expected))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("the shifts are not empty")
+}
+
 fn within_t(table: Vec<(f64, f64)>, factor: f64) -> Vec<(f64, f64)> {
     table.into_iter().filter(|&(t, _)| t * factor <= LAST_T + 1e-9).collect()
 }
@@ -118,12 +149,18 @@ impl Case for DamBreak {
         let (z_ko, z_ko_ref) = at_times(&front, &ko_table);
         let (h_mm, h_ref) = at_times(&height, &height_table);
         let error = relative_rms(&z_mm, &z_ref);
+        let (delay_mm, delayed_mm) = fit_delay(&front, &front_table);
+        let (delay_ko, delayed_ko) = fit_delay(&front, &ko_table);
         Ok(Measurement {
             error,
             metrics: vec![
                 metric("front_rel_rms_mm", error),
                 metric("front_rms_mm", rms_difference(&z_mm, &z_ref)),
                 metric("front_rel_rms_ko", relative_rms(&z_ko, &z_ko_ref)),
+                metric("front_delay_mm", delay_mm),
+                metric("front_rel_rms_mm_delayed", delayed_mm),
+                metric("front_delay_ko", delay_ko),
+                metric("front_rel_rms_ko_delayed", delayed_ko),
                 metric("height_rel_rms_mm", relative_rms(&h_mm, &h_ref)),
             ],
             curves: vec![
@@ -155,5 +192,26 @@ impl Case for DamBreak {
             series: heights,
         };
         Ok(vec![draw(&front_chart, dir, "dam_break_front.png")?, draw(&height_chart, dir, "dam_break_height.png")?])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fitted_delay_undoes_a_shifted_front() {
+        let front: Vec<(f64, f64)> = (1..=60).map(|k| 0.05 * k as f64).map(|t| (t, 1.0 + t * t)).collect();
+        let late: Vec<(f64, f64)> =
+            [0.5, 1.0, 1.5, 2.0, 2.5].iter().map(|&t: &f64| (t, 1.0 + (t - 0.2) * (t - 0.2))).collect();
+        let (delay, error) = fit_delay(&front, &late);
+        assert!((delay - 0.2).abs() < 1e-9, "{delay}");
+        assert!(error < 1e-3, "{error}");
+        assert!(
+            relative_rms(
+                &late.iter().map(|p| interpolate(&front, p.0)).collect::<Vec<_>>(),
+                &late.iter().map(|p| p.1).collect::<Vec<_>>()
+            ) > 0.05
+        );
     }
 }

@@ -36,7 +36,8 @@ fn potential_energy(scene: &Scene, snapshot: &Snapshot, mass: f64) -> f64 {
     -mass * snapshot.position.iter().map(|x| scene.forces.gravity.dot(*x - scene.domain.min)).sum::<f64>()
 }
 
-/// Σ m (v²/2 + |g| (y − y_min) + e(ρ)).
+/// Σ m (v²/2 + |g| (y − y_min) + e(ρ)/C): the pressure forces are the gradient calibration 1/C
+/// times the gradient of Σ m e(ρ), so the energy they exchange is e/C.
 fn total_energy(scene: &Scene, snapshot: &Snapshot, mass: f64) -> f64 {
     let elastic: f64 = snapshot
         .density
@@ -45,7 +46,9 @@ fn total_energy(scene: &Scene, snapshot: &Snapshot, mass: f64) -> f64 {
             elastic_energy(scene.solver.method, scene.solver.clamp_negative_pressure, scene.fluid.rest_density, rho)
         })
         .sum();
-    snapshot.kinetic_energy(mass) + potential_energy(scene, snapshot, mass) + mass * elastic
+    snapshot.kinetic_energy(mass)
+        + potential_energy(scene, snapshot, mass)
+        + mass * scene.gradient_calibration() * elastic
 }
 
 impl Case for Energy {
@@ -62,8 +65,8 @@ impl Case for Energy {
     }
 
     fn error_definition(&self) -> &'static str {
-        "max over the run of |E(t) − E(0)| / E_p(0), E = Σ m (v²/2 + g h + e(ρ)) with e the elastic \
-         energy of the equation of state and E_p(0) the initial potential energy above the floor; 25 samples"
+        "max over the run of |E(t) − E(0)| / E_p(0), E = Σ m (v²/2 + g h + e(ρ)/C) with e the elastic \
+         energy of the equation of state, 1/C the gradient calibration, and E_p(0) the initial potential energy above the floor; 25 samples"
     }
 
     fn target(&self) -> Option<super::Target> {

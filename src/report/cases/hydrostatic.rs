@@ -86,6 +86,24 @@ impl Case for Hydrostatic {
             })
             .collect();
         let (inner_pressure, inner_exact) = pressures(&inner);
+        let all: Vec<usize> = (0..snapshot.position.len()).collect();
+        let (all_pressure, all_exact) = pressures(&all);
+        // The first layer at each wall (within one spacing of it, h below the surface): the
+        // relative error of its total pressure, the worst wall's.
+        let spacing = scene.fluid.spacing;
+        let walls = (0..3).filter(|&k| !scene.domain.periodic[k]).flat_map(|k| {
+            let (low, high) = (scene.domain.min[k], scene.domain.max[k]);
+            [(k, low, 1.0), (k, high, -1.0)]
+        });
+        let wall_layer = walls
+            .filter_map(|(k, plane, side)| {
+                let layer: Vec<usize> =
+                    below.iter().copied().filter(|&i| (snapshot.position[i][k] - plane) * side < spacing).collect();
+                let (pressure, exact) = pressures(&layer);
+                let exact: f64 = exact.iter().sum();
+                (exact > 0.0).then(|| (pressure.iter().sum::<f64>() / exact - 1.0).abs())
+            })
+            .fold(0.0, f64::max);
         let profile = (0..snapshot.position.len())
             .map(|i| ((top - snapshot.position[i].y) / depth_scale, snapshot.pressure[i] / (rho0 * g * depth_scale)))
             .collect();
@@ -95,6 +113,8 @@ impl Case for Hydrostatic {
                 metric("pressure_l2", error),
                 metric("pressure_max_rel", max_relative(&pressure, &exact)),
                 metric("pressure_l2_interior", relative_l2(&inner_pressure, &inner_exact)),
+                metric("pressure_l2_all", relative_l2(&all_pressure, &all_exact)),
+                metric("wall_layer_error", wall_layer),
                 metric("density_error_mean", density_error),
                 metric("kinetic_residual", kinetic),
             ],

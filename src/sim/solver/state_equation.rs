@@ -21,7 +21,9 @@ use bytemuck::{Pod, Zeroable};
 pub struct StateEquationParams {
     /// k (SESPH) or B (Tait).
     pub pressure_coefficient: f32,
-    pub _pad: [u32; 3],
+    /// Factor on the pressure acceleration (`Scene::gradient_calibration`).
+    pub gradient_calibration: f32,
+    pub _pad: [u32; 2],
 }
 
 pub struct StateEquation {
@@ -37,7 +39,11 @@ impl StateEquation {
         Self {
             method,
             clamp_negative_pressure: scene.solver.clamp_negative_pressure,
-            params: StateEquationParams { pressure_coefficient: coefficient as f32, _pad: [0; 3] },
+            params: StateEquationParams {
+                pressure_coefficient: coefficient as f32,
+                gradient_calibration: scene.gradient_calibration() as f32,
+                _pad: [0; 2],
+            },
         }
     }
 }
@@ -64,7 +70,11 @@ impl PressureSolver for StateEquation {
         let each = Dispatch::Items(particles);
         let density_modules = [&NEIGHBOUR_LOOP[..], &["solver/state_equation/params"]].concat();
         let density = composer.compose_pass(&density_modules, &[HookSite::Density], "solver/state_equation/density")?;
-        let forces_modules = [&NEIGHBOUR_LOOP[..], &["forces/params", "forces/viscosity", "forces/fields"]].concat();
+        let forces_modules = [
+            &NEIGHBOUR_LOOP[..],
+            &["solver/state_equation/params", "forces/params", "forces/viscosity", "forces/fields"],
+        ]
+        .concat();
         let forces = composer.compose_pass(&forces_modules, &[HookSite::Forces], "solver/state_equation/forces")?;
         Ok(vec![
             ProgramEntry::once("density", Part::Solve, vec![Stage::new("density", density, "main", each)]),
@@ -80,7 +90,7 @@ mod tests {
 
     #[test]
     fn the_parameter_block_matches_the_wgsl() {
-        let layout = host_layout!(StateEquationParams { pressure_coefficient });
+        let layout = host_layout!(StateEquationParams { pressure_coefficient, gradient_calibration });
         assert_layout(&["solver/state_equation/params"], "StateEquationParams", layout);
     }
 }
