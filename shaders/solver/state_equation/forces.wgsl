@@ -6,7 +6,8 @@
 //                                   would settle at twice the hydrostatic pressure
 //   pressure, EOS_TAIT (WCSPH, Becker & Teschner 2007): a_i -= sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij,
 //                                   the variational form (the gradient of sum_k m e(rho_k)), which
-//                                   with the box walls' push conserves energy
+//                                   conserves energy between fluid particles (the walls' mirrored
+//                                   push does not: docs/VALIDATION.md, energy)
 //   both pressure forms are scaled by solver.gradient_calibration, which makes the gradient exact
 //                                   on the rest lattice (src/scene/spawn.rs `gradient_calibration`)
 //   boundaries (BOUNDARY_PRESSURE, boundary_pressure_acceleration): the walls push as mirrored
