@@ -118,7 +118,7 @@ impl Output {
         if self.verbose || index.is_multiple_of(self.print_every) || last {
             self.progress.clear();
             println!(
-                "{:>9} {:>10.3e} {:>6} {:>9.4} {:>+10.3e} {:>10.3e} {:>11.4e} {:>8} {:>6}",
+                "{:>9} {:>10.3e} {:>6} {:>9.4} {:>+10.3e} {:>10.3e} {:>11.4e} {:>8} {:>6}{}",
                 time_text(stats.time, self.fine_time),
                 stats.dt,
                 stats.substeps,
@@ -127,7 +127,8 @@ impl Output {
                 stats.density_error_max,
                 stats.kinetic_energy,
                 stats.wall_corrections,
-                stats.nonfinite
+                stats.nonfinite,
+                solve_columns(stats)
             );
         }
         Ok(())
@@ -151,6 +152,18 @@ impl Output {
 }
 
 const TABLE_HEADER: &str = "   time_s         dt substp max_speed  rho_err_mean rho_err_max   kinetic_J  walls   nan";
+/// The table's columns for a solver that iterates: per solve, its iterations per step.
+const SOLVE_HEADER: &str = "  iterations";
+
+/// A solver's iterations per step, each solve's in step order (`2.0/5.4` for DFSPH's divergence
+/// and density solves); nothing for a solver that does not iterate.
+fn solve_columns(stats: &FrameStats) -> String {
+    if stats.solves.is_empty() {
+        return String::new();
+    }
+    let counts: Vec<String> = stats.solves.iter().map(|s| format!("{:.1}", s.iterations)).collect();
+    format!(" {:>11}", counts.join("/"))
+}
 
 /// Checks the run's outputs and opens them, before any simulation work: the statistics file is
 /// created (with its header) and the dump directory made ready.
@@ -190,9 +203,10 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
         describe_solver(scene),
         ctx.describe()
     );
-    println!("{TABLE_HEADER}");
-    let started = Instant::now();
     let mut rows = vec![world.statistics()];
+    let solve_header = if rows[0].solves.is_empty() { "" } else { SOLVE_HEADER };
+    println!("{TABLE_HEADER}{solve_header}");
+    let started = Instant::now();
     out.row(0, &rows[0], false)?;
     dump_frame(&world, options, 0)?;
     if let Some(file) = &mut measurements {

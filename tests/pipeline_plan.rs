@@ -117,3 +117,29 @@ fn the_world_runs_the_program_it_was_given() {
     let entries: Vec<&str> = expected.entries.iter().filter(|e| !e.switchable).map(|e| e.name.as_str()).collect();
     assert_eq!(labels, entries, "the World records the program's entries, in order");
 }
+
+/// The state-equation solvers have nothing of DFSPH: no loops, no solve buffers, no pressure
+/// solve in their accelerations; DFSPH's step has its two loops after the time step, its
+/// accelerations pass without pressure, and the walls' push only where there are walls.
+#[test]
+fn the_pressure_solve_is_in_the_step_only_for_dfsph() {
+    let wcsph = program(&common::load_scene("dam_break.toml"));
+    assert!(wcsph.buffers.iter().all(|b| !b.name.starts_with("dfsph")), "no DFSPH buffers");
+    assert!(wcsph.entries.iter().all(|e| matches!(e.repeat, tamshy::sim::program::Repeat::Times(_))));
+    assert!(source(&wcsph, "forces").contains("pressure_sum"));
+    let dfsph = program(&common::load_scene("dam_break_large.toml").with_particle_count(2000).unwrap());
+    let names: Vec<&str> = dfsph.entries.iter().map(|e| e.name.as_str()).collect();
+    let after_timestep = &names[names.iter().position(|&n| n == "timestep").unwrap() + 1..];
+    assert_eq!(
+        after_timestep,
+        ["divergence: begin", "divergence solve", "density: begin", "density solve", "finish", "integrate"]
+    );
+    assert!(!source(&dfsph, "accelerations").contains("pressure_sum"), "the solve applies the pressure");
+    assert!(source(&dfsph, "density").contains("box_walls_push(x)"));
+    assert!(dfsph.buffer("dfsph_boundary").is_some());
+    let mut periodic = common::load_scene("dam_break_large.toml").with_particle_count(2000).unwrap();
+    periodic.domain.periodic = [true; 3];
+    let periodic = program(&periodic);
+    assert!(periodic.buffer("dfsph_boundary").is_none(), "no walls, no per-particle wall terms");
+    assert!(!source(&periodic, "density").contains("boundary_push"));
+}

@@ -128,6 +128,50 @@ fn stiffness_given_for_wcsph() {
     assert_error(&e, "solver.stiffness", &["not allowed", "wcsph", "sesph"]);
 }
 
+/// BASE solved by DFSPH (no sound speed), with `extra` lines in its [solver] table.
+fn dfsph(extra: &str) -> String {
+    edited("method = \"wcsph\"\nsound_speed = 30.0", &format!("method = \"dfsph\"\n{extra}"))
+}
+
+#[test]
+fn dfsph_parses_with_its_defaults_and_keys() {
+    let scene = Scene::from_toml_str(&dfsph(""), FILE).unwrap_or_else(|e| panic!("{e}"));
+    let tamshy::scene::SolverMethod::Dfsph(solve) = scene.solver.method else { panic!("{:?}", scene.solver.method) };
+    assert_eq!(solve, tamshy::scene::IterativeSolve::default());
+    assert_eq!(scene.sound_speed(), 0.0);
+    let text = dfsph(
+        "tolerance = 1e-4\ndivergence_tolerance = 2e-3\nmin_iterations = 3\nmax_iterations = 40\nrelaxation = 0.7",
+    );
+    let scene = Scene::from_toml_str(&text, FILE).unwrap_or_else(|e| panic!("{e}"));
+    let tamshy::scene::SolverMethod::Dfsph(solve) = scene.solver.method else { unreachable!() };
+    assert_eq!((solve.tolerance, solve.divergence_tolerance), (1e-4, 2e-3));
+    assert_eq!((solve.min_iterations, solve.max_iterations, solve.relaxation), (3, 40, 0.7));
+}
+
+#[test]
+fn dfsph_keys_are_checked_and_refused_elsewhere() {
+    let e = error_of(&dfsph("tolerance = 0.5"));
+    assert_error(&e, "solver.tolerance", &["out of range", "[1e-5, 0.05]", "mean rho/rho0 - 1"]);
+    let e = error_of(&dfsph("min_iterations = 5\nmax_iterations = 3"));
+    assert_error(&e, "solver.max_iterations", &["out of range", "[5, 1000]", "min_iterations"]);
+    let e = error_of(&dfsph("max_iterations = 5000"));
+    assert_error(&e, "solver.max_iterations", &["[2, 1000]"]);
+    let e = error_of(&dfsph("relaxation = 0.0"));
+    assert_error(&e, "solver.relaxation", &["out of range", "(0, 1]"]);
+    let e = error_of(&dfsph("sound_speed = 30.0"));
+    assert_error(&e, "solver.sound_speed", &["not allowed", "dfsph", "wcsph"]);
+    let e = error_of(&edited("sound_speed = 30.0", "sound_speed = 30.0\ntolerance = 1e-3"));
+    assert_error(&e, "solver.tolerance", &["not allowed", "wcsph", "dfsph"]);
+}
+
+#[test]
+fn dfsph_refuses_what_needs_a_sound_speed() {
+    let e = error_of(&format!("{}[viscosity]\nartificial = 0.1\n", dfsph("")));
+    assert_error(&e, "viscosity.artificial", &["dfsph", "viscosity.kinematic"]);
+    let e = error_of(&format!("{}[limits]\nmax_mach = 0.5\n", dfsph("")));
+    assert_error(&e, "limits.max_mach", &["not allowed", "dfsph"]);
+}
+
 #[test]
 fn stiffness_missing_for_sesph() {
     let e = error_of(&edited("method = \"wcsph\"\nsound_speed = 30.0", "method = \"sesph\""));

@@ -9,7 +9,7 @@ use tamshy::gpu::binding::Reflection;
 use tamshy::gpu::WORKGROUP_SIZES;
 use tamshy::kernel::KernelKind;
 use tamshy::report::{planned_scenes, Mode};
-use tamshy::scene::{ForceField, GridKind, Scene, SolverMethod};
+use tamshy::scene::{ForceField, GridKind, IterativeSolve, Scene, SolverMethod};
 use tamshy::sim::program::{scene_flags, StepProgram};
 use wgpu::naga;
 
@@ -42,6 +42,20 @@ fn feature_variants() -> Vec<(String, Scene)> {
         push(kernel.name(), &|s| s.solver.kernel = kernel);
     }
     push("sesph", &|s| s.solver.method = SolverMethod::Sesph { stiffness: 1225.0 });
+    let dfsph = |s: &mut Scene| {
+        s.solver.method = SolverMethod::Dfsph(IterativeSolve::default());
+        s.viscosity.artificial = 0.0;
+    };
+    push("dfsph", &dfsph);
+    push("dfsph, all periodic", &|s| {
+        dfsph(s);
+        s.domain.periodic = [true; 3];
+    });
+    push("dfsph, no-slip walls", &|s| {
+        dfsph(s);
+        s.viscosity.kinematic = 1e-3;
+        s.domain.no_slip = true;
+    });
     push("unclamped", &|s| s.solver.clamp_negative_pressure = false);
     push("hash grid", &|s| s.domain.grid = GridKind::Hash);
     push("laplacian viscosity", &|s| s.viscosity.kinematic = 1e-3);

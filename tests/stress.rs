@@ -54,6 +54,8 @@ stable!(
     coincident_pair,
     thrown_100ms_c0_2000,
     stir_max_2s,
+    dfsph_steps_10x_wcsph,
+    dfsph_thrown_100ms,
     inviscid,
     one_particle,
     two_particles,

@@ -7,7 +7,7 @@
 //            - (g - g_axis) shear across it)
 //   drag:    sum_axes Lambda_axis scaled by the other axes' (1 - Phi)
 //                                                (1/m^2; no-slip: box_walls_drag.wgsl)
-// Hooks here: coverage (the density pass) and pressure acceleration (the forces pass).
+// Hooks here: coverage (the density pass), pressure acceleration and push (the forces site).
 // in:  params, wall_table (boundary/wall_table.wgsl)
 
 struct BoxWallTerms {
@@ -56,6 +56,11 @@ fn box_walls_terms(x: vec3<f32>) -> BoxWallTerms {
 // The kernel fraction the walls cover at x.
 fn box_walls_coverage(x: vec3<f32>) -> f32 {
     return box_walls_terms(x).missing;
+}
+
+// The walls' kernel gradient at x, the factor of (p + p_wall) / rho in their push.
+fn box_walls_push(x: vec3<f32>) -> vec3<f32> {
+    return box_walls_terms(x).push;
 }
 
 // The walls' pressure push at x on a particle of pressure p and density rho, the fluid's pressure

@@ -9,7 +9,7 @@
 // their axes. Exact for plane faces; at an obstacle's convex edge or corner, where the solid
 // fills less of the kernel than the tangent plane, it overstates the coverage (src/boundary/
 // solids/mod.rs says by how much).
-// Hooks here: coverage (the density pass) and pressure acceleration (the forces pass).
+// Hooks here: coverage (the density pass), pressure acceleration and push (the forces site).
 // in:  params, solids (boundary/solids_params.wgsl), wall_table
 
 struct SolidTerms {
@@ -60,6 +60,11 @@ fn solids_coverage(x: vec3<f32>) -> f32 {
 // at it being p_wall: the mirrored particles at rho with p_b = p_wall + rho g . (x_b - x).
 fn solid_push(terms: SolidTerms, p: f32, p_wall: f32, rho: f32) -> vec3<f32> {
     return ((p + p_wall) / rho) * terms.push + terms.hydrostatic;
+}
+
+// The solids' kernel gradient at x, the factor of (p + p_wall) / rho in their push.
+fn solids_push(x: vec3<f32>) -> vec3<f32> {
+    return solids_terms(x).push;
 }
 
 fn solids_pressure_acceleration(x: vec3<f32>, p: f32, p_wall: f32, rho: f32) -> vec3<f32> {

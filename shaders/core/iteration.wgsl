@@ -3,7 +3,8 @@
 // `loop_dispatch` (indirect), and after every iteration `end_iteration` reads the error the body
 // reported (iteration_error.wgsl), decides whether the loop is done, and if so writes zero
 // workgroup counts, so the iterations left cost an empty dispatch each and no CPU round trip.
-//   begin_loop:    loop_state = 0, loop_dispatch = the body's full sizes
+//   begin_loop:    loop_state = 0 (but its running total and maximum), loop_dispatch = the body's
+//                  full sizes
 //   end_iteration: mean error = sum(loop_error) / error_items (summed in a fixed order, so the
 //                  decision is deterministic); done when iterations >= min_iterations and the mean
 //                  error <= tolerance (converged), or iterations = max_iterations
@@ -32,6 +33,10 @@ struct LoopState {
     done: u32,
     converged: u32,
     error: f32,
+    // iterations over every step since the program was built (statistics average it per step)
+    total_iterations: u32,
+    // the largest final error of any step since the statistics last read it (they reset it)
+    max_error: f32,
 }
 
 @group(0) @binding(auto) var<uniform> loop_control: LoopControl;
@@ -84,8 +89,10 @@ fn end_iteration(@builtin(local_invocation_index) lid: u32) {
     let converged = iterations >= loop_control.min_iterations && error <= loop_control.tolerance;
     loop_state.iterations = iterations;
     loop_state.error = error;
+    loop_state.total_iterations += 1u;
     if (converged || iterations >= loop_control.max_iterations) {
         loop_state.done = 1u;
+        loop_state.max_error = max(loop_state.max_error, error);
         loop_state.converged = select(0u, 1u, converged);
         write_dispatches(0u);
     }

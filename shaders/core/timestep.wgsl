@@ -1,5 +1,5 @@
 // The adaptive time step, on one thread, from this step's maxima:
-//   bound = min(cfl h / (c0 + v_max), 0.125 (h/2)^2 / nu, 0.25 sqrt(h / a_max)) * dt_scale
+//   bound = min(cfl h / (c0 + v_max) (c0 = 0 for DFSPH), 0.125 (h/2)^2 / nu, 0.25 sqrt(h / a_max)) * dt_scale
 // The viscous bound is the explicit diffusion limit on the smoothing length h/2 (h is the
 // support radius): on h itself, a Poiseuille channel grows a checkerboard velocity mode.
 //   dt = clamp(bound, dt_min, dt_max)   (or the scene's fixed dt times dt_scale)
@@ -17,7 +17,8 @@
 // The smallest of the stability conditions, and which one it was.
 fn stability_bound(v_max: f32, a_max: f32) -> vec2<f32> {
     let h = params.h;
-    var bound = params.cfl * h / (params.sound_speed + v_max);
+    // DFSPH has no sound speed: at rest its CFL bound is unlimited (the clamp to dt_max decides).
+    var bound = params.cfl * h / max(params.sound_speed + v_max, 1e-30);
     var limit = LIMIT_CFL;
     let viscous = 0.03125 * h * h / forces.kinematic_viscosity;
     if (forces.kinematic_viscosity > 0.0 && viscous < bound) {

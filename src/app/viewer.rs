@@ -104,12 +104,17 @@ impl Simulation {
 /// The demo caps speeds at half the sound speed where the scene sets no cap, so that no amount
 /// of stirring takes a weakly compressible scene out of its range (physics runs leave it off).
 pub fn interactive(mut scene: Scene) -> Scene {
-    let cap = DEMO_VELOCITY_CAP_MACH * scene.sound_speed();
+    let cap = DEMO_VELOCITY_CAP_MACH * scene.speed_scale();
     scene.limits.velocity_cap.get_or_insert(cap);
     scene
 }
 
 pub const DEMO_VELOCITY_CAP_MACH: f64 = 0.5;
+
+/// A solve's name in the title: its loop's name without the solver's prefix (`dfsph_density`: density).
+fn solve_label(name: &str) -> &str {
+    name.rsplit('_').next().unwrap_or(name)
+}
 
 /// Frames per second over the last title refresh.
 struct FrameCounter {
@@ -465,8 +470,11 @@ impl Viewer {
             (None, false) => String::new(),
         };
         let auto = if self.sim.sizing.is_some() { " (for this adapter)" } else { "" };
+        let solves: String = self.stats.as_ref().map_or(String::new(), |s| {
+            s.solves.iter().map(|solve| format!(" | {} {:.1} it", solve_label(&solve.name), solve.iterations)).collect()
+        });
         format!(
-            "Tamshy: {} | {:.0} fps | {} particles{auto} | {} substeps | dt {:.2e} s | t {:.3} s ({:.2}x) | ρ err {:+.2}% | {} | stir {} {state}",
+            "Tamshy: {} | {:.0} fps | {} particles{auto} | {} substeps | dt {:.2e} s | t {:.3} s ({:.2}x) | ρ err {:+.2}%{solves} | {} | stir {} {state}",
             self.sim.scene.name,
             self.counter.fps,
             self.sim.world.particle_count(),

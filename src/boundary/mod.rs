@@ -7,6 +7,7 @@
 //! |---|---|---|
 //! | `Density` | `fn {name}_coverage(x: vec3<f32>) -> f32`: the fraction of x's kernel (its rest-lattice sum) its solids cover | the density pass: ρ = m Σ W / (1 − `boundary_coverage(x)`) |
 //! | `PressureAcceleration` | `fn {name}_pressure_acceleration(x: vec3<f32>, p: f32, p_wall: f32, rho: f32) -> vec3<f32>`, p_wall the fluid's pressure interpolated at x | the forces pass under `BOUNDARY_PRESSURE`: `boundary_pressure_acceleration` |
+//! | `Push` | `fn {name}_push(x: vec3<f32>) -> vec3<f32>`: the kernel gradient its mirrored fluid stands for, Γ n̂ = −Σ_virtual V ∇W (1/m, into the fluid), the factor of (p + p_wall)/ρ in its pressure acceleration | a solved pressure's passes (DFSPH) under `BOUNDARY_PRESSURE`: `boundary_push` |
 //! | `Drag` | `fn {name}_drag(x: vec3<f32>, v: vec3<f32>, rho: f32) -> vec3<f32>`, subtracted | the forces pass under `BOUNDARY_DRAG`: `boundary_drag` |
 //! | `Correct` | `fn {name}_correct(moved: vec3<f32>, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool`, moved the step's displacement: true when it had to move the particle | integration: `boundary_correct` |
 //!
@@ -55,17 +56,18 @@ pub enum HookSite {
 pub enum Hook {
     Density,
     PressureAcceleration,
+    Push,
     Drag,
     Correct,
 }
 
 impl Hook {
-    pub const ALL: [Hook; 4] = [Hook::Density, Hook::PressureAcceleration, Hook::Drag, Hook::Correct];
+    pub const ALL: [Hook; 5] = [Hook::Density, Hook::PressureAcceleration, Hook::Push, Hook::Drag, Hook::Correct];
 
     pub fn site(self) -> HookSite {
         match self {
             Hook::Density => HookSite::Density,
-            Hook::PressureAcceleration | Hook::Drag => HookSite::Forces,
+            Hook::PressureAcceleration | Hook::Push | Hook::Drag => HookSite::Forces,
             Hook::Correct => HookSite::Integrate,
         }
     }
@@ -75,6 +77,7 @@ impl Hook {
         match self {
             Hook::Density => "coverage",
             Hook::PressureAcceleration => "pressure_acceleration",
+            Hook::Push => "push",
             Hook::Drag => "drag",
             Hook::Correct => "correct",
         }
@@ -85,6 +88,7 @@ impl Hook {
         match self {
             Hook::Density => ("x: vec3<f32>", "f32"),
             Hook::PressureAcceleration => ("x: vec3<f32>, p: f32, p_wall: f32, rho: f32", "vec3<f32>"),
+            Hook::Push => ("x: vec3<f32>", "vec3<f32>"),
             Hook::Drag => ("x: vec3<f32>, v: vec3<f32>, rho: f32", "vec3<f32>"),
             Hook::Correct => ("moved: vec3<f32>, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>", "bool"),
         }
@@ -94,6 +98,7 @@ impl Hook {
         match self {
             Hook::Density => "x",
             Hook::PressureAcceleration => "x, p, p_wall, rho",
+            Hook::Push => "x",
             Hook::Drag => "x, v, rho",
             Hook::Correct => "moved, x, v",
         }
@@ -103,7 +108,7 @@ impl Hook {
     fn identity(self) -> &'static str {
         match self {
             Hook::Density => "0.0",
-            Hook::PressureAcceleration | Hook::Drag => {
+            Hook::PressureAcceleration | Hook::Push | Hook::Drag => {
                 unreachable!("the forces hooks are generated only when provided")
             }
             Hook::Correct => "false",
@@ -111,10 +116,10 @@ impl Hook {
     }
 }
 
-/// The hooks of a model that is mirrored fluid (the box walls, the solids): coverage, push and
-/// correction, and the drag where the walls hold the fluid (no-slip).
+/// The hooks of a model that is mirrored fluid (the box walls, the solids): coverage, pressure
+/// acceleration and its push, correction, and the drag where the walls hold the fluid (no-slip).
 fn mirrored_fluid_hooks(no_slip: bool) -> Vec<Hook> {
-    let mut hooks = vec![Hook::Density, Hook::PressureAcceleration, Hook::Correct];
+    let mut hooks = vec![Hook::Density, Hook::PressureAcceleration, Hook::Push, Hook::Correct];
     if no_slip {
         hooks.push(Hook::Drag);
     }
@@ -241,6 +246,11 @@ impl BoundarySet {
             }
         }
         tables
+    }
+
+    /// Whether any model pushes with the fluid's pressure (the box walls, the solids).
+    pub fn pushes(&self) -> bool {
+        self.provides(Hook::PressureAcceleration)
     }
 
     /// Whether the solids model is here.

@@ -59,7 +59,7 @@ impl StirMode {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StirSettings {
     pub mode: StirMode,
-    /// m/s, in (0, MAX_MACH c0]
+    /// m/s, in (0, MAX_MACH c0] (c0: `Scene::speed_scale`)
     pub speed: f64,
     /// m, in [h, domain diagonal]
     pub radius: f64,
@@ -69,7 +69,7 @@ pub struct StirSettings {
 
 impl StirSettings {
     pub fn for_scene(scene: &Scene) -> Self {
-        let c0 = scene.sound_speed();
+        let c0 = scene.speed_scale();
         let diagonal = (scene.domain.max - scene.domain.min).length();
         Self {
             mode: StirMode::Swirl,

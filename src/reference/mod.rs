@@ -33,6 +33,7 @@
 //! Pairs closer than 1e-6 h are left out of every force term (x_ij / r is undefined for them) but
 //! still count in the density.
 
+pub mod dfsph;
 mod neighbours;
 #[cfg(test)]
 mod tests;
@@ -133,6 +134,8 @@ impl ReferenceParams {
         let p = match self.method {
             SolverMethod::Sesph { .. } => coefficient * (density - rho0),
             SolverMethod::Wcsph { .. } => coefficient * ((density / rho0).powi(7) - 1.0),
+            // Solved for, not a law of the density (dfsph.rs).
+            SolverMethod::Dfsph(_) => 0.0,
         };
         if self.clamp_negative_pressure {
             p.max(0.0)
@@ -148,7 +151,7 @@ impl ReferenceParams {
     pub fn pair_pressure(&self, p_i: f64, rho_i: f64, p_j: f64, rho_j: f64) -> f64 {
         match self.method {
             SolverMethod::Sesph { .. } => (p_i + p_j) / (rho_i * rho_j),
-            SolverMethod::Wcsph { .. } => p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j),
+            SolverMethod::Wcsph { .. } | SolverMethod::Dfsph(_) => p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j),
         }
     }
 
@@ -430,17 +433,24 @@ pub struct ReferenceState {
     pub positions: Vec<DVec3>,
     pub velocities: Vec<DVec3>,
     pub time: f64,
+    /// DFSPH's per-particle stiffness of the last step (density solve, divergence solve), which
+    /// warm-starts the next; empty for the state-equation solvers.
+    pub stiffness: Vec<[f64; 2]>,
 }
 
 impl ReferenceState {
     /// The state at time 0.
     pub fn new(positions: Vec<DVec3>, velocities: Vec<DVec3>) -> Self {
         assert_eq!(positions.len(), velocities.len(), "one velocity per position");
-        Self { positions, velocities, time: 0.0 }
+        Self { positions, velocities, time: 0.0, stiffness: Vec::new() }
     }
 
-    /// One full step: evaluate, choose dt from the current state, integrate, resolve walls.
+    /// One full step: evaluate, choose dt from the current state, integrate, resolve walls (for
+    /// DFSPH its solves between, `dfsph::step`).
     pub fn step(&mut self, params: &ReferenceParams) -> StepReport {
+        if let SolverMethod::Dfsph(solve) = params.method {
+            return dfsph::step(params, &solve, self).0;
+        }
         let evaluation = evaluate(params, &self.positions, &self.velocities);
         let dt = stable_dt(params, &self.velocities, &evaluation.acceleration);
         self.advance(params, &evaluation.acceleration, dt)

@@ -259,6 +259,11 @@ struct RawSolver {
     method: RawMethod,
     stiffness: Option<f64>,
     sound_speed: Option<f64>,
+    tolerance: Option<f64>,
+    divergence_tolerance: Option<f64>,
+    min_iterations: Option<u32>,
+    max_iterations: Option<u32>,
+    relaxation: Option<f64>,
     clamp_negative_pressure: Option<bool>,
     kernel: Option<KernelKind>,
     support: Option<f64>,
@@ -269,6 +274,7 @@ struct RawSolver {
 enum RawMethod {
     Sesph,
     Wcsph,
+    Dfsph,
 }
 
 #[derive(Deserialize, Default)]
@@ -472,6 +478,9 @@ const MAX_ACCELERATION: f64 = 1e4;
 const MAX_SPEED: f64 = 1e4;
 /// Rest densities from a light gas to beyond the densest metal (kg/m³). Far outside, ρ² in the
 /// pressure force leaves f32's range (a rest density of 1e30 overflowed it on the first step).
+/// Most iterations a solve may run per step: every one is recorded into the step (skipped on the
+/// GPU once converged), so the bound keeps a step's command stream finite.
+pub const MAX_SOLVER_ITERATIONS: u32 = 1000;
 const REST_DENSITY_RANGE: Range = Range::Closed(0.1, 1e5);
 /// Shortest frame (statistics row, rendered frame): the step's f32 clock lands on a frame's time
 /// within 1e-7 s, which is then at most 1 % of the frame.
@@ -588,6 +597,7 @@ impl Checker<'_> {
 
     fn scene(&self, raw: RawScene, origin: &str) -> Result<Scene, SceneError> {
         let fluid = self.fluid(&raw.fluid)?;
+        let max_mach_given = raw.limits.as_ref().is_some_and(|l| l.max_mach.is_some());
         let scene = Scene {
             name: raw.name.unwrap_or_else(|| default_name(origin)),
             end_time: self.number("end_time", raw.end_time, Range::AboveUpTo(0.0, 1e6), "s")?,
@@ -604,6 +614,7 @@ impl Checker<'_> {
             probes: self.probes(&raw.probes)?,
             origin: DVec3::ZERO,
         };
+        self.sound_speed_keys(&scene, max_mach_given)?;
         self.blocks_inside_domain(&scene)?;
         self.solids_reach_the_domain(&scene)?;
         self.probes_inside_domain(&scene)?;
@@ -611,6 +622,33 @@ impl Checker<'_> {
         self.fields_reach_the_domain(&scene)?;
         self.steps_and_frames(&scene)?;
         Ok(scene.relative_to_domain())
+    }
+
+    /// The keys that scale with a sound speed, refused for a solver without one (DFSPH).
+    fn sound_speed_keys(&self, scene: &Scene, max_mach_given: bool) -> Result<(), SceneError> {
+        if scene.solver.method.has_sound_speed() {
+            return Ok(());
+        }
+        let reason = "method = \"dfsph\", which has no sound speed";
+        if scene.viscosity.artificial > 0.0 {
+            return Err(self.error(
+                "viscosity.artificial",
+                format!(
+                    "viscosity.artificial = {} is not allowed for solver.{reason} (Monaghan's term scales \
+                     with c0): use viscosity.kinematic, or 0",
+                    number(scene.viscosity.artificial)
+                ),
+            ));
+        }
+        if max_mach_given {
+            return Err(self.error(
+                "limits.max_mach",
+                format!(
+                    "limits.max_mach is not allowed for solver.{reason}; it only applies to \"sesph\" and \"wcsph\""
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The checks that depend on the spacing, run again on a respaced scene: positions that f32
@@ -789,6 +827,17 @@ impl Checker<'_> {
     }
 
     fn solver(&self, raw: &RawSolver, spacing: f64) -> Result<Solver, SceneError> {
+        if !matches!(raw.method, RawMethod::Dfsph) {
+            let reason = match raw.method {
+                RawMethod::Sesph => "method = \"sesph\"",
+                _ => "method = \"wcsph\"",
+            };
+            self.forbid("solver.tolerance", &raw.tolerance, reason, "method = \"dfsph\"")?;
+            self.forbid("solver.divergence_tolerance", &raw.divergence_tolerance, reason, "method = \"dfsph\"")?;
+            self.forbid("solver.min_iterations", &raw.min_iterations, reason, "method = \"dfsph\"")?;
+            self.forbid("solver.max_iterations", &raw.max_iterations, reason, "method = \"dfsph\"")?;
+            self.forbid("solver.relaxation", &raw.relaxation, reason, "method = \"dfsph\"")?;
+        }
         let method = match raw.method {
             RawMethod::Sesph => {
                 let reason = "method = \"sesph\" (p = k (rho - rho0); k > 0 in m^2/s^2)";
@@ -802,6 +851,7 @@ impl Checker<'_> {
                 let c0 = self.require("solver.sound_speed", raw.sound_speed, reason)?;
                 SolverMethod::Wcsph { sound_speed: self.number("solver.sound_speed", c0, Range::Positive, "m/s")? }
             }
+            RawMethod::Dfsph => SolverMethod::Dfsph(self.iterative_solve(raw)?),
         };
         Ok(Solver {
             method,
@@ -809,6 +859,59 @@ impl Checker<'_> {
             kernel: raw.kernel.unwrap_or(KernelKind::Muller),
             support: self.support(raw.support.unwrap_or(2.0), spacing)?,
         })
+    }
+
+    /// DFSPH's keys: no equation of state (so neither stiffness nor sound speed), its tolerances
+    /// and iteration limits.
+    fn iterative_solve(&self, raw: &RawSolver) -> Result<IterativeSolve, SceneError> {
+        let reason = "method = \"dfsph\" (incompressible: no equation of state)";
+        self.forbid("solver.stiffness", &raw.stiffness, reason, "method = \"sesph\"")?;
+        self.forbid("solver.sound_speed", &raw.sound_speed, reason, "method = \"wcsph\"")?;
+        let defaults = IterativeSolve::default();
+        let tolerance = Range::Closed(1e-5, 0.05);
+        let min_iterations =
+            self.iterations("solver.min_iterations", raw.min_iterations, defaults.min_iterations, 1)?;
+        let max_default = defaults.max_iterations.max(min_iterations);
+        let max_iterations =
+            self.iterations("solver.max_iterations", raw.max_iterations, max_default, min_iterations)?;
+        Ok(IterativeSolve {
+            tolerance: self.optional(
+                "solver.tolerance",
+                raw.tolerance,
+                defaults.tolerance,
+                tolerance,
+                "mean rho/rho0 - 1",
+            )?,
+            divergence_tolerance: self.optional(
+                "solver.divergence_tolerance",
+                raw.divergence_tolerance,
+                defaults.divergence_tolerance,
+                tolerance,
+                "mean drho/dt dt / rho0",
+            )?,
+            min_iterations,
+            max_iterations,
+            relaxation: self.optional(
+                "solver.relaxation",
+                raw.relaxation,
+                defaults.relaxation,
+                Range::AboveUpTo(0.0, 1.0),
+                "Jacobi omega",
+            )?,
+        })
+    }
+
+    /// An iteration count in [least, MAX_SOLVER_ITERATIONS].
+    fn iterations(&self, key: &str, value: Option<u32>, default: u32, least: u32) -> Result<u32, SceneError> {
+        let count = value.unwrap_or(default);
+        if !(least..=MAX_SOLVER_ITERATIONS).contains(&count) {
+            let floor = if least > 1 { " (at least solver.min_iterations)" } else { "" };
+            return Err(self.error(
+                key,
+                format!("{key} = {count} is out of range: must be in [{least}, {MAX_SOLVER_ITERATIONS}]{floor}"),
+            ));
+        }
+        Ok(count)
     }
 
     /// `support` = h / spacing. At or below 1 a particle's lattice neighbours fall outside its
@@ -1236,6 +1339,8 @@ impl Checker<'_> {
                 let key = match scene.solver.method {
                     SolverMethod::Sesph { .. } => "solver.stiffness",
                     SolverMethod::Wcsph { .. } => "solver.sound_speed",
+                    // Without a sound speed the step is short only for a fast block (above).
+                    SolverMethod::Dfsph(_) => "solver.method",
                 };
                 (key.to_owned(), format!("the sound speed c0 = {} m/s", number(c0)))
             };

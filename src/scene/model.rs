@@ -187,43 +187,77 @@ pub enum SolverMethod {
     Sesph { stiffness: f64 },
     /// Tait's equation p = B((ρ/ρ0)^7 − 1), B = ρ0 c0² / 7.
     Wcsph { sound_speed: f64 },
+    /// Divergence-free SPH (Bender & Koschier 2015/2017): no equation of state; the pressure is
+    /// solved each step so that the density stays at ρ0 and its rate at zero (src/sim/solver/dfsph.rs).
+    Dfsph(IterativeSolve),
+}
+
+/// The iteration limits of a solver that iterates to a tolerance (`solver.tolerance`, …).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IterativeSolve {
+    /// The density solve stops once the mean compression ρ/ρ0 − 1 it predicts is at most this.
+    pub tolerance: f64,
+    /// The divergence solve stops once the mean dρ/dt dt / ρ0 is at most this.
+    pub divergence_tolerance: f64,
+    /// Iterations each solve runs at least and at most.
+    pub min_iterations: u32,
+    pub max_iterations: u32,
+    /// The Jacobi relaxation ω, (0, 1].
+    pub relaxation: f64,
+}
+
+impl Default for IterativeSolve {
+    fn default() -> Self {
+        Self { tolerance: 1e-3, divergence_tolerance: 1e-3, min_iterations: 2, max_iterations: 30, relaxation: 0.5 }
+    }
 }
 
 impl SolverMethod {
     /// Every method's `solver.method` name, in the report's order.
-    pub const NAMES: [&'static str; 2] = ["sesph", "wcsph"];
+    pub const NAMES: [&'static str; 3] = ["sesph", "wcsph", "dfsph"];
 
     /// The `solver.method` name.
     pub fn name(&self) -> &'static str {
         match self {
             SolverMethod::Sesph { .. } => "sesph",
             SolverMethod::Wcsph { .. } => "wcsph",
+            SolverMethod::Dfsph(_) => "dfsph",
         }
     }
 
+    /// Whether pressure comes from an equation of state (SESPH, WCSPH) rather than a solve.
+    pub fn has_sound_speed(&self) -> bool {
+        !matches!(self, SolverMethod::Dfsph(_))
+    }
+
     /// The method called `name` at the sound speed `c0`: the same stiffness for every method
-    /// (SESPH: k = c0², since p = k(ρ − ρ0) = c²(ρ − ρ0)), so that the report compares like with like.
+    /// (SESPH: k = c0², since p = k(ρ − ρ0) = c²(ρ − ρ0)), so that the report compares like with
+    /// like; DFSPH, which has no sound speed, with its default iteration limits.
     pub fn named(name: &str, c0: f64) -> Option<Self> {
         match name {
             "sesph" => Some(SolverMethod::Sesph { stiffness: c0 * c0 }),
             "wcsph" => Some(SolverMethod::Wcsph { sound_speed: c0 }),
+            "dfsph" => Some(SolverMethod::Dfsph(IterativeSolve::default())),
             _ => None,
         }
     }
 
-    /// Numerical sound speed c0: given for WCSPH, √k for SESPH.
+    /// Numerical sound speed c0: given for WCSPH, √k for SESPH, 0 for DFSPH (incompressible: its
+    /// time step follows the flow speed alone).
     pub fn sound_speed(&self) -> f64 {
         match *self {
             SolverMethod::Sesph { stiffness } => stiffness.sqrt(),
             SolverMethod::Wcsph { sound_speed } => sound_speed,
+            SolverMethod::Dfsph(_) => 0.0,
         }
     }
 
-    /// The state equation's factor: k (SESPH) or B = ρ0 c0² / 7 (Tait).
+    /// The state equation's factor: k (SESPH) or B = ρ0 c0² / 7 (Tait); DFSPH has none (0).
     pub fn pressure_coefficient(&self, rest_density: f64) -> f64 {
         match *self {
             SolverMethod::Sesph { stiffness } => stiffness,
             SolverMethod::Wcsph { sound_speed } => rest_density * sound_speed * sound_speed / 7.0,
+            SolverMethod::Dfsph(_) => 0.0,
         }
     }
 
@@ -232,6 +266,11 @@ impl SolverMethod {
         match *self {
             SolverMethod::Sesph { stiffness } => format!("SESPH k = {}", crate::show::number(stiffness)),
             SolverMethod::Wcsph { sound_speed } => format!("WCSPH c0 = {} m/s", crate::show::number(sound_speed)),
+            SolverMethod::Dfsph(solve) => format!(
+                "DFSPH tolerance {} %, divergence {} %",
+                crate::show::number(solve.tolerance * 100.0),
+                crate::show::number(solve.divergence_tolerance * 100.0)
+            ),
         }
     }
 }

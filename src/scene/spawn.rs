@@ -47,6 +47,19 @@ impl Scene {
         self.solver.method.sound_speed()
     }
 
+    /// The speed the interactive tools (the stir, the demo's cap) are sized by: c0 for a
+    /// weakly compressible solver; without one (DFSPH) the same rule of thumb that sets c0,
+    /// ten times the fastest free fall across the domain, 10 √(2 |g| H) with H the domain's
+    /// extent along g (1 m/s without gravity).
+    pub fn speed_scale(&self) -> f64 {
+        if self.solver.method.has_sound_speed() {
+            return self.sound_speed();
+        }
+        let g = self.forces.gravity;
+        let fall = g.normalize_or_zero().dot(self.domain.max - self.domain.min).abs();
+        (10.0 * (2.0 * g.length() * fall).sqrt()).max(1.0)
+    }
+
     /// Edge of a neighbour-grid cell. The dense grid's neighbour loop walks contiguous runs of
     /// cells, so smaller cells mean fewer candidates beyond h at little cost: h/2, unless that
     /// grid would have more than `MAX_DENSE_CELLS` cells, then h. The hash grid uses h, since

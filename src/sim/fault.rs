@@ -160,13 +160,22 @@ impl fmt::Display for FaultReport {
                 _ => "the flow outran limits.max_mach c0",
             };
             let step = if self.fixed_step { "time.dt" } else { "time.cfl / time.dt_max" };
-            write!(
-                f,
-                "\n  {outran} however short the step: the sound speed c0 = {} m/s is too soft for this flow. \
-                 Raise solver.sound_speed (or solver.stiffness = c0^2) to about 10x the fastest speed, \
-                 or lower {step}",
-                rounded(self.sound_speed, 6)
-            )?;
+            if self.sound_speed > 0.0 {
+                write!(
+                    f,
+                    "\n  {outran} however short the step: the sound speed c0 = {} m/s is too soft for this flow. \
+                     Raise solver.sound_speed (or solver.stiffness = c0^2) to about 10x the fastest speed, \
+                     or lower {step}",
+                    rounded(self.sound_speed, 6)
+                )?;
+            } else {
+                write!(
+                    f,
+                    "\n  {outran} however short the step: the pressure solve did not hold the density. \
+                     Lower solver.tolerance or raise solver.max_iterations (the statistics' density_error \
+                     and density_iterations show how far each step got), or lower {step}"
+                )?;
+            }
         }
         if let Some(p) = &self.particle {
             write!(

@@ -210,7 +210,12 @@ impl SimParams {
                 GridKind::Dense => scene.cell_edges().recip(),
                 GridKind::Hash => glam::DVec3::splat(1.0 / scene.cell_size()),
             }),
-            speed_bound: (scene.limits.max_mach * scene.sound_speed()) as f32,
+            // Without a sound speed (DFSPH) no speed leaves the solver's range.
+            speed_bound: if scene.solver.method.has_sound_speed() {
+                (scene.limits.max_mach * scene.sound_speed()) as f32
+            } else {
+                f32::MAX
+            },
             inv_period: vec3(glam::DVec3::select(
                 glam::BVec3::from(scene.domain.periodic),
                 scene.domain.size().recip(),

@@ -2,6 +2,7 @@
 
 use super::fault::{DtLimit, Fault};
 use super::params::StepState;
+use super::program::LoopState;
 
 /// Partial sums the statistics pass writes per workgroup (shaders/statistics.wgsl).
 pub const PARTIAL_STRIDE: usize = 8;
@@ -12,6 +13,35 @@ const DENSITY_ERROR_MAX: usize = 3;
 const MAX_SPEED: usize = 4;
 const NONFINITE: usize = 5;
 const OUTSIDE: usize = 6;
+
+/// What one of the step's iteration loops (a solver's solve) did over a row's steps.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    /// The loop's name (`dfsph_divergence`, `dfsph_density`).
+    pub name: String,
+    /// Iterations per step, averaged over the steps since the previous row.
+    pub iterations: f64,
+    /// The largest final mean error of those steps (the solve's own measure, e.g. ρ/ρ0 − 1).
+    pub error: f64,
+    /// Whether the last step's solve met its tolerance (rather than stopping at its maximum).
+    pub converged: bool,
+    /// Iterations since the start.
+    pub total_iterations: u64,
+}
+
+impl SolveStats {
+    fn new(name: &str, state: &LoopState, previous: Option<&SolveStats>, substeps: u64) -> Self {
+        let total = state.total_iterations as u64;
+        let before = previous.map_or(0, |p| p.total_iterations);
+        Self {
+            name: name.to_owned(),
+            iterations: if substeps == 0 { 0.0 } else { (total - before) as f64 / substeps as f64 },
+            error: state.max_error as f64,
+            converged: state.converged != 0,
+            total_iterations: total,
+        }
+    }
+}
 
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FrameStats {
@@ -52,15 +82,28 @@ pub struct FrameStats {
     pub speed_clamps: u64,
     /// The run's first fault, once there is one: the run has stopped in the state before it.
     pub fault: Option<Fault>,
+    /// The solver's iteration loops, in step order (none for SESPH and WCSPH).
+    pub solves: Vec<SolveStats>,
 }
 
 impl FrameStats {
     pub const CSV_HEADER: &'static str =
         "time,dt,substeps,steps,max_speed,max_acceleration,density_error_mean,density_error_max,\
-kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,dt_limit,dt_cuts,speed_clamps";
+kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,dt_limit,dt_cuts,speed_clamps,\
+divergence_iterations,divergence_error,density_iterations,density_error";
 
-    /// Combines the GPU step state, the previous row's counters and the per-workgroup partials.
-    pub fn from_gpu(state: &StepState, previous: Option<&FrameStats>, partials: &[f32], particle_count: u32) -> Self {
+    /// The loops the CSV columns report, by their names' endings (0 where the solver has none).
+    const CSV_SOLVES: [&'static str; 2] = ["_divergence", "_density"];
+
+    /// Combines the GPU step state, the previous row's counters, the per-workgroup partials and
+    /// the iteration loops' states (`loops`: name and state, in step order).
+    pub fn from_gpu(
+        state: &StepState,
+        previous: Option<&FrameStats>,
+        partials: &[f32],
+        particle_count: u32,
+        loops: &[(String, LoopState)],
+    ) -> Self {
         let mut sums = [0.0f64; 7];
         sums[DENSITY_ERROR_MAX] = f64::NEG_INFINITY;
         for chunk in partials.chunks_exact(PARTIAL_STRIDE) {
@@ -95,12 +138,31 @@ kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,dt_l
             dt_cuts: state.dt_cuts as u64,
             speed_clamps: state.speed_clamps as u64,
             fault: Fault::decode(state),
+            solves: loops
+                .iter()
+                .map(|(name, loop_state)| {
+                    let before = previous.and_then(|p| p.solves.iter().find(|s| &s.name == name));
+                    SolveStats::new(name, loop_state, before, steps - previous_steps)
+                })
+                .collect(),
         }
     }
 
+    /// The solve whose loop name ends with `ending`.
+    pub fn solve(&self, ending: &str) -> Option<&SolveStats> {
+        self.solves.iter().find(|s| s.name.ends_with(ending))
+    }
+
     pub fn csv_row(&self) -> String {
+        let solves: String = Self::CSV_SOLVES
+            .iter()
+            .map(|ending| {
+                let solve = self.solve(ending).cloned().unwrap_or_default();
+                format!(",{:.3},{:.6e}", solve.iterations, solve.error)
+            })
+            .collect();
         format!(
-            "{:.9},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{},{},{}",
+            "{:.9},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{},{},{}{solves}",
             self.time,
             self.dt,
             self.substeps,

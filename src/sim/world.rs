@@ -14,7 +14,7 @@ use super::measure::{self, ProbeReading};
 use super::memory::{MemoryEstimate, SimError};
 use super::params::{SimParams, StepState};
 use super::profile::{time_stages, PassTimings};
-use super::program::{CompiledProgram, Part, StepProgram};
+use super::program::{CompiledProgram, Convergence, LoopState, Part, Repeat, StepProgram};
 use super::stats::{FrameStats, PARTIAL_STRIDE};
 use super::stir::{StirForce, StirParams};
 use crate::boundary::solids::SolidLoad;
@@ -84,6 +84,14 @@ pub struct World {
     last_stats: Option<FrameStats>,
 }
 
+/// The step's iteration loops, in step order.
+fn loop_conditions(program: &StepProgram) -> impl Iterator<Item = &Convergence> {
+    program.entries.iter().filter_map(|entry| match &entry.repeat {
+        Repeat::Until(convergence) => Some(convergence),
+        Repeat::Times(_) => None,
+    })
+}
+
 fn vec4s(points: &[glam::DVec3], w: f32) -> Vec<[f32; 4]> {
     points.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32, w]).collect()
 }
@@ -127,7 +135,9 @@ impl World {
         let ids: Vec<u32> = (0..particle_count).collect();
         upload("particle_id", bytemuck::cast_slice(&ids));
         let partials = buffers.buffer("statistics_partials").size();
-        let statistics_readback = AsyncReadback::new(&device, std::mem::size_of::<StepState>() as u64 + partials);
+        let loops = (loop_conditions(&program).count() * std::mem::size_of::<LoopState>()) as u64;
+        let statistics_readback =
+            AsyncReadback::new(&device, std::mem::size_of::<StepState>() as u64 + loops + partials);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(SimError::OutOfMemory { estimate: memory, message: error.to_string() });
         }
@@ -305,9 +315,18 @@ impl World {
             self.compiled.encode_readout(&mut pass, "statistics");
         }
         let state_bytes = std::mem::size_of::<StepState>() as u64;
-        let partials = self.buffers.buffer("statistics_partials");
+        let loop_bytes = std::mem::size_of::<LoopState>() as u64;
         self.statistics_readback.record_copy(encoder, self.buffers.buffer("state"), state_bytes, 0);
-        self.statistics_readback.record_copy(encoder, partials, partials.size(), state_bytes);
+        let mut offset = state_bytes;
+        for convergence in loop_conditions(&self.program) {
+            let state = self.buffers.buffer(&convergence.state_buffer());
+            self.statistics_readback.record_copy(encoder, state, loop_bytes, offset);
+            // Each row reports the largest error since the previous one.
+            encoder.clear_buffer(state, std::mem::offset_of!(LoopState, max_error) as u64, Some(4));
+            offset += loop_bytes;
+        }
+        let partials = self.buffers.buffer("statistics_partials");
+        self.statistics_readback.record_copy(encoder, partials, partials.size(), offset);
     }
 
     /// Starts reading the statistics of the current state without waiting; `poll_statistics`
@@ -337,10 +356,17 @@ impl World {
     fn decode_statistics(&mut self, bytes: &[u8]) -> FrameStats {
         let state_bytes = std::mem::size_of::<StepState>();
         let state: StepState = bytemuck::pod_read_unaligned(&bytes[..state_bytes]);
+        let loop_bytes = std::mem::size_of::<LoopState>();
+        let mut offset = state_bytes;
+        let mut loops = Vec::new();
+        for convergence in loop_conditions(&self.program) {
+            loops.push((convergence.name.clone(), bytemuck::pod_read_unaligned(&bytes[offset..offset + loop_bytes])));
+            offset += loop_bytes;
+        }
         let workgroups = self.particle_count.div_ceil(self.workgroup_size) as usize;
-        let partials: Vec<f32> = bytemuck::pod_collect_to_vec(&bytes[state_bytes..]);
+        let partials: Vec<f32> = bytemuck::pod_collect_to_vec(&bytes[offset..]);
         let partials = &partials[..workgroups * PARTIAL_STRIDE];
-        let stats = FrameStats::from_gpu(&state, self.last_stats.as_ref(), partials, self.particle_count);
+        let stats = FrameStats::from_gpu(&state, self.last_stats.as_ref(), partials, self.particle_count, &loops);
         self.last_stats = Some(stats.clone());
         stats
     }
@@ -373,6 +399,17 @@ impl World {
         let buffer = self.buffers.buffer(buffer);
         let elements = (buffer.size() / std::mem::size_of::<T>() as u64) as usize;
         read_pod(&self.device, &self.queue, buffer, elements)
+    }
+
+    /// What each of the step's iteration loops did in the last step (DFSPH's divergence and
+    /// density solves), in step order, waiting for the GPU; none for a solver that does not iterate.
+    pub fn read_loops(&self) -> Vec<(String, LoopState)> {
+        loop_conditions(&self.program)
+            .map(|convergence| {
+                let state = read_pod(&self.device, &self.queue, self.buffers.buffer(&convergence.state_buffer()), 1)[0];
+                (convergence.name.clone(), state)
+            })
+            .collect()
     }
 
     /// Every probe's reading of the last step's state, in the scene's order (none without probes).

@@ -74,6 +74,15 @@ fn sesph(text: SceneText, k: f64) -> SceneText {
     text.set("solver.method", "sesph").remove("solver.sound_speed").set("solver.stiffness", k)
 }
 
+/// `text` solved by DFSPH: no sound speed, and a little Laplacian viscosity for Monaghan's term,
+/// which needs one.
+fn dfsph(text: SceneText) -> SceneText {
+    text.set("solver.method", "dfsph")
+        .remove("solver.sound_speed")
+        .remove("viscosity.artificial")
+        .set("viscosity.kinematic", 1e-4)
+}
+
 /// The CFL bound of a column at rest, λ h / c0 with the defaults (λ = 0.3, h = 2 spacing).
 fn rest_cfl(a: f64, resolution: f64, c0: f64) -> f64 {
     0.3 * 2.0 * a / resolution / c0
@@ -300,6 +309,28 @@ pub fn all() -> Vec<Case> {
             0.4,
             Expect::Stable,
         ),
+        // DFSPH where WCSPH had to cut dt or stop: steps ten times WCSPH's CFL bound at rest, and
+        // the block thrown at 100 m/s (which stops WCSPH at c0 = 20 m/s).
+        Case {
+            density_error_bound: 0.3,
+            ..case(
+                "dfsph_steps_10x_wcsph",
+                "DFSPH, dt_max = 10x WCSPH's CFL bound at rest (density bound 0.3)",
+                dfsph(base()).set("time.dt_max", 10.0 * rest_cfl(a, res, c0)),
+                0.5,
+                Expect::Stable,
+            )
+        },
+        Case {
+            density_error_bound: 0.3,
+            ..case(
+                "dfsph_thrown_100ms",
+                "DFSPH, block thrown at 100 m/s into a wall (density bound 0.3)",
+                dfsph(Column { velocity: [100.0, 0.0, 0.0], ..Column::new(a, res) }.text()),
+                0.05,
+                Expect::Stable,
+            )
+        },
         Case {
             particles: Some(1 << 28),
             ..case(

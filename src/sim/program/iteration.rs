@@ -64,6 +64,10 @@ pub struct LoopState {
     pub converged: u32,
     /// The mean error after the last iteration that ran.
     pub error: f32,
+    /// Iterations over every step since the program was built.
+    pub total_iterations: u32,
+    /// The largest final error of any step since the statistics last reset it.
+    pub max_error: f32,
 }
 
 impl Convergence {
@@ -192,7 +196,11 @@ mod tests {
             sizes
         });
         assert_layout(&["core/iteration"], "LoopControl", control);
-        assert_layout(&["core/iteration"], "LoopState", host_layout!(LoopState { iterations, done, converged, error }));
+        assert_layout(
+            &["core/iteration"],
+            "LoopState",
+            host_layout!(LoopState { iterations, done, converged, error, total_iterations, max_error }),
+        );
     }
 
     #[test]

@@ -95,6 +95,9 @@ pub enum Part {
     Search,
     /// The pressure solver's entries: density, pressure, accelerations.
     Solve,
+    /// The solver's entries that need this step's dt (DFSPH's solves): after the time step,
+    /// before integration.
+    Correct,
     /// Interaction that adds to the accelerations (the stir).
     Interaction,
     /// Time step and integration.

@@ -5,7 +5,9 @@
 //! | cell_key, counting sort, reorder | search | src/sim/neighbours/ |
 //! | the solver's (density, forces for SESPH / WCSPH) | solve | src/sim/solver/ |
 //! | stir (switchable) | interaction | shaders/interaction/stir.wgsl |
-//! | timestep, integrate | advance | shaders/core/ |
+//! | timestep | advance | shaders/core/ |
+//! | the solver's that need dt (DFSPH's solves) | correct | src/sim/solver/ |
+//! | integrate | advance | shaders/core/ |
 //!
 //! and the `statistics` readout, with the `probes` and `solid_loads` readouts where the scene has
 //! probes or solids (src/sim/measure.rs). The flags every stage is composed with come from the kernel,
@@ -108,7 +110,9 @@ impl StepProgram {
         neighbours::add_to(&mut program, &composer, scene, particles)?;
         program.add_buffer(solver.parameters());
         program.add_buffers(solver.buffers(particles));
-        for entry in solver.entries(&composer, particles)? {
+        let (corrections, solve): (Vec<_>, Vec<_>) =
+            solver.entries(&composer, particles)?.into_iter().partition(|entry| entry.part == Part::Correct);
+        for entry in solve {
             program.add_entry(entry);
         }
         let each = Dispatch::Items(particles);
@@ -119,6 +123,9 @@ impl StepProgram {
         let timestep = composer.compose(&["core/common", "core/guards", "forces/params", "core/timestep"])?;
         let timestep = Stage::new("timestep", timestep, "main", Dispatch::Workgroups(1));
         program.add_entry(ProgramEntry::once("timestep", Part::Advance, vec![timestep]));
+        for entry in corrections {
+            program.add_entry(entry);
+        }
         let integrate =
             composer.compose_pass(&["core/common", "core/guards"], &[HookSite::Integrate], "core/integrate")?;
         program.add_entry(ProgramEntry::once(

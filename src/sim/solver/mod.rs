@@ -10,17 +10,26 @@
 //! and integration applies) in the sorted order, with the step state's maxima for the time step.
 //!
 //! - `state_equation.rs`: SESPH and WCSPH, pressure from an equation of state.
+//! - `dfsph.rs`: divergence-free SPH, pressure solved for by two GPU-decided iteration loops;
+//!   its solves need the step's dt, so its entries of `Part::Correct` run after the time step.
+//!
+//! Both use the accelerations pass (shaders/forces/accelerations.wgsl, `accelerations_pass`):
+//! the state-equation solvers with their pressure in it, DFSPH without (SOLVED_PRESSURE).
 //!
 //! Adding a solver: its file here implementing `PressureSolver`, its WGSL under
 //! shaders/solver/, one arm in `for_scene`, and its keys in `SolverMethod` (src/scene/model.rs,
 //! parsed in src/scene/file.rs).
 
+pub mod dfsph;
 mod state_equation;
 
+pub use dfsph::{Dfsph, DfsphParams};
 pub use state_equation::{StateEquation, StateEquationParams};
 
 use super::buffers::BufferSpec;
+use super::neighbours::NEIGHBOUR_LOOP;
 use super::program::{Composer, ProgramEntry};
+use crate::boundary::HookSite;
 use crate::gpu::shader::{Flags, ShaderError};
 use crate::scene::{Scene, SolverMethod};
 
@@ -43,5 +52,17 @@ pub trait PressureSolver {
 pub fn for_scene(scene: &Scene) -> Box<dyn PressureSolver> {
     match scene.solver.method {
         SolverMethod::Sesph { .. } | SolverMethod::Wcsph { .. } => Box::new(StateEquation::new(scene)),
+        SolverMethod::Dfsph(solve) => Box::new(Dfsph::new(scene, solve)),
     }
+}
+
+/// The accelerations pass (shaders/forces/accelerations.wgsl) with the solver's parameter block
+/// `solver_params` (which has its `gradient_calibration`).
+pub fn accelerations_pass(composer: &Composer<'_>, solver_params: &str) -> Result<String, ShaderError> {
+    let modules = [
+        &NEIGHBOUR_LOOP[..],
+        &[solver_params, "forces/params", "forces/viscosity", "forces/fields", "boundary/shepard_pressure"],
+    ]
+    .concat();
+    composer.compose_pass(&modules, &[HookSite::Forces], "forces/accelerations")
 }

@@ -1,13 +1,14 @@
 //! The state-equation solvers, SESPH and WCSPH (seed eqs. 2-6): density by kernel summation plus
 //! the boundaries' share, pressure from an equation of state, and all accelerations in one fused
 //! neighbour loop. Two entries: `density` (shaders/solver/state_equation/density.wgsl) and
-//! `forces` (forces.wgsl, with the viscosities and force fields of shaders/forces/).
+//! `forces` (the accelerations pass, shaders/forces/accelerations.wgsl, with the viscosities
+//! and force fields of shaders/forces/).
 //!   SESPH:  p = k (ρ − ρ0), pair pressures summed: a_i −= (m/ρ_i) Σ_j (p_i + p_j)/ρ_j ∇W
 //!   WCSPH:  p = B((ρ/ρ0)^7 − 1) (Tait, EOS_TAIT), the variational a_i −= m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇W
 //! with the pressure clamped at 0 when the scene asks (CLAMP_NEGATIVE_PRESSURE). k and B come
 //! from `SolverMethod::pressure_coefficient`.
 
-use super::PressureSolver;
+use super::{accelerations_pass, PressureSolver};
 use crate::boundary::HookSite;
 use crate::gpu::shader::{Flags, ShaderError};
 use crate::scene::{Scene, SolverMethod};
@@ -57,7 +58,8 @@ impl PressureSolver for StateEquation {
     fn flags(&self, flags: &mut Flags) {
         flags
             .set("EOS_TAIT", matches!(self.method, SolverMethod::Wcsph { .. }))
-            .set("CLAMP_NEGATIVE_PRESSURE", self.clamp_negative_pressure);
+            .set("CLAMP_NEGATIVE_PRESSURE", self.clamp_negative_pressure)
+            .set("SOLVED_PRESSURE", false);
     }
 
     fn parameters(&self) -> BufferSpec {
@@ -68,18 +70,7 @@ impl PressureSolver for StateEquation {
         let each = Dispatch::Items(particles);
         let density_modules = [&NEIGHBOUR_LOOP[..], &["solver/state_equation/params"]].concat();
         let density = composer.compose_pass(&density_modules, &[HookSite::Density], "solver/state_equation/density")?;
-        let forces_modules = [
-            &NEIGHBOUR_LOOP[..],
-            &[
-                "solver/state_equation/params",
-                "forces/params",
-                "forces/viscosity",
-                "forces/fields",
-                "boundary/shepard_pressure",
-            ],
-        ]
-        .concat();
-        let forces = composer.compose_pass(&forces_modules, &[HookSite::Forces], "solver/state_equation/forces")?;
+        let forces = accelerations_pass(composer, "solver/state_equation/params")?;
         Ok(vec![
             ProgramEntry::once("density", Part::Solve, vec![Stage::new("density", density, "main", each)]),
             ProgramEntry::once("forces", Part::Solve, vec![Stage::new("forces", forces, "main", each)]),

@@ -1,5 +1,8 @@
-// The state-equation solver's accelerations, pressure and non-pressure forces fused into one
-// neighbour loop, and the maxima the adaptive time step needs.
+// The accelerations pass: for the state-equation solvers (SESPH, WCSPH) their pressure and the
+// non-pressure forces fused into one neighbour loop; for a solver that solves for its pressure
+// (SOLVED_PRESSURE: DFSPH, src/sim/solver/dfsph.rs) the non-pressure forces alone, with the walls'
+// hydrostatic extrapolation (their push at zero pressure), which the solve then completes. And
+// the maxima the adaptive time step needs.
 //   pressure, SESPH (seed eq. 4 / rho_i, the pair's pressures summed): a_i -= (1/rho_i) sum_j m
 //                                   (p_i + p_j) / rho_j grad W_ij. The seed's mean (p_i + p_j) / 2
 //                                   gives grad p / 2, since sum_j m/rho_j grad W_ij ~ 0: the fluid
@@ -20,24 +23,28 @@
 //                                   drag with the mirrored velocity
 //   viscosities (forces/viscosity.wgsl), gravity, and FORCE_FIELDS (forces/fields.wgsl)
 // Pairs closer than 1e-6 h are skipped (their direction is undefined); they still count in density.
-// in:  params, forces, sorted_position, sorted_velocity, cell_start, density, pressure, the
-//      boundary models' tables
+// in:  params, solver (its `gradient_calibration`), forces, sorted_position, sorted_velocity,
+//      cell_start, density, pressure (not under SOLVED_PRESSURE), the boundary models' tables
 // out: acceleration (sorted order); state.max_speed_bits, state.max_acceleration_bits (atomicMax
 //      of non-negative f32 bit patterns, which order like the floats); state.fault for a
 //      non-finite velocity or acceleration (guards.wgsl)
 
 @group(0) @binding(auto) var<storage, read> sorted_velocity: array<vec4<f32>>;
 @group(0) @binding(auto) var<storage, read> density: array<f32>;
+#if !SOLVED_PRESSURE
 @group(0) @binding(auto) var<storage, read> pressure: array<f32>;
+#endif
 @group(0) @binding(auto) var<storage, read_write> acceleration: array<vec4<f32>>;
 
 var<private> v_i: vec3<f32>;
 var<private> rho_i: f32;
+#if !SOLVED_PRESSURE
 var<private> p_i: f32;
 #if EOS_TAIT
 var<private> p_over_rho2_i: f32;
 #endif
 var<private> pressure_sum: vec3<f32>;
+#endif
 
 var<workgroup> workgroup_max_speed: atomic<u32>;
 var<workgroup> workgroup_max_acceleration: atomic<u32>;
@@ -53,6 +60,7 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
     let q = r2 * inv_r * params.inv_h;
     let grad_w = (kernel_dw(q) * inv_r) * x_ij;
     let rho_j = density[j];
+#if !SOLVED_PRESSURE
 #if BOUNDARY_PRESSURE
     shepard_add(kernel_w(q), rho_j, pressure[j]);
 #endif
@@ -61,6 +69,7 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
 #else
     pressure_sum += (p_i + pressure[j]) / rho_j * grad_w;
 #endif
+#endif
     add_viscosity_pair(j, x_ij, r2, q, grad_w, rho_j);
 }
 
@@ -68,6 +77,14 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
     let x_i = sorted_position[i].xyz;
     v_i = sorted_velocity[i].xyz;
     rho_i = density[i];
+#if SOLVED_PRESSURE
+    clear_viscosity();
+    visit_neighbours(i, x_i);
+    var pressure_acceleration = vec3<f32>(0.0);
+#if BOUNDARY_PRESSURE
+    pressure_acceleration = boundary_pressure_acceleration(x_i, 0.0, 0.0, rho_i);
+#endif
+#else
     p_i = pressure[i];
 #if EOS_TAIT
     p_over_rho2_i = p_i / (rho_i * rho_i);
@@ -85,6 +102,7 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
 #endif
 #if BOUNDARY_PRESSURE
     pressure_acceleration += boundary_pressure_acceleration(x_i, p_i, shepard_pressure_at(), rho_i);
+#endif
 #endif
     var a = solver.gradient_calibration * pressure_acceleration + params.gravity;
 #if VISCOSITY_LAPLACIAN
