@@ -97,7 +97,8 @@ fn the_report_command_writes_the_table_the_csv_and_the_plots() {
     let rows: Vec<&str> = csv.lines().collect();
     assert!(rows[0]
         .starts_with("case,solver,resolution,cfl,particles,steps,wall_s,gpu_ms_per_step,mass_error,error,status"));
-    assert_eq!(rows.len(), 1 + 2 * 3, "two solvers at three resolutions:\n{csv}");
+    let solvers = SolverMethod::NAMES.len();
+    assert_eq!(rows.len(), 1 + solvers * 3, "{solvers} solvers at three resolutions:\n{csv}");
     // Column 11 is the status; the metrics after it are numbers, so the row splits on commas.
     assert!(rows[1..].iter().all(|r| r.starts_with("momentum,") && r.split(',').nth(10) == Some("ok")), "{csv}");
     let markdown = std::fs::read_to_string(out.join("report.md")).unwrap();
