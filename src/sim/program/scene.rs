@@ -71,7 +71,8 @@ fn step_flags(scene: &Scene, solver: &dyn PressureSolver, boundaries: &BoundaryS
 
 /// The flags every stage of `scene`'s step is composed with.
 pub fn scene_flags(scene: &Scene) -> Flags {
-    step_flags(scene, solver::for_scene(scene).as_ref(), &BoundarySet::new(&domain_boundary(scene)))
+    let boundaries = BoundarySet::new(&domain_boundary(scene));
+    step_flags(scene, solver::for_scene(scene, &boundaries).as_ref(), &boundaries)
 }
 
 /// The buffers every step has: the core constants and state, the particles in the order the
@@ -100,7 +101,7 @@ impl StepProgram {
     /// `workgroup_size`.
     pub fn for_scene(scene: &Scene, particles: u32, workgroup_size: u32) -> Result<Self, ShaderError> {
         let boundaries = BoundarySet::new(&domain_boundary(scene));
-        let solver = solver::for_scene(scene);
+        let solver = solver::for_scene(scene, &boundaries);
         let composer = Composer::new(step_flags(scene, solver.as_ref(), &boundaries), &boundaries);
         let mut program = StepProgram::new(workgroup_size);
         program.add_buffers(core_buffers(scene, particles, workgroup_size));

@@ -39,7 +39,7 @@ use crate::gpu::shader::{Flags, ShaderError};
 use crate::scene::{IterativeSolve, Scene};
 use crate::sim::buffers::BufferSpec;
 use crate::sim::neighbours::NEIGHBOUR_LOOP;
-use crate::sim::program::{domain_boundary, Composer, Convergence, Dispatch, Part, ProgramEntry, Repeat, Stage};
+use crate::sim::program::{Composer, Convergence, Dispatch, Part, ProgramEntry, Repeat, Stage};
 use bytemuck::{Pod, Zeroable};
 
 /// Host mirror of `DfsphParams` in shaders/solver/dfsph/params.wgsl.
@@ -66,7 +66,7 @@ pub struct Dfsph {
 }
 
 impl Dfsph {
-    pub fn new(scene: &Scene, solve: IterativeSolve) -> Self {
+    pub fn new(scene: &Scene, solve: IterativeSolve, boundaries: &BoundarySet) -> Self {
         let mass = scene.particle_mass();
         Self {
             solve,
@@ -76,7 +76,7 @@ impl Dfsph {
                 relaxation: solve.relaxation as f32,
                 _pad: 0,
             },
-            boundaries: BoundarySet::new(&domain_boundary(scene)).pushes(),
+            boundaries: boundaries.pushes(),
         }
     }
 

@@ -29,7 +29,7 @@ pub use state_equation::{StateEquation, StateEquationParams};
 use super::buffers::BufferSpec;
 use super::neighbours::NEIGHBOUR_LOOP;
 use super::program::{Composer, ProgramEntry};
-use crate::boundary::HookSite;
+use crate::boundary::{BoundarySet, HookSite};
 use crate::gpu::shader::{Flags, ShaderError};
 use crate::scene::{Scene, SolverMethod};
 
@@ -48,11 +48,12 @@ pub trait PressureSolver {
     fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError>;
 }
 
-/// The registry: the solver a scene's `solver.method` names.
-pub fn for_scene(scene: &Scene) -> Box<dyn PressureSolver> {
+/// The registry: the solver a scene's `solver.method` names, for the step whose boundary models
+/// are `boundaries`.
+pub fn for_scene(scene: &Scene, boundaries: &BoundarySet) -> Box<dyn PressureSolver> {
     match scene.solver.method {
         SolverMethod::Sesph { .. } | SolverMethod::Wcsph { .. } => Box::new(StateEquation::new(scene)),
-        SolverMethod::Dfsph(solve) => Box::new(Dfsph::new(scene, solve)),
+        SolverMethod::Dfsph(solve) => Box::new(Dfsph::new(scene, solve, boundaries)),
     }
 }
 
