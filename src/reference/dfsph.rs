@@ -74,13 +74,6 @@ pub struct DfsphReport {
     pub density: SolveOutcome,
 }
 
-/// The step's dt, and the dt the controller chose (larger only for a step shortened to land on
-/// a target time: the reference never shortens one).
-struct StepLength {
-    dt: f64,
-    chosen: f64,
-}
-
 /// One neighbour of a particle, fixed for the step.
 struct Pair {
     j: usize,
@@ -125,10 +118,10 @@ impl Residual {
     /// What multiplies the stiffness's acceleration in the velocity change: dt for the density
     /// solve, whose κ is a pressure; 1 for the divergence solve, whose κ is one times dt, so that
     /// its warm start does not depend on the step.
-    fn apply_scale(self, step: &StepLength) -> f64 {
+    fn apply_scale(self, dt: f64) -> f64 {
         match self {
             Residual::Divergence => 1.0,
-            Residual::Density => step.dt,
+            Residual::Density => dt,
         }
     }
 }
@@ -159,13 +152,12 @@ impl System<'_> {
     }
 
     /// Each particle's next Δκ = ω r / (dt s S) from its residual (s the `apply_scale`); returns
-    /// the mean error. The density residual's existing compression counts by the share dt/dt_c
-    /// of the chosen step that this step is.
-    fn predict(&self, residual: Residual, iterate: &mut Iterate, v: &[DVec3], step: &StepLength) -> f64 {
+    /// the mean error. (The GPU's density residual counts the compression by the share dt/dt_c
+    /// a step shortened to land on a target time is of the step chosen; the reference's steps are
+    /// never shortened, so the share is 1.)
+    fn predict(&self, residual: Residual, iterate: &mut Iterate, v: &[DVec3], dt: f64) -> f64 {
         let mut error = 0.0;
-        let dt = step.dt;
-        let scale = residual.apply_scale(step);
-        let settle = dt / step.chosen;
+        let scale = residual.apply_scale(dt);
         for i in 0..self.pairs.len() {
             let r = match residual {
                 Residual::Divergence if self.density[i] < DIVERGENCE_MIN_DENSITY => {
@@ -174,7 +166,7 @@ impl System<'_> {
                     continue;
                 }
                 Residual::Divergence => dt * self.rate(i, v),
-                Residual::Density => (self.density[i] - 1.0) * settle + dt * self.rate(i, v),
+                Residual::Density => self.density[i] - 1.0 + dt * self.rate(i, v),
             };
             iterate.kappa[i] = (self.relaxation * r * self.factor[i] / (dt * scale)).max(-iterate.total[i]);
             error += r.max(0.0);
@@ -188,10 +180,10 @@ impl System<'_> {
         residual: Residual,
         warm: &mut [f64],
         v: &mut [DVec3],
-        step: &StepLength,
+        dt: f64,
         solve: &IterativeSolve,
     ) -> SolveOutcome {
-        let scale = residual.apply_scale(step);
+        let scale = residual.apply_scale(dt);
         let tolerance = match residual {
             Residual::Divergence => solve.divergence_tolerance,
             Residual::Density => solve.tolerance,
@@ -201,7 +193,7 @@ impl System<'_> {
         let mut outcome = SolveOutcome::default();
         while outcome.iterations < solve.max_iterations {
             self.apply(&mut iterate, v, scale);
-            outcome.error = self.predict(residual, &mut iterate, v, step);
+            outcome.error = self.predict(residual, &mut iterate, v, dt);
             outcome.iterations += 1;
             // The GPU compares in f32 (shaders/core/iteration.wgsl).
             if outcome.iterations >= solve.min_iterations && (outcome.error as f32) <= tolerance as f32 {
@@ -285,12 +277,11 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
         let mut v = state.velocities.clone();
         let mut warm_divergence: Vec<f64> = state.stiffness.iter().map(|k| k[1]).collect();
         let mut warm_density: Vec<f64> = state.stiffness.iter().map(|k| k[0]).collect();
-        let step = StepLength { dt, chosen: dt };
-        let divergence = system.solve(Residual::Divergence, &mut warm_divergence, &mut v, &step, solve);
+        let divergence = system.solve(Residual::Divergence, &mut warm_divergence, &mut v, dt, solve);
         for (v, a) in v.iter_mut().zip(&accelerations) {
             *v += dt * *a;
         }
-        let density = system.solve(Residual::Density, &mut warm_density, &mut v, &step, solve);
+        let density = system.solve(Residual::Density, &mut warm_density, &mut v, dt, solve);
         for (k, (d, v)) in state.stiffness.iter_mut().zip(warm_density.iter().zip(&warm_divergence)) {
             *k = [*d, *v];
         }
