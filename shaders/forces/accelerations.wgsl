@@ -77,14 +77,7 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
     let x_i = sorted_position[i].xyz;
     v_i = sorted_velocity[i].xyz;
     rho_i = density[i];
-#if SOLVED_PRESSURE
-    clear_viscosity();
-    visit_neighbours(i, x_i);
-    var pressure_acceleration = vec3<f32>(0.0);
-#if BOUNDARY_PRESSURE
-    pressure_acceleration = boundary_pressure_acceleration(x_i, 0.0, 0.0, rho_i);
-#endif
-#else
+#if !SOLVED_PRESSURE
     p_i = pressure[i];
 #if EOS_TAIT
     p_over_rho2_i = p_i / (rho_i * rho_i);
@@ -93,8 +86,15 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
 #if BOUNDARY_PRESSURE
     shepard_start(rho_i, p_i);
 #endif
+#endif
     clear_viscosity();
     visit_neighbours(i, x_i);
+#if SOLVED_PRESSURE
+    var pressure_acceleration = vec3<f32>(0.0);
+#if BOUNDARY_PRESSURE
+    pressure_acceleration = boundary_pressure_acceleration(x_i, 0.0, 0.0, rho_i);
+#endif
+#else
 #if EOS_TAIT
     var pressure_acceleration = -params.mass * pressure_sum;
 #else
