@@ -13,6 +13,8 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 pub const DEFAULT_SCENE: &str = "dam_break";
+/// The window's: the same dam break solved by PBF, whose longer steps come closest to real time.
+pub const DEFAULT_VIEW_SCENE: &str = "dam_break_pbf";
 /// Most steps in one timed batch of `bench-step` (one submission) and untimed warm-up steps.
 const MAX_BENCH_STEPS: u32 = 10_000;
 /// Most timed batches of `bench-step`.
@@ -131,6 +133,23 @@ pub struct SceneArgs {
     pub particles: Option<usize>,
 }
 
+/// The window's scene: as [`SceneArgs`], with the window's own default.
+#[derive(Args, Debug, Clone)]
+pub struct ViewSceneArgs {
+    /// Scene file, or the name of a scene in assets/scenes (e.g. dam_break_pbf, dam_break, drop).
+    #[arg(default_value = DEFAULT_VIEW_SCENE)]
+    pub scene: String,
+    /// Respace the fluid so the scene has about this many particles.
+    #[arg(long)]
+    pub particles: Option<usize>,
+}
+
+impl ViewSceneArgs {
+    pub fn load(&self) -> Result<Scene> {
+        SceneArgs { scene: self.scene.clone(), particles: self.particles }.load()
+    }
+}
+
 impl SceneArgs {
     pub fn load(&self) -> Result<Scene> {
         let scene = load_scene(&self.scene)?;
@@ -220,7 +239,7 @@ pub struct RenderArgs {
 #[derive(Args, Debug, Clone)]
 pub struct ViewArgs {
     #[command(flatten)]
-    pub scene: SceneArgs,
+    pub scene: ViewSceneArgs,
     /// Window size in pixels, WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x720")]
     pub size: FrameSize,
@@ -247,7 +266,7 @@ pub struct ViewArgs {
 impl ViewArgs {
     fn defaults() -> Self {
         Self {
-            scene: SceneArgs { scene: DEFAULT_SCENE.to_string(), particles: None },
+            scene: ViewSceneArgs { scene: DEFAULT_VIEW_SCENE.to_string(), particles: None },
             size: FrameSize { width: 1280, height: 720 },
             color: ColourMode::Water,
             max_substeps: DEFAULT_MAX_SUBSTEPS,

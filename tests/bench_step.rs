@@ -187,7 +187,9 @@ fn the_gpu_session_script_writes_every_measurement() {
         .output()
         .expect("bash runs");
     assert!(status.status.success(), "the script failed: {}", common::stderr(&status));
-    for file in ["adapters.txt", "step_1500.json", "step_2500.txt", "dfsph_1500.json", "sweep_1500.json"] {
+    for file in
+        ["adapters.txt", "step_1500.json", "step_2500.txt", "dfsph_1500.json", "pbf_1500.json", "sweep_1500.json"]
+    {
         assert!(out.join(file).is_file(), "no {file} in {}", out.display());
     }
     let step: serde_json::Value =

@@ -5,48 +5,16 @@
 
 mod common;
 
-use glam::DVec3;
+use common::incompressible::{self, relax_compressed_block, to_dvec3, vector_error};
 use tamshy::reference::dfsph::{self, DfsphReport};
 use tamshy::reference::{ReferenceParams, ReferenceState};
-use tamshy::scene::text::entry;
-use tamshy::scene::{Scene, SceneText};
+use tamshy::scene::Scene;
 use tamshy::sim::program::LoopState;
 use tamshy::sim::World;
 
-/// A jittered, moving block of about 1 900 particles (not a multiple of any workgroup size)
-/// falling in a walled 0.6 m box, with a Laplacian viscosity and no-slip walls.
+/// The falling block (tests/common/incompressible.rs) solved by DFSPH.
 fn falling_block() -> Scene {
-    SceneText::new()
-        .set("domain.max", [0.6, 0.6, 0.6])
-        .set("domain.no_slip", true)
-        .set("fluid.spacing", 0.04)
-        .set("fluid.jitter", 0.1)
-        .set("fluid.seed", 5)
-        .clear_blocks()
-        .add_block(vec![
-            entry("shape", "box"),
-            entry("min", [0.0, 0.0, 0.05]),
-            entry("max", [0.52, 0.5, 0.55]),
-            entry("velocity", [0.8, -0.3, 0.2]),
-        ])
-        .set("solver.method", "dfsph")
-        .remove("solver.sound_speed")
-        .set("viscosity.kinematic", 1e-3)
-        .set("viscosity.artificial", 0.0)
-        .set("time.mode", "fixed")
-        .set("time.dt", 4e-3)
-        .scene()
-        .unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn to_dvec3(v: &[[f32; 4]]) -> Vec<DVec3> {
-    v.iter().map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect()
-}
-
-/// max_i |gpu_i − cpu_i| / max_i |cpu_i|, the GPU's particles matched to the reference's by id.
-fn vector_error(ids: &[u32], gpu: &[DVec3], cpu: &[DVec3]) -> f64 {
-    let scale = cpu.iter().fold(0.0f64, |m, v| m.max(v.length())).max(f64::MIN_POSITIVE);
-    ids.iter().zip(gpu).map(|(&id, g)| (*g - cpu[id as usize]).length()).fold(0.0, f64::max) / scale
+    incompressible::falling_block("dfsph").scene().unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn loops(world: &World) -> (LoopState, LoopState) {
@@ -93,36 +61,7 @@ fn dfsph_steps_match_the_reference_iteration_for_iteration() {
 
 #[test]
 fn a_compressed_block_relaxes_to_rest_density() {
-    // A block of 1 000 particles squeezed to 0.93 of its spacing (about 24 % over rest density)
-    // in a box periodic along every axis, without gravity: the solves must push it back to ρ0
-    // and stop there (no tension holds it below).
-    let scene = SceneText::new()
-        .set("domain.max", [0.8, 0.8, 0.8])
-        .set("domain.periodic", ["x", "y", "z"])
-        .set("fluid.spacing", 0.04)
-        .clear_blocks()
-        .add_block(vec![entry("shape", "box"), entry("min", [0.2, 0.2, 0.2]), entry("max", [0.6, 0.6, 0.6])])
-        .set("forces.gravity", [0.0, 0.0, 0.0])
-        .set("solver.method", "dfsph")
-        .remove("solver.sound_speed")
-        .set("viscosity.kinematic", 1e-3)
-        .set("viscosity.artificial", 0.0)
-        .scene()
-        .unwrap_or_else(|e| panic!("{e}"));
-    let mut initial = scene.spawn();
-    let centre = DVec3::splat(0.4);
-    initial.positions.iter_mut().for_each(|x| *x = centre + (*x - centre) * 0.93);
-    let mut world = World::with_particles(common::gpu(), &scene, &initial).unwrap_or_else(|e| panic!("{e}"));
-    let start = world.statistics();
-    assert!(start.density_error_max > 0.2, "starts compressed: {}", start.density_error_max);
-    let state = world.advance_to(0.1);
-    assert!(world.fault_in(&state).is_none());
-    let stats = world.statistics();
-    let density = stats.solve("_density").expect("the density solve's statistics");
-    eprintln!(
-        "compressed block: max density error {:.4} -> {:.4} after {} steps, density solve {:.1} iterations per step",
-        start.density_error_max, stats.density_error_max, stats.steps, density.iterations
-    );
+    let (_, stats) = relax_compressed_block("dfsph");
     assert!(stats.density_error_max < 0.01, "still compressed: {}", stats.density_error_max);
-    assert!(density.converged, "the last step's density solve met its tolerance");
+    assert!(stats.solve("_density").unwrap().converged, "the last step's density solve met its tolerance");
 }

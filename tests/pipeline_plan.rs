@@ -4,8 +4,8 @@
 
 mod common;
 
-use tamshy::scene::Scene;
-use tamshy::sim::program::StepProgram;
+use tamshy::scene::{PositionBased, Scene, SolverMethod};
+use tamshy::sim::program::{Repeat, StepProgram};
 use tamshy::sim::World;
 
 fn with_viscosity(kinematic: f64, artificial: f64) -> Scene {
@@ -22,6 +22,14 @@ fn program(scene: &Scene) -> StepProgram {
 
 fn source<'a>(program: &'a StepProgram, entry: &str) -> &'a str {
     &program.entry(entry).unwrap_or_else(|| panic!("no entry {entry}")).stages[0].source
+}
+
+/// The source of the stage labelled `label`, whichever entry it is in.
+fn stage_source(program: &StepProgram, label: &str) -> String {
+    let stages = program.stages();
+    let (_, stage) =
+        stages.iter().find(|(_, stage)| stage.label == label).unwrap_or_else(|| panic!("no stage {label}"));
+    stage.source.clone()
 }
 
 #[test]
@@ -142,4 +150,54 @@ fn the_pressure_solve_is_in_the_step_only_for_dfsph() {
     let periodic = program(&periodic);
     assert!(periodic.buffer("dfsph_boundary").is_none(), "no walls, no per-particle wall terms");
     assert!(!source(&periodic, "density").contains("boundary_push"));
+    assert!(dfsph.buffers.iter().chain(&wcsph.buffers).all(|b| !b.name.starts_with("pbf")), "no PBF buffers");
+}
+
+/// PBF's step projects before its forces, all before the time step: its loop, its XSPH pass only
+/// when c > 0, its tensile term only when k > 0, no hydrostatic wall term in its accelerations
+/// (the projection holds the fluid off the walls), and nothing of DFSPH.
+#[test]
+fn the_projection_is_in_the_step_only_for_pbf() {
+    let mut scene = common::load_scene("dam_break.toml");
+    scene.solver.method = SolverMethod::Pbf(PositionBased::default());
+    scene.viscosity.artificial = 0.0;
+    let pbf = program(&scene);
+    let names: Vec<&str> = pbf.entries.iter().map(|e| e.name.as_str()).collect();
+    let before_timestep = &names[names.iter().position(|&n| n == "reorder").unwrap() + 1..];
+    assert_eq!(
+        before_timestep,
+        [
+            "projection: begin",
+            "projection",
+            "projection: finish",
+            "xsph",
+            "accelerations",
+            "stir",
+            "timestep",
+            "integrate"
+        ]
+    );
+    assert!(matches!(pbf.entries[names.iter().position(|&n| n == "projection").unwrap()].repeat, Repeat::Until(_)));
+    assert!(!source(&pbf, "accelerations").contains("pressure_sum"));
+    assert!(!source(&pbf, "accelerations").contains("boundary_pressure_acceleration(x_i"), "no hydrostatic wall term");
+    assert!(stage_source(&pbf, "constraint").contains("box_walls_push(x)"));
+    assert!(!stage_source(&pbf, "project").contains("tensile_scale * ratio2"), "no tensile term at k = 0");
+    assert!(pbf.buffers.iter().all(|b| !b.name.starts_with("dfsph")), "no DFSPH buffers");
+    assert!(pbf.buffer("pbf_velocity").is_some() && pbf.buffer("pbf_boundary").is_some());
+    assert!(
+        pbf.buffer("pbf_vorticity").is_none() && !source(&pbf, "accelerations").contains("confinement_acceleration()")
+    );
+    scene.solver.method = SolverMethod::Pbf(PositionBased {
+        xsph: 0.0,
+        tensile_strength: 0.1,
+        vorticity_confinement: 0.05,
+        ..PositionBased::default()
+    });
+    scene.domain.periodic = [true; 3];
+    let plain = program(&scene);
+    assert!(plain.entries.iter().all(|e| e.name != "xsph") && plain.buffer("pbf_velocity").is_none());
+    assert!(plain.buffer("pbf_boundary").is_none(), "no walls, no per-particle wall terms");
+    assert!(stage_source(&plain, "project").contains("tensile_scale * ratio2"));
+    assert!(plain.entries.iter().any(|e| e.name == "vorticity") && plain.buffer("pbf_vorticity").is_some());
+    assert!(source(&plain, "accelerations").contains("confinement_acceleration()"));
 }

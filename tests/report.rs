@@ -21,9 +21,17 @@ fn run(case: &str, solver: &str, resolution: u32) -> RunRecord {
 
 #[test]
 fn a_coarse_hydrostatic_tank_settles_to_the_hydrostatic_pressure_away_from_the_walls() {
-    // Measured at n = 10 (both solvers): interior 9.3 %, all 53-54 %, kinetic residual 3e-5.
+    // Measured at n = 10 (the pressure solvers): interior 9.3 %, all 53-54 %, kinetic residual 3e-5.
+    // PBF has no pressure to hold: what it reports (its multipliers over a step) is checked only by
+    // the report; its promise is the density, measured at n = 10 at a mean |ρ/ρ0 − 1| of 0.30 %
+    // with a kinetic residual of 1.3e-3 (its projection's velocity noise).
     for solver in SolverMethod::NAMES {
         let record = run("hydrostatic", solver, 10);
+        if solver == "pbf" {
+            assert!(record.metric("density_error_mean") < 0.006, "density {}", record.metric("density_error_mean"));
+            assert!(record.metric("kinetic_residual") < 3e-3, "not settled: {}", record.metric("kinetic_residual"));
+            continue;
+        }
         assert!(record.metric("pressure_l2_interior") < 0.15, "interior {}", record.metric("pressure_l2_interior"));
         assert!(record.error() < 0.65, "pressure L2 {}", record.error());
         assert!(record.metric("kinetic_residual") < 1e-3, "not settled: {}", record.metric("kinetic_residual"));

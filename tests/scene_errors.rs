@@ -164,6 +164,57 @@ fn dfsph_keys_are_checked_and_refused_elsewhere() {
     assert_error(&e, "solver.tolerance", &["not allowed", "wcsph", "dfsph"]);
 }
 
+/// BASE solved by PBF, with `extra` lines in its [solver] table.
+fn pbf(extra: &str) -> String {
+    edited("method = \"wcsph\"\nsound_speed = 30.0", &format!("method = \"pbf\"\n{extra}"))
+}
+
+#[test]
+fn pbf_parses_with_its_defaults_and_keys() {
+    let scene = Scene::from_toml_str(&pbf(""), FILE).unwrap_or_else(|e| panic!("{e}"));
+    let tamshy::scene::SolverMethod::Pbf(solve) = scene.solver.method else { panic!("{:?}", scene.solver.method) };
+    assert_eq!(solve, tamshy::scene::PositionBased::default());
+    assert_eq!(scene.sound_speed(), 0.0);
+    let text =
+        pbf("tolerance = 1e-4\nmin_iterations = 3\nmax_iterations = 3\nrelaxation = 0.5\ntensile_strength = 0.1\n\
+         tensile_distance = 0.3\nxsph = 0.0\nvorticity_confinement = 0.02");
+    let scene = Scene::from_toml_str(&text, FILE).unwrap_or_else(|e| panic!("{e}"));
+    let tamshy::scene::SolverMethod::Pbf(solve) = scene.solver.method else { unreachable!() };
+    assert_eq!((solve.tolerance, solve.min_iterations, solve.max_iterations), (1e-4, 3, 3));
+    assert_eq!((solve.relaxation, solve.tensile_strength, solve.tensile_distance, solve.xsph), (0.5, 0.1, 0.3, 0.0));
+    assert_eq!(solve.vorticity_confinement, 0.02);
+}
+
+#[test]
+fn pbf_keys_are_checked_and_refused_elsewhere() {
+    let e = error_of(&pbf("tolerance = 0.5"));
+    assert_error(&e, "solver.tolerance", &["out of range", "[1e-5, 0.05]", "mean max(rho/rho0 - 1, 0)"]);
+    let e = error_of(&pbf("min_iterations = 5\nmax_iterations = 3"));
+    assert_error(&e, "solver.max_iterations", &["out of range", "[5, 1000]", "min_iterations"]);
+    let e = error_of(&pbf("relaxation = -1.0"));
+    assert_error(&e, "solver.relaxation", &["out of range", "[0, 10]", "epsilon"]);
+    let e = error_of(&pbf("tensile_strength = 2.0"));
+    assert_error(&e, "solver.tensile_strength", &["out of range", "[0, 1]"]);
+    let e = error_of(&pbf("tensile_distance = 0.0"));
+    assert_error(&e, "solver.tensile_distance", &["out of range", "(0, 0.9]"]);
+    let e = error_of(&pbf("xsph = 1.5"));
+    assert_error(&e, "solver.xsph", &["out of range", "XSPH"]);
+    let e = error_of(&pbf("vorticity_confinement = 20.0"));
+    assert_error(&e, "solver.vorticity_confinement", &["out of range", "[0, 10]", "m/s"]);
+    let e = error_of(&dfsph("vorticity_confinement = 0.1"));
+    assert_error(&e, "solver.vorticity_confinement", &["not allowed", "dfsph", "pbf"]);
+    let e = error_of(&pbf("divergence_tolerance = 1e-3"));
+    assert_error(&e, "solver.divergence_tolerance", &["not allowed", "pbf", "dfsph"]);
+    let e = error_of(&pbf("stiffness = 100.0"));
+    assert_error(&e, "solver.stiffness", &["not allowed", "pbf", "sesph"]);
+    let e = error_of(&dfsph("xsph = 0.1"));
+    assert_error(&e, "solver.xsph", &["not allowed", "dfsph", "pbf"]);
+    let e = error_of(&edited("sound_speed = 30.0", "sound_speed = 30.0\ntensile_strength = 0.1"));
+    assert_error(&e, "solver.tensile_strength", &["not allowed", "wcsph", "pbf"]);
+    let e = error_of(&format!("{}[viscosity]\nartificial = 0.1\n", pbf("")));
+    assert_error(&e, "viscosity.artificial", &["pbf", "viscosity.kinematic"]);
+}
+
 #[test]
 fn dfsph_refuses_what_needs_a_sound_speed() {
     let e = error_of(&format!("{}[viscosity]\nartificial = 0.1\n", dfsph("")));

@@ -9,7 +9,7 @@ use tamshy::gpu::binding::Reflection;
 use tamshy::gpu::WORKGROUP_SIZES;
 use tamshy::kernel::KernelKind;
 use tamshy::report::{planned_scenes, Mode};
-use tamshy::scene::{ForceField, GridKind, IterativeSolve, Scene, SolverMethod};
+use tamshy::scene::{ForceField, GridKind, IterativeSolve, PositionBased, Scene, SolverMethod};
 use tamshy::sim::program::{scene_flags, StepProgram};
 use wgpu::naga;
 
@@ -53,6 +53,26 @@ fn feature_variants() -> Vec<(String, Scene)> {
     });
     push("dfsph, no-slip walls", &|s| {
         dfsph(s);
+        s.viscosity.kinematic = 1e-3;
+        s.domain.no_slip = true;
+    });
+    let pbf = |s: &mut Scene| {
+        s.solver.method = SolverMethod::Pbf(PositionBased::default());
+        s.viscosity.artificial = 0.0;
+    };
+    push("pbf", &pbf);
+    push("pbf, all periodic", &|s| {
+        pbf(s);
+        s.domain.periodic = [true; 3];
+    });
+    push("pbf, no-slip walls, tensile term, vorticity confinement, no xsph", &|s| {
+        s.solver.method = SolverMethod::Pbf(PositionBased {
+            tensile_strength: 0.1,
+            xsph: 0.0,
+            vorticity_confinement: 0.05,
+            ..PositionBased::default()
+        });
+        s.viscosity.artificial = 0.0;
         s.viscosity.kinematic = 1e-3;
         s.domain.no_slip = true;
     });

@@ -3,7 +3,8 @@
 //! frame's max speed and kinetic energy stay below the stated bounds, and at `end_time` the pressure
 //! away from the walls is p = ρ0 g (H − y) within the stated bounds, over the interior and over its
 //! lowest layer. The figures the header quotes are printed (`--nocapture`), the wall layer's
-//! known over-pressure included.
+//! known over-pressure included. The window's dam break (assets/scenes/dam_break_pbf.toml) is the
+//! dam break solved by PBF, and runs its collapse at the window's count.
 
 mod common;
 
@@ -133,4 +134,30 @@ fn the_hydrostatic_tank_settles_and_its_pressure_is_hydrostatic_away_from_the_wa
         ));
     }
     assert!(misses.is_empty(), "the hydrostatic tank misses what its header says: {}", misses.join("; "));
+}
+
+/// The window's dam break (assets/scenes/dam_break_pbf.toml) is the default dam break, but for its
+/// solver and its longer steps, and at the window's own count on lavapipe (about 1 000 particles)
+/// it runs the collapse stably: no fault, nothing lost, the front at the far wall by 0.5 s, its
+/// steps several times WCSPH's.
+#[test]
+fn the_windows_dam_break_is_the_dam_break_solved_by_pbf() {
+    let (pbf, wcsph) = (common::load_scene("dam_break_pbf.toml"), common::load_scene("dam_break.toml"));
+    assert_eq!((&pbf.domain, &pbf.fluid, &pbf.forces), (&wcsph.domain, &wcsph.fluid, &wcsph.forces));
+    assert!(matches!(pbf.solver.method, tamshy::scene::SolverMethod::Pbf(_)), "{:?}", pbf.solver.method);
+    let scene = pbf.with_particle_count(1000).unwrap();
+    let mut world = World::new(common::gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+    let state = world.advance_to(0.5);
+    assert!(world.fault_in(&state).is_none(), "{:?}", world.fault_in(&state));
+    let stats = world.statistics();
+    assert_eq!((stats.nonfinite, stats.outside), (0, 0));
+    let front = world.read_particles().position.iter().map(|p| p[0] as f64).fold(0.0, f64::max);
+    let mean_dt = stats.time / stats.steps as f64;
+    eprintln!(
+        "dam_break_pbf at {} particles: front {front:.3} m at 0.5 s, {} steps, mean dt {mean_dt:.2e} s",
+        world.particle_count(),
+        stats.steps
+    );
+    assert!(front > 1.0, "the front reached only x = {front} m");
+    assert!(mean_dt > 3e-3, "steps of {mean_dt} s");
 }

@@ -56,6 +56,8 @@ stable!(
     stir_max_2s,
     dfsph_steps_10x_wcsph,
     dfsph_thrown_100ms,
+    pbf_steps_10x_wcsph,
+    pbf_thrown_100ms,
     inviscid,
     one_particle,
     two_particles,

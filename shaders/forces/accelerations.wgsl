@@ -1,8 +1,9 @@
 // The accelerations pass: for the state-equation solvers (SESPH, WCSPH) their pressure and the
 // non-pressure forces fused into one neighbour loop; for a solver that solves for its pressure
-// (SOLVED_PRESSURE: DFSPH, src/sim/solver/dfsph.rs) the non-pressure forces alone, with the walls'
-// hydrostatic extrapolation (their push at zero pressure), which the solve then completes. And
-// the maxima the adaptive time step needs.
+// (SOLVED_PRESSURE: DFSPH, src/sim/solver/dfsph.rs; PBF, src/sim/solver/pbf.rs) the non-pressure
+// forces alone, for DFSPH with the walls' hydrostatic extrapolation (their push at zero pressure),
+// which the solve then completes (PBF, POSITION_BASED, projects its positions off the walls
+// instead). And the maxima the adaptive time step needs.
 //   pressure, SESPH (seed eq. 4 / rho_i, the pair's pressures summed): a_i -= (1/rho_i) sum_j m
 //                                   (p_i + p_j) / rho_j grad W_ij. The seed's mean (p_i + p_j) / 2
 //                                   gives grad p / 2, since sum_j m/rho_j grad W_ij ~ 0: the fluid
@@ -21,7 +22,8 @@
 //                                   (boundary/shepard_pressure.wgsl, boundary/box_walls.wgsl,
 //                                   boundary/solids.wgsl); (BOUNDARY_DRAG, no-slip walls) they
 //                                   drag with the mirrored velocity
-//   viscosities (forces/viscosity.wgsl), gravity, and FORCE_FIELDS (forces/fields.wgsl)
+//   viscosities (forces/viscosity.wgsl), gravity, FORCE_FIELDS (forces/fields.wgsl), and PBF's
+//                                   VORTICITY_CONFINEMENT (solver/pbf/confinement.wgsl)
 // Pairs closer than 1e-6 h are skipped (their direction is undefined); they still count in density.
 // in:  params, solver (its `gradient_calibration`), forces, sorted_position, sorted_velocity,
 //      cell_start, density, pressure (not under SOLVED_PRESSURE), the boundary models' tables
@@ -71,6 +73,9 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
 #endif
 #endif
     add_viscosity_pair(j, x_ij, r2, q, grad_w, rho_j);
+#if VORTICITY_CONFINEMENT
+    add_confinement_pair(j, grad_w);
+#endif
 }
 
 fn particle_acceleration(i: u32) -> vec3<f32> {
@@ -88,11 +93,16 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
 #endif
 #endif
     clear_viscosity();
+#if VORTICITY_CONFINEMENT
+    clear_confinement(i);
+#endif
     visit_neighbours(i, x_i);
 #if SOLVED_PRESSURE
     var pressure_acceleration = vec3<f32>(0.0);
 #if BOUNDARY_PRESSURE
+#if !POSITION_BASED
     pressure_acceleration = boundary_pressure_acceleration(x_i, 0.0, 0.0, rho_i);
+#endif
 #endif
 #else
 #if EOS_TAIT
@@ -116,6 +126,9 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
 #endif
 #if FORCE_FIELDS
     a += field_acceleration(x_i, v_i);
+#endif
+#if VORTICITY_CONFINEMENT
+    a += confinement_acceleration();
 #endif
     return a;
 }

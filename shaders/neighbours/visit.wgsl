@@ -1,7 +1,8 @@
 // Neighbour visiting over the sorted particle order (the neighbour search's result: cell k's
 // particles are cell_start[k] .. cell_start[k + 1] of the sorted order, exact for empty cells
 // too). The including pass defines `fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32)`, which
-// is called for every j (i itself included) with r2 = |x_i - x_j|^2 < h^2. Composed after grid.wgsl.
+// is called for every j (i itself included) with r2 = |x_i - x_j|^2 < h^2. Composed after grid.wgsl
+// and core/separation.wgsl.
 // Dense grid (cells of h/2, numbered x-fastest): the cells of one (y, z) row hold one contiguous
 // run of the sorted order, so the loop walks one run per row, with bounds read from cell_start
 // up front. Rows whose y-z extent is farther than h from the particle are skipped, and a row's
@@ -12,20 +13,12 @@
 // compared before it counts: no neighbour is missed or counted twice.
 // PERIODIC (dense only; the periodic boundary model is present): along a periodic axis the cell
 // range wraps around the grid (a wrapped x range is two runs) and x_ij is the separation from
-// j's nearest image.
+// j's nearest image (core/separation.wgsl).
 // One stage has one `interact`: a pass that needs two different neighbour sums folds them into it.
 // in:  params, sorted_position, cell_start
 
 @group(0) @binding(auto) var<storage, read> sorted_position: array<vec4<f32>>;
 @group(0) @binding(auto) var<storage, read> cell_start: array<u32>;
-
-#if PERIODIC
-// x_i - x_j to the nearest image of j (the period is more than 2h, so at most one is within h);
-// params.inv_period is 0 along a wall axis, which this leaves alone.
-fn nearest_image(x_ij: vec3<f32>) -> vec3<f32> {
-    return x_ij - (params.domain_max - params.domain_min) * round(x_ij * params.inv_period);
-}
-#endif
 
 fn visit_candidate(i: u32, j: u32, x_i: vec3<f32>, x_j: vec3<f32>, h2: f32) {
     var x_ij = x_i - x_j;

@@ -1,7 +1,8 @@
 //! Measuring the step: ms per step, particle-steps and neighbour interactions per second, GPU time
 //! per pass from timestamp queries, memory per particle, the CPU reference at the same particle
 //! count, and the renderer's frame rate. `cargo bench` (benches/step.rs) runs it over several
-//! counts; `tamshy bench-step` measures one, or compares workgroup sizes at one.
+//! counts; `tamshy bench-step` measures one, or compares workgroup sizes at one. `solvers.rs`
+//! compares the pressure solvers on one scene over simulated time (benches/solvers.rs).
 
 pub mod cpu_reference;
 pub mod gpu_step;
@@ -10,6 +11,7 @@ pub mod measurement;
 pub mod render_fps;
 pub mod report;
 pub mod sizes;
+pub mod solvers;
 pub mod statistics;
 pub mod suite;
 pub mod workgroup_sweep;

@@ -35,6 +35,7 @@
 
 pub mod dfsph;
 mod neighbours;
+pub mod pbf;
 #[cfg(test)]
 mod tests;
 
@@ -86,6 +87,8 @@ pub struct ReferenceParams {
     pub no_slip: bool,
     /// The scene's solids (relative to the domain's lower corner, as the scene stores them).
     pub solids: Vec<Solid>,
+    /// S0, a rest particle's Σ_k |∇_k C|² (`Scene::rest_constraint_diagonal`), PBF's scale.
+    pub rest_constraint_diagonal: f64,
 }
 
 impl ReferenceParams {
@@ -113,6 +116,7 @@ impl ReferenceParams {
             periodic: scene.domain.periodic,
             no_slip: scene.domain.no_slip,
             solids: scene.solids.clone(),
+            rest_constraint_diagonal: scene.rest_constraint_diagonal(),
         }
     }
 
@@ -134,8 +138,8 @@ impl ReferenceParams {
         let p = match self.method {
             SolverMethod::Sesph { .. } => coefficient * (density - rho0),
             SolverMethod::Wcsph { .. } => coefficient * ((density / rho0).powi(7) - 1.0),
-            // Solved for, not a law of the density (dfsph.rs).
-            SolverMethod::Dfsph(_) => 0.0,
+            // Solved for, not a law of the density (dfsph.rs, pbf.rs).
+            SolverMethod::Dfsph(_) | SolverMethod::Pbf(_) => 0.0,
         };
         if self.clamp_negative_pressure {
             p.max(0.0)
@@ -151,7 +155,9 @@ impl ReferenceParams {
     pub fn pair_pressure(&self, p_i: f64, rho_i: f64, p_j: f64, rho_j: f64) -> f64 {
         match self.method {
             SolverMethod::Sesph { .. } => (p_i + p_j) / (rho_i * rho_j),
-            SolverMethod::Wcsph { .. } | SolverMethod::Dfsph(_) => p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j),
+            SolverMethod::Wcsph { .. } | SolverMethod::Dfsph(_) | SolverMethod::Pbf(_) => {
+                p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j)
+            }
         }
     }
 
@@ -436,20 +442,25 @@ pub struct ReferenceState {
     /// DFSPH's per-particle stiffness of the last step (density solve, divergence solve), which
     /// warm-starts the next; empty for the state-equation solvers.
     pub stiffness: Vec<[f64; 2]>,
+    /// The dt of the last step (0 before the first), over which PBF's projection turns into
+    /// velocity.
+    pub last_dt: f64,
 }
 
 impl ReferenceState {
     /// The state at time 0.
     pub fn new(positions: Vec<DVec3>, velocities: Vec<DVec3>) -> Self {
         assert_eq!(positions.len(), velocities.len(), "one velocity per position");
-        Self { positions, velocities, time: 0.0, stiffness: Vec::new() }
+        Self { positions, velocities, time: 0.0, stiffness: Vec::new(), last_dt: 0.0 }
     }
 
     /// One full step: evaluate, choose dt from the current state, integrate, resolve walls (for
-    /// DFSPH its solves between, `dfsph::step`).
+    /// DFSPH its solves between, `dfsph::step`; PBF its projection first, `pbf::step`).
     pub fn step(&mut self, params: &ReferenceParams) -> StepReport {
-        if let SolverMethod::Dfsph(solve) = params.method {
-            return dfsph::step(params, &solve, self).0;
+        match params.method {
+            SolverMethod::Dfsph(solve) => return dfsph::step(params, &solve, self).0,
+            SolverMethod::Pbf(solve) => return pbf::step(params, &solve, self).0,
+            SolverMethod::Sesph { .. } | SolverMethod::Wcsph { .. } => {}
         }
         let evaluation = evaluate(params, &self.positions, &self.velocities);
         let dt = stable_dt(params, &self.velocities, &evaluation.acceleration);
@@ -472,6 +483,7 @@ impl ReferenceState {
             }
         }
         self.time += dt;
+        self.last_dt = dt;
         StepReport { dt, corrected }
     }
 }

@@ -29,6 +29,7 @@ fn params(kernel: KernelKind) -> ReferenceParams {
         periodic: [false; 3],
         no_slip: false,
         solids: vec![],
+        rest_constraint_diagonal: 1.0,
     }
 }
 

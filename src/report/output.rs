@@ -162,6 +162,86 @@ fn header(report: &Report) -> String {
     );
     let _ = writeln!(out, "- mass error: the fraction of particles not finite and inside the box at the end\n");
     out.push_str(&targets(report));
+    out.push_str(&incompressible_against_wcsph(report));
+    out
+}
+
+/// Per case, whether each solver without a sound speed (DFSPH, PBF) reaches the error of WCSPH's
+/// finest run in less wall time: its fastest run at that error or better, against WCSPH's.
+fn incompressible_against_wcsph(report: &Report) -> String {
+    let mut out = String::from(
+        "## The same error for less wall time?\n\nFor each case, WCSPH's finest run against the fastest run of \
+         each incompressible solver whose error is at most WCSPH's (any resolution, the plan's last CFL \
+         number). It holds where that run took less wall time.\n\n\
+         | case | solver | WCSPH's finest run | the fastest run at that error or better | holds |\n|---|---|---|---|---|\n",
+    );
+    for case in cases::all() {
+        let cfl = case.plan(report.mode).cfls.last().copied();
+        let runs = |solver: &str| -> Vec<&RunRecord> {
+            report
+                .records
+                .iter()
+                .filter(|r| r.case == case.id() && r.solver.name() == solver && Some(r.cfl) == cfl)
+                .collect()
+        };
+        let wcsph = runs("wcsph");
+        if wcsph.is_empty() {
+            continue;
+        }
+        let reference = wcsph.iter().filter(|r| r.error().is_finite()).max_by_key(|r| r.resolution);
+        for method in SolverMethod::NAMES
+            .into_iter()
+            .filter(|&name| SolverMethod::named(name, 1.0).is_some_and(|m| !m.has_sound_speed()))
+        {
+            let candidates = runs(method);
+            if candidates.is_empty() {
+                continue;
+            }
+            let Some(reference) = reference else {
+                let _ = writeln!(out, "| {} | {method} | no finished run | – | – |", case.title());
+                continue;
+            };
+            let (e, t) = (reference.error(), reference.wall_seconds);
+            let fastest = candidates
+                .iter()
+                .filter(|r| r.error().is_finite() && r.error() <= e)
+                .min_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds));
+            let (found, holds) = match fastest {
+                Some(r) => (
+                    format!(
+                        "n = {}: {} in {} s ({:.2}x WCSPH's time)",
+                        r.resolution,
+                        cell(r.error()),
+                        cell(r.wall_seconds),
+                        r.wall_seconds / t
+                    ),
+                    yes_no(r.wall_seconds < t),
+                ),
+                None => {
+                    let best = candidates
+                        .iter()
+                        .filter(|r| r.error().is_finite())
+                        .map(|r| r.error())
+                        .fold(f64::INFINITY, f64::min);
+                    let failed = candidates.iter().filter(|r| r.outcome.is_err()).count();
+                    let mut text = format!("none (its best: {})", cell(best));
+                    if failed > 0 {
+                        let _ = write!(text, "; {failed} of {} runs failed", candidates.len());
+                    }
+                    (text, "no")
+                }
+            };
+            let _ = writeln!(
+                out,
+                "| {} | {method} | n = {}: {} in {} s | {found} | {holds} |",
+                case.title(),
+                reference.resolution,
+                cell(e),
+                cell(t)
+            );
+        }
+    }
+    out.push('\n');
     out
 }
 

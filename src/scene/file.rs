@@ -264,6 +264,10 @@ struct RawSolver {
     min_iterations: Option<u32>,
     max_iterations: Option<u32>,
     relaxation: Option<f64>,
+    tensile_strength: Option<f64>,
+    tensile_distance: Option<f64>,
+    xsph: Option<f64>,
+    vorticity_confinement: Option<f64>,
     clamp_negative_pressure: Option<bool>,
     kernel: Option<KernelKind>,
     support: Option<f64>,
@@ -275,6 +279,7 @@ enum RawMethod {
     Sesph,
     Wcsph,
     Dfsph,
+    Pbf,
 }
 
 #[derive(Deserialize, Default)]
@@ -624,12 +629,12 @@ impl Checker<'_> {
         Ok(scene.relative_to_domain())
     }
 
-    /// The keys that scale with a sound speed, refused for a solver without one (DFSPH).
+    /// The keys that scale with a sound speed, refused for a solver without one (DFSPH, PBF).
     fn sound_speed_keys(&self, scene: &Scene, max_mach_given: bool) -> Result<(), SceneError> {
         if scene.solver.method.has_sound_speed() {
             return Ok(());
         }
-        let reason = "method = \"dfsph\", which has no sound speed";
+        let reason = format!("method = \"{}\", which has no sound speed", scene.solver.method.name());
         if scene.viscosity.artificial > 0.0 {
             return Err(self.error(
                 "viscosity.artificial",
@@ -827,17 +832,7 @@ impl Checker<'_> {
     }
 
     fn solver(&self, raw: &RawSolver, spacing: f64) -> Result<Solver, SceneError> {
-        if !matches!(raw.method, RawMethod::Dfsph) {
-            let reason = match raw.method {
-                RawMethod::Sesph => "method = \"sesph\"",
-                _ => "method = \"wcsph\"",
-            };
-            self.forbid("solver.tolerance", &raw.tolerance, reason, "method = \"dfsph\"")?;
-            self.forbid("solver.divergence_tolerance", &raw.divergence_tolerance, reason, "method = \"dfsph\"")?;
-            self.forbid("solver.min_iterations", &raw.min_iterations, reason, "method = \"dfsph\"")?;
-            self.forbid("solver.max_iterations", &raw.max_iterations, reason, "method = \"dfsph\"")?;
-            self.forbid("solver.relaxation", &raw.relaxation, reason, "method = \"dfsph\"")?;
-        }
+        self.method_keys(raw)?;
         let method = match raw.method {
             RawMethod::Sesph => {
                 let reason = "method = \"sesph\" (p = k (rho - rho0); k > 0 in m^2/s^2)";
@@ -852,6 +847,7 @@ impl Checker<'_> {
                 SolverMethod::Wcsph { sound_speed: self.number("solver.sound_speed", c0, Range::Positive, "m/s")? }
             }
             RawMethod::Dfsph => SolverMethod::Dfsph(self.iterative_solve(raw)?),
+            RawMethod::Pbf => SolverMethod::Pbf(self.position_based(raw)?),
         };
         Ok(Solver {
             method,
@@ -861,19 +857,94 @@ impl Checker<'_> {
         })
     }
 
-    /// DFSPH's keys: no equation of state (so neither stiffness nor sound speed), its tolerances
-    /// and iteration limits.
+    /// The keys of one method refused under the others, naming the method they belong to.
+    fn method_keys(&self, raw: &RawSolver) -> Result<(), SceneError> {
+        let method = match raw.method {
+            RawMethod::Sesph => "method = \"sesph\"",
+            RawMethod::Wcsph => "method = \"wcsph\"",
+            RawMethod::Dfsph => "method = \"dfsph\"",
+            RawMethod::Pbf => "method = \"pbf\"",
+        };
+        let iterative = matches!(raw.method, RawMethod::Dfsph | RawMethod::Pbf);
+        if !iterative {
+            let owners = "method = \"dfsph\" or \"pbf\"";
+            self.forbid("solver.tolerance", &raw.tolerance, method, owners)?;
+            self.forbid("solver.min_iterations", &raw.min_iterations, method, owners)?;
+            self.forbid("solver.max_iterations", &raw.max_iterations, method, owners)?;
+            self.forbid("solver.relaxation", &raw.relaxation, method, owners)?;
+        }
+        if !matches!(raw.method, RawMethod::Dfsph) {
+            self.forbid("solver.divergence_tolerance", &raw.divergence_tolerance, method, "method = \"dfsph\"")?;
+        }
+        if !matches!(raw.method, RawMethod::Pbf) {
+            self.forbid("solver.tensile_strength", &raw.tensile_strength, method, "method = \"pbf\"")?;
+            self.forbid("solver.tensile_distance", &raw.tensile_distance, method, "method = \"pbf\"")?;
+            self.forbid("solver.xsph", &raw.xsph, method, "method = \"pbf\"")?;
+            self.forbid("solver.vorticity_confinement", &raw.vorticity_confinement, method, "method = \"pbf\"")?;
+        }
+        if iterative {
+            let reason = format!("{method} (incompressible: no equation of state)");
+            self.forbid("solver.stiffness", &raw.stiffness, &reason, "method = \"sesph\"")?;
+            self.forbid("solver.sound_speed", &raw.sound_speed, &reason, "method = \"wcsph\"")?;
+        }
+        Ok(())
+    }
+
+    /// PBF's keys: its tolerance and iteration limits (equal limits: a fixed count), the
+    /// constraint's softening, the tensile-instability term, the XSPH smoothing and the vorticity
+    /// confinement.
+    fn position_based(&self, raw: &RawSolver) -> Result<PositionBased, SceneError> {
+        let defaults = PositionBased::default();
+        let (min_iterations, max_iterations) =
+            self.iteration_limits(raw, defaults.min_iterations, defaults.max_iterations)?;
+        Ok(PositionBased {
+            tolerance: self.optional(
+                "solver.tolerance",
+                raw.tolerance,
+                defaults.tolerance,
+                Range::Closed(1e-5, 0.05),
+                "mean max(rho/rho0 - 1, 0)",
+            )?,
+            min_iterations,
+            max_iterations,
+            relaxation: self.optional(
+                "solver.relaxation",
+                raw.relaxation,
+                defaults.relaxation,
+                Range::Closed(0.0, 10.0),
+                "epsilon, a share of a rest particle's sum of squared constraint gradients",
+            )?,
+            tensile_strength: self.optional(
+                "solver.tensile_strength",
+                raw.tensile_strength,
+                defaults.tensile_strength,
+                Range::Closed(0.0, 1.0),
+                "k of s_corr",
+            )?,
+            tensile_distance: self.optional(
+                "solver.tensile_distance",
+                raw.tensile_distance,
+                defaults.tensile_distance,
+                Range::AboveUpTo(0.0, 0.9),
+                "delta q / h of s_corr",
+            )?,
+            xsph: self.optional("solver.xsph", raw.xsph, defaults.xsph, Range::Closed(0.0, 1.0), "XSPH c")?,
+            vorticity_confinement: self.optional(
+                "solver.vorticity_confinement",
+                raw.vorticity_confinement,
+                defaults.vorticity_confinement,
+                Range::Closed(0.0, 10.0),
+                "m/s, epsilon in a = epsilon (N x omega)",
+            )?,
+        })
+    }
+
+    /// DFSPH's keys: its tolerances, iteration limits and relaxation.
     fn iterative_solve(&self, raw: &RawSolver) -> Result<IterativeSolve, SceneError> {
-        let reason = "method = \"dfsph\" (incompressible: no equation of state)";
-        self.forbid("solver.stiffness", &raw.stiffness, reason, "method = \"sesph\"")?;
-        self.forbid("solver.sound_speed", &raw.sound_speed, reason, "method = \"wcsph\"")?;
         let defaults = IterativeSolve::default();
         let tolerance = Range::Closed(1e-5, 0.05);
-        let min_iterations =
-            self.iterations("solver.min_iterations", raw.min_iterations, defaults.min_iterations, 1)?;
-        let max_default = defaults.max_iterations.max(min_iterations);
-        let max_iterations =
-            self.iterations("solver.max_iterations", raw.max_iterations, max_default, min_iterations)?;
+        let (min_iterations, max_iterations) =
+            self.iteration_limits(raw, defaults.min_iterations, defaults.max_iterations)?;
         Ok(IterativeSolve {
             tolerance: self.optional(
                 "solver.tolerance",
@@ -899,6 +970,14 @@ impl Checker<'_> {
                 "Jacobi omega",
             )?,
         })
+    }
+
+    /// `solver.min_iterations` and `solver.max_iterations` (the maximum's default raised to the
+    /// minimum given).
+    fn iteration_limits(&self, raw: &RawSolver, min_default: u32, max_default: u32) -> Result<(u32, u32), SceneError> {
+        let min = self.iterations("solver.min_iterations", raw.min_iterations, min_default, 1)?;
+        let max = self.iterations("solver.max_iterations", raw.max_iterations, max_default.max(min), min)?;
+        Ok((min, max))
     }
 
     /// An iteration count in [least, MAX_SOLVER_ITERATIONS].
@@ -1340,7 +1419,7 @@ impl Checker<'_> {
                     SolverMethod::Sesph { .. } => "solver.stiffness",
                     SolverMethod::Wcsph { .. } => "solver.sound_speed",
                     // Without a sound speed the step is short only for a fast block (above).
-                    SolverMethod::Dfsph(_) => "solver.method",
+                    SolverMethod::Dfsph(_) | SolverMethod::Pbf(_) => "solver.method",
                 };
                 (key.to_owned(), format!("the sound speed c0 = {} m/s", number(c0)))
             };

@@ -190,6 +190,10 @@ pub enum SolverMethod {
     /// Divergence-free SPH (Bender & Koschier 2015/2017): no equation of state; the pressure is
     /// solved each step so that the density stays at ρ0 and its rate at zero (src/sim/solver/dfsph.rs).
     Dfsph(IterativeSolve),
+    /// Position Based Fluids (Macklin & Müller 2013): no equation of state; each step the
+    /// positions the last step predicted are projected onto the density constraint ρ = ρ0 by a
+    /// GPU-decided iteration, and the velocities follow the projection (src/sim/solver/pbf.rs).
+    Pbf(PositionBased),
 }
 
 /// The iteration limits of a solver that iterates to a tolerance (`solver.tolerance`, …).
@@ -212,9 +216,46 @@ impl Default for IterativeSolve {
     }
 }
 
+/// PBF's keys (`solver.method = "pbf"`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PositionBased {
+    /// The projection stops once the mean compression max(ρ/ρ0 − 1, 0) is at most this.
+    pub tolerance: f64,
+    /// Iterations it runs at least and at most (equal: a fixed count).
+    pub min_iterations: u32,
+    pub max_iterations: u32,
+    /// ε, the constraint's softening, as a share of a rest particle's Σ_k |∇_k C|² (so that it
+    /// does not depend on the spacing or the kernel): λ = C / (Σ_k |∇_k C|² + ε S0).
+    pub relaxation: f64,
+    /// k of the tensile-instability term s_corr = k (W(r)/W(Δq))^4 (in units of the constraint's
+    /// response to a full compression, 1/S0); 0 leaves it out.
+    pub tensile_strength: f64,
+    /// Δq / h of s_corr.
+    pub tensile_distance: f64,
+    /// c of the XSPH velocity smoothing v_i += c Σ_j V W_ij (v_j − v_i); 0 leaves the pass out.
+    pub xsph: f64,
+    /// ε of the vorticity confinement a = ε (N × ω) (m/s); 0 leaves it out.
+    pub vorticity_confinement: f64,
+}
+
+impl Default for PositionBased {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-3,
+            min_iterations: 2,
+            max_iterations: 6,
+            relaxation: 1.0,
+            tensile_strength: 0.0,
+            tensile_distance: 0.2,
+            xsph: 0.01,
+            vorticity_confinement: 0.0,
+        }
+    }
+}
+
 impl SolverMethod {
     /// Every method's `solver.method` name, in the report's order.
-    pub const NAMES: [&'static str; 3] = ["sesph", "wcsph", "dfsph"];
+    pub const NAMES: [&'static str; 4] = ["sesph", "wcsph", "dfsph", "pbf"];
 
     /// The `solver.method` name.
     pub fn name(&self) -> &'static str {
@@ -222,42 +263,44 @@ impl SolverMethod {
             SolverMethod::Sesph { .. } => "sesph",
             SolverMethod::Wcsph { .. } => "wcsph",
             SolverMethod::Dfsph(_) => "dfsph",
+            SolverMethod::Pbf(_) => "pbf",
         }
     }
 
     /// Whether pressure comes from an equation of state (SESPH, WCSPH) rather than a solve.
     pub fn has_sound_speed(&self) -> bool {
-        !matches!(self, SolverMethod::Dfsph(_))
+        matches!(self, SolverMethod::Sesph { .. } | SolverMethod::Wcsph { .. })
     }
 
     /// The method called `name` at the sound speed `c0`: the same stiffness for every method
     /// (SESPH: k = c0², since p = k(ρ − ρ0) = c²(ρ − ρ0)), so that the report compares like with
-    /// like; DFSPH, which has no sound speed, with its default iteration limits.
+    /// like; DFSPH and PBF, which have no sound speed, with their defaults.
     pub fn named(name: &str, c0: f64) -> Option<Self> {
         match name {
             "sesph" => Some(SolverMethod::Sesph { stiffness: c0 * c0 }),
             "wcsph" => Some(SolverMethod::Wcsph { sound_speed: c0 }),
             "dfsph" => Some(SolverMethod::Dfsph(IterativeSolve::default())),
+            "pbf" => Some(SolverMethod::Pbf(PositionBased::default())),
             _ => None,
         }
     }
 
-    /// Numerical sound speed c0: given for WCSPH, √k for SESPH, 0 for DFSPH (incompressible: its
-    /// time step follows the flow speed alone).
+    /// Numerical sound speed c0: given for WCSPH, √k for SESPH, 0 for DFSPH and PBF
+    /// (incompressible: their time step follows the flow speed alone).
     pub fn sound_speed(&self) -> f64 {
         match *self {
             SolverMethod::Sesph { stiffness } => stiffness.sqrt(),
             SolverMethod::Wcsph { sound_speed } => sound_speed,
-            SolverMethod::Dfsph(_) => 0.0,
+            SolverMethod::Dfsph(_) | SolverMethod::Pbf(_) => 0.0,
         }
     }
 
-    /// The state equation's factor: k (SESPH) or B = ρ0 c0² / 7 (Tait); DFSPH has none (0).
+    /// The state equation's factor: k (SESPH) or B = ρ0 c0² / 7 (Tait); DFSPH and PBF have none (0).
     pub fn pressure_coefficient(&self, rest_density: f64) -> f64 {
         match *self {
             SolverMethod::Sesph { stiffness } => stiffness,
             SolverMethod::Wcsph { sound_speed } => rest_density * sound_speed * sound_speed / 7.0,
-            SolverMethod::Dfsph(_) => 0.0,
+            SolverMethod::Dfsph(_) | SolverMethod::Pbf(_) => 0.0,
         }
     }
 
@@ -270,6 +313,12 @@ impl SolverMethod {
                 "DFSPH tolerance {} %, divergence {} %",
                 crate::show::number(solve.tolerance * 100.0),
                 crate::show::number(solve.divergence_tolerance * 100.0)
+            ),
+            SolverMethod::Pbf(solve) => format!(
+                "PBF tolerance {} %, {}-{} iterations",
+                crate::show::number(solve.tolerance * 100.0),
+                solve.min_iterations,
+                solve.max_iterations
             ),
         }
     }

@@ -209,6 +209,23 @@ impl Scene {
         1.0 / (volume * moment)
     }
 
+    /// S0 = γ V² Σ_j |∇W_ij|² of a particle inside the rest lattice (where Σ_j ∇W_ij = 0): the
+    /// sum of squared density-constraint gradients (in ρ/ρ0, 1/m²) that PBF's softening and
+    /// tensile term are scaled by (src/sim/solver/pbf.rs).
+    pub fn rest_constraint_diagonal(&self) -> f64 {
+        let kernel = self.solver.kernel.with_support(self.smoothing_length());
+        let volume = self.particle_mass() / self.fluid.rest_density;
+        let squares = self.lattice_sum(|offset| {
+            let r = offset.length();
+            if r > 0.0 {
+                kernel.dw(r).powi(2)
+            } else {
+                0.0
+            }
+        });
+        self.gradient_calibration() * volume * volume * squares
+    }
+
     /// Σ f(offset) over the offsets of the cubic lattice of this spacing within h of the origin
     /// (the origin included).
     fn lattice_sum(&self, f: impl Fn(DVec3) -> f64) -> f64 {

@@ -83,6 +83,11 @@ fn dfsph(text: SceneText) -> SceneText {
         .set("viscosity.kinematic", 1e-4)
 }
 
+/// `text` solved by PBF, with DFSPH's viscosity in place of Monaghan's term.
+fn pbf(text: SceneText) -> SceneText {
+    dfsph(text).set("solver.method", "pbf")
+}
+
 /// The CFL bound of a column at rest, λ h / c0 with the defaults (λ = 0.3, h = 2 spacing).
 fn rest_cfl(a: f64, resolution: f64, c0: f64) -> f64 {
     0.3 * 2.0 * a / resolution / c0
@@ -327,6 +332,27 @@ pub fn all() -> Vec<Case> {
                 "dfsph_thrown_100ms",
                 "DFSPH, block thrown at 100 m/s into a wall (density bound 0.3)",
                 dfsph(Column { velocity: [100.0, 0.0, 0.0], ..Column::new(a, res) }.text()),
+                0.05,
+                Expect::Stable,
+            )
+        },
+        // PBF in the same two places.
+        Case {
+            density_error_bound: 0.3,
+            ..case(
+                "pbf_steps_10x_wcsph",
+                "PBF, dt_max = 10x WCSPH's CFL bound at rest (density bound 0.3)",
+                pbf(base()).set("time.dt_max", 10.0 * rest_cfl(a, res, c0)),
+                0.5,
+                Expect::Stable,
+            )
+        },
+        Case {
+            density_error_bound: 0.3,
+            ..case(
+                "pbf_thrown_100ms",
+                "PBF, block thrown at 100 m/s into a wall (density bound 0.3)",
+                pbf(Column { velocity: [100.0, 0.0, 0.0], ..Column::new(a, res) }.text()),
                 0.05,
                 Expect::Stable,
             )

@@ -2,6 +2,8 @@
 //! never skips it) and scene helpers.
 #![allow(dead_code)]
 
+pub mod incompressible;
+
 use std::sync::OnceLock;
 use tamshy::gpu::{AdapterChoice, GpuContext};
 use tamshy::scene::{Scene, SceneText};

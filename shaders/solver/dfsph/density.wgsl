@@ -1,5 +1,5 @@
-// DFSPH's first pass: each particle's density, as the state-equation solvers compute it
-// (rho_i = m sum_j W_ij / (1 - Phi_i), Phi the boundaries' coverage), and what the step's solves
+// DFSPH's first pass: each particle's density, as every solver computes it
+// (rho_i = m sum_j W_ij / (1 - Phi_i), Phi the boundaries' coverage; solver/summed_density.wgsl), and what the step's solves
 // hold fixed: the boundaries' push P_i and the free fraction 1 - Phi_i, and the Jacobi factor
 //   1 / S_i,  S_i = gamma [|V sum_j grad W_ij - P_i|^2 + V^2 sum_j |grad W_ij|^2] / (1 - Phi_i)
 // (src/sim/solver/dfsph.rs). Pairs closer than 1e-6 h count in the density only.
@@ -37,10 +37,7 @@ fn particle_density(i: u32) -> f32 {
     gradient_sum = vec3<f32>(0.0);
     gradient_squares = 0.0;
     let x_i = sorted_position[i].xyz;
-    let step = state.steps + 1u;
-    if (!is_finite3(x_i)) {
-        record_fault(i, FAULT_POSITION, step);
-    }
+    check_position(i, x_i);
     visit_neighbours(i, x_i);
     let free = 1.0 - boundary_coverage(x_i);
     var push = vec3<f32>(0.0);
@@ -48,14 +45,13 @@ fn particle_density(i: u32) -> f32 {
     push = boundary_push(x_i);
     dfsph_boundary[i] = vec4<f32>(push, free);
 #endif
-    let rho = params.mass * kernel_sum / free;
+    let rho = summed_density(i, kernel_sum, free);
     let volume = solver.volume;
     let gradient = volume * gradient_sum - push;
     let diagonal = solver.gradient_calibration * (dot(gradient, gradient) + volume * volume * gradient_squares) / free;
     dfsph_factor[i] = select(0.0, 1.0 / diagonal, diagonal > 0.0);
     density[i] = rho;
     if (!is_finite(rho)) {
-        record_fault(i, FAULT_DENSITY, step);
         return 0.0;
     }
     return max(rho / params.rest_density - 1.0, 0.0);

@@ -6,7 +6,8 @@
 //   EOS_TAIT:  p = B ((rho / rho0)^7 - 1)   (WCSPH)
 //   otherwise: p = k (rho - rho0)           (the seed's SESPH law)
 //   CLAMP_NEGATIVE_PRESSURE: p = max(p, 0)  (no tension at the free surface)
-// A non-finite position, density or pressure is recorded as the run's fault (guards.wgsl).
+// A non-finite position, density (solver/summed_density.wgsl) or pressure is recorded as the
+// run's fault (guards.wgsl).
 // in:  params, solver (params.wgsl), sorted_position, cell_start (neighbours/visit.wgsl), the
 //      boundary models' tables
 // out: density, pressure (sorted order); state.max_density_error_bits (atomicMax of the
@@ -55,19 +56,14 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
 fn particle_density(i: u32) -> f32 {
     kernel_sum = 0.0;
     let x_i = sorted_position[i].xyz;
-    let step = state.steps + 1u;
-    if (!is_finite3(x_i)) {
-        record_fault(i, FAULT_POSITION, step);
-    }
+    check_position(i, x_i);
     visit_neighbours(i, x_i);
-    let rho = params.mass * kernel_sum / (1.0 - boundary_coverage(x_i));
+    let rho = summed_density(i, kernel_sum, 1.0 - boundary_coverage(x_i));
     let p = equation_of_state(rho);
     density[i] = rho;
     pressure[i] = p;
-    if (!is_finite(rho)) {
-        record_fault(i, FAULT_DENSITY, step);
-    } else if (!is_finite(p)) {
-        record_fault(i, FAULT_PRESSURE, step);
+    if (is_finite(rho) && !is_finite(p)) {
+        record_fault(i, FAULT_PRESSURE, state.steps + 1u);
     }
     // A NaN compares false: keep it out of the maximum (the fault above reports it).
     return select(params.rest_density, rho, is_finite(rho));

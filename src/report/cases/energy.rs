@@ -29,7 +29,7 @@ pub fn elastic_energy(method: SolverMethod, clamped: bool, rest_density: f64, de
             coefficient * ((rho.powi(6) - rho0.powi(6)) / (6.0 * rho0.powi(7)) + 1.0 / rho - 1.0 / rho0)
         }
         // Incompressible: the pressure is a constraint force, which stores no energy.
-        SolverMethod::Dfsph(_) => 0.0,
+        SolverMethod::Dfsph(_) | SolverMethod::Pbf(_) => 0.0,
     }
 }
 
@@ -132,7 +132,9 @@ mod tests {
                 SolverMethod::Wcsph { sound_speed } => {
                     rho0 * sound_speed * sound_speed / 7.0 * ((rho / rho0).powi(7) - 1.0)
                 }
-                SolverMethod::Dfsph(_) => unreachable!("only the state equations are integrated"),
+                SolverMethod::Dfsph(_) | SolverMethod::Pbf(_) => {
+                    unreachable!("only the state equations are integrated")
+                }
             };
             assert_eq!(elastic_energy(law, false, rho0, rho0), 0.0);
             for rho in [980.0, 1010.0, 1050.0] {

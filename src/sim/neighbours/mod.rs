@@ -18,9 +18,10 @@ use crate::sim::program::{Composer, Dispatch, Part, ProgramEntry, Stage, StepPro
 use sort::CountingSort;
 
 /// The WGSL modules every pass that visits neighbours is built from (its `interact` and entry point
-/// follow): the core declarations, the guards, the kernels, and the grid and its visit.
-pub const NEIGHBOUR_LOOP: [&str; 5] =
-    ["core/common", "core/guards", "core/kernels", "neighbours/grid", "neighbours/visit"];
+/// follow): the core declarations, the guards, the kernels, the periodic separation, and the grid
+/// and its visit.
+pub const NEIGHBOUR_LOOP: [&str; 6] =
+    ["core/common", "core/guards", "core/kernels", "core/separation", "neighbours/grid", "neighbours/visit"];
 
 /// The flag of the grid the scene uses (GRID_HASH).
 pub fn flags(scene: &Scene, flags: &mut Flags) {

@@ -118,7 +118,12 @@ impl PressureSolver for Dfsph {
     }
 
     fn flags(&self, flags: &mut Flags) {
-        flags.set("EOS_TAIT", false).set("CLAMP_NEGATIVE_PRESSURE", false).set("SOLVED_PRESSURE", true);
+        flags
+            .set("EOS_TAIT", false)
+            .set("CLAMP_NEGATIVE_PRESSURE", false)
+            .set("SOLVED_PRESSURE", true)
+            .set("POSITION_BASED", false)
+            .set("VORTICITY_CONFINEMENT", false);
     }
 
     fn parameters(&self) -> BufferSpec {
@@ -144,10 +149,10 @@ impl PressureSolver for Dfsph {
         let each = Dispatch::Items(particles);
         let shared = [&NEIGHBOUR_LOOP[..], &["solver/dfsph/params"]].concat();
         // The forces site brings the walls' push (and, with no-slip walls, the drag, which reads `forces`).
-        let with_forces = [&shared[..], &["forces/params"]].concat();
+        let with_forces = [&shared[..], &["forces/params", "solver/summed_density"]].concat();
         let density =
             composer.compose_pass(&with_forces, &[HookSite::Density, HookSite::Forces], "solver/dfsph/density")?;
-        let accelerations = accelerations_pass(composer, "solver/dfsph/params")?;
+        let accelerations = accelerations_pass(composer, &["solver/dfsph/params"])?;
         let with_error = [&shared[..], &["core/iteration_error"]].concat();
         let stages = SolveStages {
             velocities: composer.compose(&["core/common", "solver/dfsph/params", "solver/dfsph/velocities"])?,

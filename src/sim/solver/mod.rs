@@ -8,22 +8,28 @@
 //! `sorted_velocity` and `cell_start` (and may call the boundary hooks), and leave `density` and
 //! `pressure` (for statistics, the renderer and dumps) and `acceleration` (which the stir adds to
 //! and integration applies) in the sorted order, with the step state's maxima for the time step.
+//! A position-based solver (PBF) may also replace `sorted_position` and `sorted_velocity` with the
+//! state it projected, before its accelerations: what follows it in the step then starts there.
 //!
 //! - `state_equation.rs`: SESPH and WCSPH, pressure from an equation of state.
 //! - `dfsph.rs`: divergence-free SPH, pressure solved for by two GPU-decided iteration loops;
 //!   its solves need the step's dt, so its entries of `Part::Correct` run after the time step.
+//! - `pbf.rs`: Position Based Fluids, the positions the last step predicted projected onto the
+//!   density constraint by a GPU-decided loop before the step's forces.
 //!
-//! Both use the accelerations pass (shaders/forces/accelerations.wgsl, `accelerations_pass`):
-//! the state-equation solvers with their pressure in it, DFSPH without (SOLVED_PRESSURE).
+//! All use the accelerations pass (shaders/forces/accelerations.wgsl, `accelerations_pass`):
+//! the state-equation solvers with their pressure in it, DFSPH and PBF without (SOLVED_PRESSURE).
 //!
 //! Adding a solver: its file here implementing `PressureSolver`, its WGSL under
 //! shaders/solver/, one arm in `for_scene`, and its keys in `SolverMethod` (src/scene/model.rs,
 //! parsed in src/scene/file.rs).
 
 pub mod dfsph;
+pub mod pbf;
 mod state_equation;
 
 pub use dfsph::{Dfsph, DfsphParams};
+pub use pbf::{Pbf, PbfParams};
 pub use state_equation::{StateEquation, StateEquationParams};
 
 use super::buffers::BufferSpec;
@@ -54,15 +60,18 @@ pub fn for_scene(scene: &Scene, boundaries: &BoundarySet) -> Box<dyn PressureSol
     match scene.solver.method {
         SolverMethod::Sesph { .. } | SolverMethod::Wcsph { .. } => Box::new(StateEquation::new(scene)),
         SolverMethod::Dfsph(solve) => Box::new(Dfsph::new(scene, solve, boundaries)),
+        SolverMethod::Pbf(solve) => Box::new(Pbf::new(scene, solve, boundaries)),
     }
 }
 
-/// The accelerations pass (shaders/forces/accelerations.wgsl) with the solver's parameter block
-/// `solver_params` (which has its `gradient_calibration`).
-pub fn accelerations_pass(composer: &Composer<'_>, solver_params: &str) -> Result<String, ShaderError> {
+/// The accelerations pass (shaders/forces/accelerations.wgsl) with the solver's modules
+/// `solver_modules`: its parameter block (which has its `gradient_calibration`) and any term of
+/// its own the pass calls.
+pub fn accelerations_pass(composer: &Composer<'_>, solver_modules: &[&str]) -> Result<String, ShaderError> {
     let modules = [
         &NEIGHBOUR_LOOP[..],
-        &[solver_params, "forces/params", "forces/viscosity", "forces/fields", "boundary/shepard_pressure"],
+        solver_modules,
+        &["forces/params", "forces/viscosity", "forces/fields", "boundary/shepard_pressure"],
     ]
     .concat();
     composer.compose_pass(&modules, &[HookSite::Forces], "forces/accelerations")

@@ -59,7 +59,9 @@ impl PressureSolver for StateEquation {
         flags
             .set("EOS_TAIT", matches!(self.method, SolverMethod::Wcsph { .. }))
             .set("CLAMP_NEGATIVE_PRESSURE", self.clamp_negative_pressure)
-            .set("SOLVED_PRESSURE", false);
+            .set("SOLVED_PRESSURE", false)
+            .set("POSITION_BASED", false)
+            .set("VORTICITY_CONFINEMENT", false);
     }
 
     fn parameters(&self) -> BufferSpec {
@@ -68,9 +70,10 @@ impl PressureSolver for StateEquation {
 
     fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError> {
         let each = Dispatch::Items(particles);
-        let density_modules = [&NEIGHBOUR_LOOP[..], &["solver/state_equation/params"]].concat();
+        let density_modules =
+            [&NEIGHBOUR_LOOP[..], &["solver/state_equation/params", "solver/summed_density"]].concat();
         let density = composer.compose_pass(&density_modules, &[HookSite::Density], "solver/state_equation/density")?;
-        let forces = accelerations_pass(composer, "solver/state_equation/params")?;
+        let forces = accelerations_pass(composer, &["solver/state_equation/params"])?;
         Ok(vec![
             ProgramEntry::once("density", Part::Solve, vec![Stage::new("density", density, "main", each)]),
             ProgramEntry::once("forces", Part::Solve, vec![Stage::new("forces", forces, "main", each)]),
