@@ -48,7 +48,7 @@ impl Scene {
     }
 
     /// The speed the interactive tools (the stir, the demo's cap) are sized by: c0 for a
-    /// weakly compressible solver; without one (DFSPH) the same rule of thumb that sets c0,
+    /// weakly compressible solver; without one (DFSPH, PBF) the same rule of thumb that sets c0,
     /// ten times the fastest free fall across the domain, 10 √(2 |g| H) with H the domain's
     /// extent along g (1 m/s without gravity).
     pub fn speed_scale(&self) -> f64 {
