@@ -137,27 +137,37 @@ fn the_hydrostatic_tank_settles_and_its_pressure_is_hydrostatic_away_from_the_wa
 }
 
 /// The window's dam break (assets/scenes/dam_break_pbf.toml) is the default dam break, but for its
-/// solver and its longer steps, and at the window's own count on lavapipe (about 1 000 particles)
-/// it runs the collapse stably: no fault, nothing lost, the front at the far wall by 0.5 s, its
-/// steps several times WCSPH's.
+/// solver and its longer steps, and it runs the collapse stably at 2 000 particles (where, at the
+/// default density limit, its energy had tripled by t = 0.3 s): no fault, nothing lost, the
+/// energy never more than 5 % above its start, the front at the far wall by 0.6 s, its steps
+/// several times WCSPH's.
 #[test]
 fn the_windows_dam_break_is_the_dam_break_solved_by_pbf() {
     let (pbf, wcsph) = (common::load_scene("dam_break_pbf.toml"), common::load_scene("dam_break.toml"));
     assert_eq!((&pbf.domain, &pbf.fluid, &pbf.forces), (&wcsph.domain, &wcsph.fluid, &wcsph.forces));
     assert!(matches!(pbf.solver.method, tamshy::scene::SolverMethod::Pbf(_)), "{:?}", pbf.solver.method);
-    let scene = pbf.with_particle_count(1000).unwrap();
+    let scene = pbf.with_particle_count(2000).unwrap();
     let mut world = World::new(common::gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
-    let state = world.advance_to(0.5);
-    assert!(world.fault_in(&state).is_none(), "{:?}", world.fault_in(&state));
+    let energy = |stats: &tamshy::sim::stats::FrameStats| stats.kinetic_energy + stats.potential_energy;
+    let start = energy(&world.statistics());
+    let mut highest = start;
+    // Frame by frame, as `tamshy run` and the window step it.
+    let frames = (0.6 / scene.time.frame_interval).round() as u32;
+    for frame in 1..=frames {
+        let state = world.advance_to(frame as f64 * scene.time.frame_interval);
+        assert!(world.fault_in(&state).is_none(), "{:?}", world.fault_in(&state));
+        highest = highest.max(energy(&world.statistics()));
+    }
     let stats = world.statistics();
     assert_eq!((stats.nonfinite, stats.outside), (0, 0));
     let front = world.read_particles().position.iter().map(|p| p[0] as f64).fold(0.0, f64::max);
     let mean_dt = stats.time / stats.steps as f64;
     eprintln!(
-        "dam_break_pbf at {} particles: front {front:.3} m at 0.5 s, {} steps, mean dt {mean_dt:.2e} s",
+        "dam_break_pbf at {} particles: energy {start:.1} J at most {highest:.1} J, front {front:.3} m at 0.6 s, {} steps, mean dt {mean_dt:.2e} s",
         world.particle_count(),
         stats.steps
     );
+    assert!(highest <= 1.05 * start, "the energy rose from {start} J to {highest} J");
     assert!(front > 1.0, "the front reached only x = {front} m");
     assert!(mean_dt > 3e-3, "steps of {mean_dt} s");
 }
