@@ -214,7 +214,6 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
         let density = self.densities(&neighbours, positions);
         let periodic = p.periodic_box();
         let volume = p.mass / p.rest_density;
-        let no_slip = p.no_slip && self.mu > 0.0;
         let zero_pressure = vec![0.0; positions.len()];
         let n = positions.len();
         let mut system = System {
@@ -257,8 +256,7 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
             let viscous = self
                 .internal_acceleration(i, neighbours.of(i), positions, velocities, &density, &zero_pressure)
                 .viscous;
-            let drag_weight = walls.drag * solids_left + solids.drag * walls_left;
-            let drag = if no_slip { v * (-self.mu * drag_weight / density[i]) } else { DVec3::ZERO };
+            let drag = self.drag(v, density[i], super::drag_weight(&walls, &solids));
             accelerations.push(p.gradient_calibration * hydrostatic + viscous + drag + p.external_acceleration(x, v));
             system.pairs.push(pairs);
             system.push.push(push);

@@ -264,7 +264,6 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         let internal: Vec<Internal> = (0..positions.len())
             .map(|i| self.internal_acceleration(i, neighbours.of(i), positions, velocities, &density, &pressure))
             .collect();
-        let no_slip = self.params.no_slip && self.mu > 0.0;
         let calibration = self.params.gradient_calibration;
         let g = self.params.gravity;
         let mut solid_loads = vec![SolidLoad::default(); self.params.solids.len()];
@@ -273,7 +272,6 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                 let (x, v, rho) = (positions[i], velocities[i], density[i]);
                 let (walls, solids, shares) = self.boundary_terms(x);
                 let Internal { pressure: fluid_pressure, viscous, shepard_pressure } = internal[i];
-                let drag = |weight: f64| if no_slip { v * (-self.mu * weight / rho) } else { DVec3::ZERO };
                 let wall_push = walls.push * ((pressure[i] + shepard_pressure) / rho) + walls.hydrostatic(g);
                 let solids_left = 1.0 - solids.missing;
                 let walls_left = 1.0 - walls.missing;
@@ -283,7 +281,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                     let n = surface.normal;
                     let force =
                         -m * calibration * share.push_acceleration(pressure[i], shepard_pressure, rho).dot(n) * n;
-                    let viscous = -m * drag(share.drag);
+                    let viscous = -m * self.drag(v, rho, share.drag);
                     let contact = x - surface.normal * surface.distance;
                     load.pressure_force += force;
                     load.viscous_force += viscous;
@@ -293,7 +291,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                     wall_push * solids_left + solids.push_acceleration(pressure[i], shepard_pressure, rho) * walls_left;
                 calibration * (fluid_pressure + push)
                     + viscous
-                    + drag(walls.drag * solids_left + solids.drag * walls_left)
+                    + self.drag(v, rho, drag_weight(&walls, &solids))
                     + self.params.external_acceleration(x, v)
             })
             .collect();
@@ -318,6 +316,16 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                 m * (self_weight + sum) / ((1.0 - walls.missing) * (1.0 - solids.missing))
             })
             .collect()
+    }
+
+    /// The no-slip drag −μ w v / ρ on a particle of velocity v and density ρ whose kernel meets
+    /// walls and solids of drag weight w (`drag_weight`); none without no-slip or viscosity.
+    fn drag(&self, v: DVec3, rho: f64, weight: f64) -> DVec3 {
+        if self.params.no_slip && self.mu > 0.0 {
+            v * (-self.mu * weight / rho)
+        } else {
+            DVec3::ZERO
+        }
     }
 
     /// The box walls' terms at x, the solids' together, and each solid's share.
@@ -389,6 +397,12 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
         let mu_ij = h * approach / (r * r + ARTIFICIAL_EPSILON * h * h);
         -self.alpha_c0 * mu_ij / (0.5 * (rho_i + rho_j))
     }
+}
+
+/// The drag weight of the walls and the solids together, each scaled by the kernel the other
+/// leaves.
+fn drag_weight(walls: &WallTerms, solids: &SolidTerms) -> f64 {
+    walls.drag * (1.0 - solids.missing) + solids.drag * (1.0 - walls.missing)
 }
 
 /// One particle's share of the fluid's own forces (before the gradient calibration).

@@ -264,13 +264,11 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
         let p = self.params;
         let (x, v) = (&state.positions, &state.velocities);
         let zero_pressure = vec![0.0; x.len()];
-        let no_slip = p.no_slip && self.mu > 0.0;
         (0..x.len())
             .map(|i| {
                 let viscous = self.internal_acceleration(i, neighbours.of(i), x, v, density, &zero_pressure).viscous;
                 let (walls, solids, _) = self.boundary_terms(x[i]);
-                let drag_weight = walls.drag * (1.0 - solids.missing) + solids.drag * (1.0 - walls.missing);
-                let drag = if no_slip { v[i] * (-self.mu * drag_weight / density[i]) } else { DVec3::ZERO };
+                let drag = self.drag(v[i], density[i], super::drag_weight(&walls, &solids));
                 viscous + drag + p.external_acceleration(x[i], v[i])
             })
             .collect()
