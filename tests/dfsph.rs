@@ -7,7 +7,6 @@ mod common;
 
 use common::incompressible::{self, relax_compressed_block, to_dvec3, vector_error};
 use tamshy::reference::dfsph::{self, DfsphReport};
-use tamshy::reference::{ReferenceParams, ReferenceState};
 use tamshy::scene::Scene;
 use tamshy::sim::program::LoopState;
 use tamshy::sim::World;
@@ -27,14 +26,8 @@ fn loops(world: &World) -> (LoopState, LoopState) {
 #[test]
 fn dfsph_steps_match_the_reference_iteration_for_iteration() {
     let scene = falling_block();
-    let mut world = World::new(common::gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
-    world.clear_target_time();
-    let n = world.particle_count();
-    assert!(n > 1000 && !n.is_multiple_of(64), "{n} particles");
-    let initial = scene.spawn();
-    let params = ReferenceParams::from_scene(&scene, scene.smoothing_length(), scene.particle_mass());
+    let (mut world, params, mut reference) = incompressible::world_and_reference(&scene);
     let tamshy::scene::SolverMethod::Dfsph(solve) = scene.solver.method else { unreachable!() };
-    let mut reference = ReferenceState::new(initial.positions.clone(), initial.velocities.clone());
     let mut density_iterations = 0;
     for step in 1..=6 {
         world.step(1);

@@ -6,10 +6,8 @@ mod common;
 
 use common::incompressible::{self, relax_compressed_block, to_dvec3, vector_error};
 use tamshy::reference::pbf::{self, PbfReport};
-use tamshy::reference::{ReferenceParams, ReferenceState};
 use tamshy::scene::text::entry;
 use tamshy::scene::{Scene, SolverMethod};
-use tamshy::sim::World;
 
 /// The falling block (tests/common/incompressible.rs) solved by PBF with every term (the tensile
 /// term, XSPH, the vorticity confinement) and a tight tolerance, falling onto a sphere.
@@ -27,14 +25,8 @@ fn falling_block() -> Scene {
 #[test]
 fn pbf_steps_match_the_reference_iteration_for_iteration() {
     let scene = falling_block();
-    let mut world = World::new(common::gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
-    world.clear_target_time();
-    let n = world.particle_count();
-    assert!(n > 1000 && !n.is_multiple_of(64), "{n} particles");
-    let initial = scene.spawn();
-    let params = ReferenceParams::from_scene(&scene, scene.smoothing_length(), scene.particle_mass());
+    let (mut world, params, mut reference) = incompressible::world_and_reference(&scene);
     let SolverMethod::Pbf(solve) = scene.solver.method else { unreachable!() };
-    let mut reference = ReferenceState::new(initial.positions.clone(), initial.velocities.clone());
     // The same without the vorticity confinement: the GPU must be nearer the reference than that.
     let unconfined = tamshy::scene::PositionBased { vorticity_confinement: 0.0, ..solve };
     let mut without = reference.clone();
@@ -64,7 +56,7 @@ fn pbf_steps_match_the_reference_iteration_for_iteration() {
         assert!(velocity_error < 1e-4, "step {step}: velocities off by {velocity_error:e}");
     }
     assert!(iterations > 6 * solve.min_iterations, "the projection had work to do");
-    let ids: Vec<u32> = (0..n).collect();
+    let ids: Vec<u32> = (0..world.particle_count()).collect();
     let confinement = vector_error(&ids, &without.velocities, &reference.velocities);
     assert!(
         confinement > 10.0 * velocity_error,

@@ -49,9 +49,9 @@ impl SolverRun {
 pub fn run(ctx: &GpuContext, scene: &Scene, time: f64) -> Result<SolverRun> {
     let mut world = World::new(ctx, scene)?;
     let frames = (time / scene.time.frame_interval).ceil().max(1.0) as u64;
-    let mut max_density_error = world.statistics().density_error_max;
-    let started = Instant::now();
     let mut last = world.statistics();
+    let mut max_density_error = last.density_error_max;
+    let started = Instant::now();
     for frame in 1..=frames {
         world.advance_to((frame as f64 * scene.time.frame_interval).min(time));
         last = world.statistics();

@@ -898,11 +898,10 @@ impl Checker<'_> {
         let (min_iterations, max_iterations) =
             self.iteration_limits(raw, defaults.min_iterations, defaults.max_iterations)?;
         Ok(PositionBased {
-            tolerance: self.optional(
+            tolerance: self.tolerance(
                 "solver.tolerance",
                 raw.tolerance,
                 defaults.tolerance,
-                Range::Closed(1e-5, 0.05),
                 "mean max(rho/rho0 - 1, 0)",
             )?,
             min_iterations,
@@ -942,22 +941,14 @@ impl Checker<'_> {
     /// DFSPH's keys: its tolerances, iteration limits and relaxation.
     fn iterative_solve(&self, raw: &RawSolver) -> Result<IterativeSolve, SceneError> {
         let defaults = IterativeSolve::default();
-        let tolerance = Range::Closed(1e-5, 0.05);
         let (min_iterations, max_iterations) =
             self.iteration_limits(raw, defaults.min_iterations, defaults.max_iterations)?;
         Ok(IterativeSolve {
-            tolerance: self.optional(
-                "solver.tolerance",
-                raw.tolerance,
-                defaults.tolerance,
-                tolerance,
-                "mean rho/rho0 - 1",
-            )?,
-            divergence_tolerance: self.optional(
+            tolerance: self.tolerance("solver.tolerance", raw.tolerance, defaults.tolerance, "mean rho/rho0 - 1")?,
+            divergence_tolerance: self.tolerance(
                 "solver.divergence_tolerance",
                 raw.divergence_tolerance,
                 defaults.divergence_tolerance,
-                tolerance,
                 "mean drho/dt dt / rho0",
             )?,
             min_iterations,
@@ -970,6 +961,11 @@ impl Checker<'_> {
                 "Jacobi omega",
             )?,
         })
+    }
+
+    /// A solve's tolerance in `measure`, [1e-5, 0.05].
+    fn tolerance(&self, key: &str, value: Option<f64>, default: f64, measure: &str) -> Result<f64, SceneError> {
+        self.optional(key, value, default, Range::Closed(1e-5, 0.05), measure)
     }
 
     /// `solver.min_iterations` and `solver.max_iterations` (the maximum's default raised to the

@@ -4,8 +4,9 @@
 
 use super::gpu;
 use glam::DVec3;
+use tamshy::reference::{ReferenceParams, ReferenceState};
 use tamshy::scene::text::entry;
-use tamshy::scene::SceneText;
+use tamshy::scene::{Scene, SceneText};
 use tamshy::sim::stats::FrameStats;
 use tamshy::sim::World;
 
@@ -42,6 +43,18 @@ pub fn falling_block(method: &str) -> SceneText {
         .set("viscosity.artificial", 0.0)
         .set("time.mode", "fixed")
         .set("time.dt", 4e-3)
+}
+
+/// The GPU world of `scene` (stepping without a target time) beside its f64 twin's parameters
+/// and initial state, checked to hold over 1 000 particles, a count no workgroup size divides.
+pub fn world_and_reference(scene: &Scene) -> (World, ReferenceParams, ReferenceState) {
+    let mut world = World::new(gpu(), scene).unwrap_or_else(|e| panic!("{e}"));
+    world.clear_target_time();
+    let n = world.particle_count();
+    assert!(n > 1000 && !n.is_multiple_of(64), "{n} particles");
+    let initial = scene.spawn();
+    let params = ReferenceParams::from_scene(scene, scene.smoothing_length(), scene.particle_mass());
+    (world, params, ReferenceState::new(initial.positions, initial.velocities))
 }
 
 /// A block of 1 000 particles squeezed to 0.93 of its spacing (about 24 % over rest density) in
