@@ -1,12 +1,12 @@
 //! The `tamshy` command line.
 
 use crate::app::{self, ViewOptions, DEFAULT_MAX_SUBSTEPS};
-use crate::dump::DumpFormat;
+use crate::export::ExportFormat;
 use crate::gpu::context::{backend_names, describe_adapter, list_adapters};
 use crate::gpu::{AdapterChoice, BackendChoice, GpuContext};
 use crate::interaction::{ScriptedStir, StirScript, StirSettings};
 use crate::render::{ColourMode, FrameSize};
-use crate::runner::{self, Duration, RunOptions};
+use crate::runner::{self, Duration, ExportOptions, RunOptions};
 use crate::scene::{catalogue, Scene};
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
@@ -183,23 +183,23 @@ pub struct RunArgs {
     /// Write one CSV row of statistics per frame to this file.
     #[arg(long)]
     pub stats: Option<PathBuf>,
-    /// Write particle dumps into this directory.
-    #[arg(long)]
-    pub dump: Option<PathBuf>,
-    /// Dump every K-th frame (K >= 1; with --dump).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..), requires = "dump")]
+    /// Write the particles of every K-th frame in this format into the --out directory.
+    #[arg(long, value_enum, requires = "out")]
+    pub export: Option<ExportFormat>,
+    /// Directory for the exported frames (created if missing; with --export).
+    #[arg(long, requires = "export")]
+    pub out: Option<PathBuf>,
+    /// Export every K-th frame (K >= 1; with --export), starting with frame 0.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..), requires = "export")]
     pub every: u32,
-    /// Dump format (with --dump).
-    #[arg(long, value_enum, default_value = "csv", requires = "dump")]
-    pub format: DumpFormat,
     /// Write one CSV row per frame of the probes' pressures and the solids' forces and torques to this file.
     #[arg(long, value_name = "FILE.csv")]
     pub probes: Option<PathBuf>,
     /// Print every statistics row (default: about 20 per run).
     #[arg(long)]
     pub verbose: bool,
-    /// Replace the dumps an earlier run left in the --dump directory (otherwise they are refused).
-    #[arg(long, requires = "dump")]
+    /// Replace the files an earlier export left in the --out directory (otherwise they are refused).
+    #[arg(long, requires = "export")]
     pub overwrite: bool,
 }
 
@@ -458,11 +458,13 @@ fn run(gpu: &GpuArgs, args: &RunArgs) -> Result<()> {
         duration,
         stats: args.stats.clone(),
         probes: args.probes.clone(),
-        dump: args.dump.clone(),
-        dump_every: args.every,
-        dump_format: args.format,
+        export: args.export.zip(args.out.clone()).map(|(format, dir)| ExportOptions {
+            format,
+            dir,
+            every: args.every,
+            overwrite: args.overwrite,
+        }),
         verbose: args.verbose,
-        overwrite: args.overwrite,
     };
     runner::run(&ctx, &scene, &options)?;
     Ok(())

@@ -4,7 +4,7 @@ pub mod app;
 pub mod bench;
 pub mod boundary;
 pub mod cli;
-pub mod dump;
+pub mod export;
 pub mod gpu;
 pub mod interaction;
 pub mod kernel;

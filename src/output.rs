@@ -1,6 +1,6 @@
 //! Where commands write, checked before any work: a file path must not be a directory and its
 //! directory must exist; an output directory is created, must not be a file, and the numbered
-//! files an earlier run left in it (frames, dumps) are either replaced on `--overwrite` or make
+//! files an earlier run left in it (frames, exports) are either replaced on `--overwrite` or make
 //! the command refuse, so a video glob never picks up a stale frame from a longer run.
 
 use anyhow::{bail, Context, Result};
@@ -26,17 +26,22 @@ pub fn check_file(path: &Path, flag: &str) -> Result<()> {
 }
 
 /// Files of a numbered series a command writes into a directory: `prefix`, then exactly
-/// `digits` digits, then one of `extensions` (e.g. `frame_`, 5, `["png"]`).
+/// `digits` digits, then one of `extensions` (e.g. `frame_`, 5, `["png"]`), and the unnumbered
+/// `companions` written with them (an index of the series).
 #[derive(Clone, Copy, Debug)]
 pub struct NumberedFiles {
     pub prefix: &'static str,
     pub digits: usize,
     pub extensions: &'static [&'static str],
+    pub companions: &'static [&'static str],
 }
 
 impl NumberedFiles {
     /// Whether `name` is a file of this series.
     pub fn matches(&self, name: &str) -> bool {
+        if self.companions.contains(&name) {
+            return true;
+        }
         let Some(rest) = name.strip_prefix(self.prefix) else { return false };
         let Some((number, extension)) = rest.split_once('.') else { return false };
         number.len() == self.digits
@@ -90,12 +95,20 @@ pub fn prepare_directory(dir: &Path, flag: &str, files: Option<NumberedFiles>, o
 mod tests {
     use super::*;
 
-    const FRAMES: NumberedFiles = NumberedFiles { prefix: "frame_", digits: 5, extensions: &["png"] };
+    const FRAMES: NumberedFiles =
+        NumberedFiles { prefix: "frame_", digits: 5, extensions: &["png"], companions: &["index.txt"] };
 
     #[test]
     fn only_the_series_own_names_match() {
-        assert!(FRAMES.matches("frame_00012.png"));
-        for other in ["frame_0012.png", "frame_00012.jpg", "frame_00012.png.bak", "frame_0001a.png", "notes.txt"] {
+        assert!(FRAMES.matches("frame_00012.png") && FRAMES.matches("index.txt"));
+        for other in [
+            "index.txt.bak",
+            "frame_0012.png",
+            "frame_00012.jpg",
+            "frame_00012.png.bak",
+            "frame_0001a.png",
+            "notes.txt",
+        ] {
             assert!(!FRAMES.matches(other), "{other}");
         }
     }

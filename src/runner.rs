@@ -1,14 +1,14 @@
 //! Headless runs (`tamshy run`): simulate a scene without a window, one statistics row per frame
-//! (the scene's `time.frame_interval`, or every 10 steps with `--steps`), optional particle dumps,
+//! (the scene's `time.frame_interval`, or every 10 steps with `--steps`), optional particle exports,
 //! progress on stderr (a line in place on a terminal, one every few seconds elsewhere), and a
 //! clear stop with a diagnostic when the step records a fault (a non-finite quantity, or a stable
 //! time step below dt_min). With `--probes`, the probes' pressures and the solids' loads per
 //! frame (src/measurements.rs). Outputs are checked and the row count bounded before any work.
 
-use crate::dump::{write_dump, DumpFormat, DUMP_FILES};
+use crate::export::{ExportFormat, ExportFrame, Exporter};
 use crate::gpu::GpuContext;
 use crate::measurements::MeasurementsFile;
-use crate::output::{check_file, prepare_directory};
+use crate::output::check_file;
 use crate::progress::Progress;
 use crate::scene::Scene;
 use crate::show::{count, number};
@@ -36,13 +36,19 @@ pub struct RunOptions {
     pub stats: Option<PathBuf>,
     /// The probes' and solids' measurements, one row per frame (src/measurements.rs).
     pub probes: Option<PathBuf>,
-    pub dump: Option<PathBuf>,
-    /// Dump every this many frames (rows).
-    pub dump_every: u32,
-    pub dump_format: DumpFormat,
+    /// Particle files (src/export/).
+    pub export: Option<ExportOptions>,
     /// Print every row to stdout (otherwise about 20 rows per run).
     pub verbose: bool,
-    /// Replace the dumps an earlier run left in the dump directory (otherwise they are refused).
+}
+
+#[derive(Clone, Debug)]
+pub struct ExportOptions {
+    pub format: ExportFormat,
+    pub dir: PathBuf,
+    /// Export every this many frames (rows), starting with frame 0.
+    pub every: u32,
+    /// Replace the files an earlier export left in `dir` (otherwise they are refused).
     pub overwrite: bool,
 }
 
@@ -166,22 +172,24 @@ fn solve_columns(stats: &FrameStats) -> String {
 }
 
 /// Checks the run's outputs and opens them, before any simulation work: the statistics file is
-/// created (with its header) and the dump directory made ready.
-fn open_outputs(options: &RunOptions) -> Result<Option<std::io::BufWriter<std::fs::File>>> {
-    if let Some(dir) = &options.dump {
-        prepare_directory(dir, "--dump", Some(DUMP_FILES), options.overwrite)?;
-    }
-    let Some(path) = &options.stats else { return Ok(None) };
+/// created (with its header) and the export directory made ready.
+fn open_outputs(options: &RunOptions) -> Result<(Option<std::io::BufWriter<std::fs::File>>, Option<Exporter>)> {
+    let exporter = options
+        .export
+        .as_ref()
+        .map(|export| Exporter::create(&export.dir, export.format, export.every, export.overwrite))
+        .transpose()?;
+    let Some(path) = &options.stats else { return Ok((None, exporter)) };
     check_file(path, "--stats")?;
     let file = std::fs::File::create(path).with_context(|| format!("--stats {}: cannot create it", path.display()))?;
     let mut csv = std::io::BufWriter::new(file);
     writeln!(csv, "{}", FrameStats::CSV_HEADER)?;
-    Ok(Some(csv))
+    Ok((Some(csv), exporter))
 }
 
 pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
     let rows_expected = options.duration.rows(scene.time.frame_interval)?;
-    let csv = open_outputs(options)?;
+    let (csv, mut exporter) = open_outputs(options)?;
     let mut measurements = options.probes.as_deref().map(|path| MeasurementsFile::create(path, scene)).transpose()?;
     let mut world = World::new(ctx, scene)?;
     let row_interval = match options.duration {
@@ -208,7 +216,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     println!("{TABLE_HEADER}{solve_header}");
     let started = Instant::now();
     out.row(0, &rows[0], false)?;
-    dump_frame(&world, options, 0)?;
+    export_frame(&mut exporter, &world, scene, 0)?;
     if let Some(file) = &mut measurements {
         file.write(&world, rows[0].time)?;
     }
@@ -230,17 +238,17 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
         }
         if let Some(fault) = stats.fault {
             let report = world.fault_report(fault);
-            let dumped = match &options.dump {
-                Some(dir) => {
-                    write_dump(dir, frame as u32, &world.read_particles(), options.dump_format)?;
+            let exported = match &mut exporter {
+                Some(exporter) => {
+                    let path = exporter.write(&ExportFrame::new(scene, frame as u32, &world.read_particles()))?;
                     format!(
-                        "\n  the state the run stopped in (before the faulty step) is frame {frame} in {}",
-                        dir.display()
+                        "\n  the state the run stopped in (before the faulty step) is frame {frame}: {}",
+                        path.display()
                     )
                 }
                 None => String::new(),
             };
-            bail!("{}{dumped}", report.stopped());
+            bail!("{}{exported}", report.stopped());
         }
         if stats.nonfinite > 0 {
             bail!(
@@ -252,7 +260,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
                 rows.last().map_or(0.0, |r| r.max_speed)
             );
         }
-        dump_frame(&world, options, frame as u32)?;
+        export_frame(&mut exporter, &world, scene, frame as u32)?;
         if let Some(file) = &mut measurements {
             file.write(&world, stats.time)?;
         }
@@ -276,14 +284,14 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     Ok(summary)
 }
 
-fn dump_frame(world: &World, options: &RunOptions, frame: u32) -> Result<()> {
-    let Some(dir) = &options.dump else { return Ok(()) };
-    if !frame.is_multiple_of(options.dump_every) {
-        return Ok(());
+fn export_frame(exporter: &mut Option<Exporter>, world: &World, scene: &Scene, frame: u32) -> Result<()> {
+    match exporter {
+        Some(exporter) if exporter.is_due(frame) => {
+            exporter.write(&ExportFrame::new(scene, frame, &world.read_particles()))?;
+            Ok(())
+        }
+        _ => Ok(()),
     }
-    write_dump(dir, frame, &world.read_particles(), options.dump_format)
-        .with_context(|| format!("cannot write a dump into {}", dir.display()))?;
-    Ok(())
 }
 
 pub fn describe_solver(scene: &Scene) -> String {

@@ -1,4 +1,4 @@
-//! The `tamshy` binary as a user runs it: headless runs write statistics and dumps, and bad input
+//! The `tamshy` binary as a user runs it: headless runs write statistics and exports, and bad input
 //! (no adapter, a bad scene) ends with a clear message and a non-zero exit, never a panic.
 
 mod common;
@@ -11,10 +11,10 @@ fn temp_dir(name: &str) -> PathBuf {
 }
 
 #[test]
-fn run_writes_statistics_and_dumps() {
+fn run_writes_statistics_and_exports() {
     let dir = temp_dir("run");
     let stats = dir.join("stats.csv");
-    let dumps = dir.join("dumps");
+    let exports = dir.join("exports");
     let output = tamshy(&[
         "run",
         "hydrostatic",
@@ -24,12 +24,12 @@ fn run_writes_statistics_and_dumps() {
         "30",
         "--stats",
         stats.to_str().unwrap(),
-        "--dump",
-        dumps.to_str().unwrap(),
+        "--export",
+        "csv",
+        "--out",
+        exports.to_str().unwrap(),
         "--every",
         "2",
-        "--format",
-        "bin",
     ]);
     assert!(output.status.success(), "run failed: {}", stderr(&output));
     let csv = std::fs::read_to_string(&stats).unwrap();
@@ -38,30 +38,12 @@ fn run_writes_statistics_and_dumps() {
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 4, "initial row + one per 10 steps");
     assert!(rows.last().unwrap().split(',').nth(3) == Some("30"), "30 steps recorded: {}", rows.last().unwrap());
-    let frames: Vec<_> = std::fs::read_dir(&dumps).unwrap().map(|e| e.unwrap().path()).collect();
-    assert_eq!(frames.len(), 2, "frames 0 and 2 dumped: {frames:?}");
-    let bytes = std::fs::read(dumps.join("frame_000002.bin")).unwrap();
-    assert_eq!(&bytes[..8], tamshy::dump::MAGIC);
-    let count = u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize;
-    let header = u32::from_le_bytes(bytes[28..32].try_into().unwrap()) as usize;
-    assert_eq!(header, tamshy::dump::HEADER_SIZE as usize);
-    assert_eq!(bytes.len(), header + 32 * count);
-    let origin: Vec<f64> = bytes[32..56].chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect();
-    assert_eq!(origin, [0.0; 3], "the shipped scene's domain starts at the origin");
-    let first_id = u32::from_le_bytes(bytes[header..header + 4].try_into().unwrap());
-    assert_eq!(first_id, 0, "records are in id order");
-}
-
-#[test]
-fn csv_dump_has_a_header_and_a_row_per_particle() {
-    let dir = temp_dir("csv");
-    let output = tamshy(&["run", "drop", "--particles", "600", "--steps", "10", "--dump", dir.to_str().unwrap()]);
-    assert!(output.status.success(), "run failed: {}", stderr(&output));
-    let text = std::fs::read_to_string(dir.join("frame_000001.csv")).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("id,x,y,z,vx,vy,vz,density"));
-    let rows = lines.count();
-    assert!(rows > 400, "{rows} particles dumped");
+    let frames: Vec<_> = std::fs::read_dir(&exports).unwrap().map(|e| e.unwrap().path()).collect();
+    assert_eq!(frames.len(), 2, "frames 0 and 2 exported: {frames:?}");
+    let text = std::fs::read_to_string(exports.join("frame_000002.csv")).unwrap();
+    let particles = text.lines().skip(1).count();
+    assert!((700..900).contains(&particles), "{particles} rows");
+    assert!(text.lines().nth(1).unwrap().starts_with("0,"), "rows are in id order");
 }
 
 #[test]

@@ -86,17 +86,28 @@ fn the_velocity_cap_holds() {
 }
 
 #[test]
-fn tamshy_run_stops_with_the_diagnostic_and_dumps_the_last_good_state() {
+fn tamshy_run_stops_with_the_diagnostic_and_exports_the_last_good_state() {
     let dir = common::temp_dir("guards");
     let scene = dir.join("too_small_dt_min.toml");
     std::fs::write(&scene, falling_below_dt_min().to_string()).unwrap();
     let output = std::process::Command::new(env!("CARGO_BIN_EXE_tamshy"))
-        .args(["run", scene.to_str().unwrap(), "--time", "0.05", "--dump", dir.join("dump").to_str().unwrap()])
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--time",
+            "0.05",
+            "--export",
+            "vtk",
+            "--out",
+            dir.join("vtk").to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(!output.status.success());
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(stderr.contains("the run stopped") && stderr.contains("dt_min") && stderr.contains("frame 1"), "{stderr}");
-    assert!(dir.join("dump/frame_000001.csv").exists(), "{stderr}");
+    assert!(stderr.contains("frame_000001.vtu") && dir.join("vtk/frame_000001.vtu").exists(), "{stderr}");
+    let collection = std::fs::read_to_string(dir.join("vtk/particles.pvd")).unwrap();
+    assert!(collection.contains("frame_000000.vtu") && collection.contains("frame_000001.vtu"), "{collection}");
 }

@@ -158,16 +158,16 @@ fn a_shifted_domain_gives_the_same_physics() {
 }
 
 #[test]
-fn dumps_of_a_far_domain_are_in_file_coordinates() {
-    let dir = temp_dir("far-dump");
+fn exports_of_a_far_domain_are_in_file_coordinates() {
+    let dir = temp_dir("far-export");
     let o = 1e7;
     let path = write_scene(&dir, "far.toml", &column_at([o, 0.0, 0.0]));
-    let dumps = dir.join("dumps");
-    let output = tamshy(&["run", &path, "--steps", "1", "--dump", dumps.to_str().unwrap()]);
+    let exports = dir.join("exports");
+    let output = tamshy(&["run", &path, "--steps", "1", "--export", "csv", "--out", exports.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let text = std::fs::read_to_string(dumps.join("frame_000000.csv")).unwrap();
+    let text = std::fs::read_to_string(exports.join("frame_000000.csv")).unwrap();
     let first = text.lines().nth(1).unwrap();
-    let x: f64 = first.split(',').nth(1).unwrap().parse().unwrap();
+    let x: f64 = first.split(',').nth(2).unwrap().parse().unwrap();
     assert!((x - (o + 0.00625)).abs() < 1e-6, "{first}");
 }
 
@@ -232,8 +232,8 @@ fn ignored_keys_and_options_are_refused() {
     assert_clean_failure(&tamshy(&["run", &path]), &["time.dt_max is not allowed for mode = \"fixed\""]);
     let path = write_scene(&dir, "periodic.toml", &column().set("domain.periodic", ["x", "x"]));
     assert_clean_failure(&tamshy(&["run", &path]), &["domain.periodic", "x axis twice"]);
-    let dumps = dir.join("dumps");
-    let output = tamshy(&["run", "hydrostatic", "--dump", dumps.to_str().unwrap(), "--every", "0"]);
+    let exports = dir.join("exports");
+    let output = tamshy(&["run", "hydrostatic", "--export", "csv", "--out", exports.to_str().unwrap(), "--every", "0"]);
     assert_clean_failure(&output, &["--every", "0"]);
     assert_clean_failure(&tamshy(&["view", "--max-substeps", "0"]), &["--max-substeps", "0"]);
     let output = tamshy(&["run", "dam_break", "--particles", "1"]);
@@ -243,7 +243,7 @@ fn ignored_keys_and_options_are_refused() {
 // 7. Stale numbered files of an earlier, longer run.
 
 #[test]
-fn stale_frames_and_dumps_are_refused_or_replaced() {
+fn stale_frames_and_exports_are_refused_or_replaced() {
     let dir = temp_dir("stale");
     let frames = dir.join("frames");
     std::fs::create_dir_all(&frames).unwrap();
@@ -272,15 +272,16 @@ fn stale_frames_and_dumps_are_refused_or_replaced() {
     assert_eq!(pngs_in(&frames), ["frame_00000.png", "frame_00001.png"]);
     assert!(frames.join("notes.txt").exists(), "files that are not frames stay");
 
-    let dumps = dir.join("dumps");
-    std::fs::create_dir_all(&dumps).unwrap();
-    std::fs::write(dumps.join("frame_000042.csv"), b"old").unwrap();
-    let run = ["run", "hydrostatic", "--particles", "300", "--steps", "10", "--dump", dumps.to_str().unwrap()];
-    assert_clean_failure(&tamshy(&run), &["--dump", "frame_000042.csv", "--overwrite"]);
+    let exports = dir.join("exports");
+    std::fs::create_dir_all(&exports).unwrap();
+    std::fs::write(exports.join("frame_000042.csv"), b"old").unwrap();
+    let out = exports.to_str().unwrap();
+    let run = ["run", "hydrostatic", "--particles", "300", "--steps", "10", "--export", "csv", "--out", out];
+    assert_clean_failure(&tamshy(&run), &["--out", "frame_000042.csv", "--overwrite"]);
     let mut overwrite = run.to_vec();
     overwrite.push("--overwrite");
     assert!(tamshy(&overwrite).status.success());
-    assert!(!dumps.join("frame_000042.csv").exists() && dumps.join("frame_000001.csv").exists());
+    assert!(!exports.join("frame_000042.csv").exists() && exports.join("frame_000001.csv").exists());
 }
 
 // 8. Output paths are checked before any work.
@@ -299,7 +300,10 @@ fn output_paths_are_checked_before_any_work() {
         &tamshy(&["bench-step", "--particles", "1000", "--json", json]),
         &["--json", "is a directory"],
     );
-    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--dump", file]), &["--dump", "not a directory"]);
+    assert_clean_failure(
+        &tamshy(&["run", "hydrostatic", "--export", "vtk", "--out", file]),
+        &["--out", "not a directory"],
+    );
     assert_clean_failure(&tamshy(&["run", "hydrostatic", "--stats", json]), &["--stats", "is a directory"]);
     let shot = dir.join("missing/shot.png");
     let output = tamshy(&["view", "--frames", "2", "--screenshot", shot.to_str().unwrap()]);
@@ -433,8 +437,8 @@ fn short_frames_print_their_times_and_options_need_what_they_modify() {
         "{}",
         stdout(&output)
     );
-    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--every", "2"]), &["--dump"]);
-    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--format", "bin"]), &["--dump"]);
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--every", "2"]), &["--export"]);
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--out", "somewhere"]), &["--export"]);
     assert_clean_failure(&tamshy(&["view", "--frames", "0"]), &["--frames", "0"]);
     let output = tamshy(&["render", "hydrostatic", "--camera", "0,89,1"]);
     assert_clean_failure(&output, &["strictly between -89° and 89°"]);

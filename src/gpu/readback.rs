@@ -1,4 +1,4 @@
-//! Copying GPU buffers back to the host: blocking reads for tests and dumps, and a non-blocking
+//! Copying GPU buffers back to the host: blocking reads for tests and exports, and a non-blocking
 //! reader for statistics that the host polls once per frame without stalling the queue.
 
 use std::sync::{Arc, Mutex};

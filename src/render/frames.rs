@@ -59,7 +59,8 @@ pub fn frame_times(end_time: f64, fps: f64) -> Result<Vec<f64>> {
 }
 
 /// The frames `tamshy render` writes, for `--overwrite` and the stale-frame check.
-pub const FRAME_FILES: NumberedFiles = NumberedFiles { prefix: "frame_", digits: 5, extensions: &["png"] };
+pub const FRAME_FILES: NumberedFiles =
+    NumberedFiles { prefix: "frame_", digits: 5, extensions: &["png"], companions: &[] };
 
 /// Name of frame `index` in an output directory: frame_00000.png, frame_00001.png, …
 pub fn frame_path(dir: &Path, index: usize) -> PathBuf {

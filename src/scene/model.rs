@@ -26,7 +26,7 @@ pub struct Scene {
     /// Where the domain's lower corner lies in the scene file's coordinates. Every position of
     /// the scene (domain, blocks, force fields) is stored relative to it, so the simulation's f32
     /// positions resolve the spacing wherever the file places the domain; what a user reads
-    /// (dumps, diagnostics) adds it back.
+    /// (exports, diagnostics) adds it back.
     pub origin: DVec3,
 }
 

@@ -6,7 +6,7 @@
 //!
 //! The contract with the rest of the step: the solver's entries read `sorted_position`,
 //! `sorted_velocity` and `cell_start` (and may call the boundary hooks), and leave `density` and
-//! `pressure` (for statistics, the renderer and dumps) and `acceleration` (which the stir adds to
+//! `pressure` (for statistics, the renderer and exports) and `acceleration` (which the stir adds to
 //! and integration applies) in the sorted order, with the step state's maxima for the time step.
 //! A position-based solver (PBF) may also replace `sorted_position` and `sorted_velocity` with the
 //! state it projected, before its accelerations: what follows it in the step then starts there.

@@ -1,0 +1,161 @@
+//! Particle exports written by `tamshy run --export FORMAT --out DIR`: one file per exported
+//! frame (`frame_NNNNNN.vtu`, `.ply` or `.csv`, NNNNNN the statistics row), in formats that
+//! post-processors read as they are: VTK XML unstructured grids with a `.pvd` time collection for
+//! ParaView (vtk.rs), binary PLY point clouds for Blender and Houdini (ply.rs), CSV for scripts
+//! (csv.rs).
+//!
+//! Every format carries the same per-particle fields, particles in id order (the spawn order,
+//! stable across the run): position in the scene file's coordinates, velocity, density and
+//! pressure of the last step, mass, id; and per frame the simulated time and the smoothing
+//! length h. Positions are the f32 values the simulation holds where the domain starts at the
+//! file's zero, and stored as f32; elsewhere they are origin + offset computed and stored in f64,
+//! so that a far domain keeps its resolution.
+
+pub mod csv;
+pub mod ply;
+pub mod vtk;
+
+use crate::output::{prepare_directory, NumberedFiles};
+use crate::scene::Scene;
+use crate::sim::ParticleSnapshot;
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+
+/// The files of an export: the numbered frames and VTK's time collection.
+pub const EXPORT_FILES: NumberedFiles = NumberedFiles {
+    prefix: "frame_",
+    digits: 6,
+    extensions: &["vtu", "ply", "csv"],
+    companions: &[vtk::COLLECTION_FILE],
+};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportFormat {
+    /// VTK XML unstructured grid (.vtu, binary base64) and a .pvd time collection: ParaView.
+    Vtk,
+    /// Binary little-endian PLY point cloud with attributes: Blender, Houdini, MeshLab.
+    Ply,
+    /// Comma-separated values with a header row: scripts, spreadsheets.
+    Csv,
+}
+
+impl ExportFormat {
+    pub fn extension(self) -> &'static str {
+        match self {
+            ExportFormat::Vtk => "vtu",
+            ExportFormat::Ply => "ply",
+            ExportFormat::Csv => "csv",
+        }
+    }
+}
+
+/// Positions as a format stores them (see the module comment for which).
+pub enum Positions {
+    /// The simulation's own f32 values (the domain starts at the file's zero).
+    Single(Vec<[f32; 3]>),
+    /// origin + offset in f64 (a domain away from the file's zero).
+    Double(Vec<[f64; 3]>),
+}
+
+/// One frame's particles in id order, with what a post-processor needs beside them.
+pub struct ExportFrame {
+    pub scene: String,
+    /// The statistics row this frame is (0 = the initial state).
+    pub frame: u32,
+    pub time: f64,
+    pub smoothing_length: f64,
+    pub mass: f32,
+    pub id: Vec<u32>,
+    pub position: Positions,
+    pub velocity: Vec<[f32; 3]>,
+    pub density: Vec<f32>,
+    pub pressure: Vec<f32>,
+}
+
+impl ExportFrame {
+    pub fn new(scene: &Scene, frame: u32, snapshot: &ParticleSnapshot) -> Self {
+        let mut order: Vec<usize> = (0..snapshot.id.len()).collect();
+        order.sort_unstable_by_key(|&i| snapshot.id[i]);
+        let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+        let position = if snapshot.origin == glam::DVec3::ZERO {
+            Positions::Single(order.iter().map(|&i| xyz(snapshot.position[i])).collect())
+        } else {
+            Positions::Double(order.iter().map(|&i| snapshot.file_position(i).to_array()).collect())
+        };
+        Self {
+            scene: scene.name.clone(),
+            frame,
+            time: snapshot.time,
+            smoothing_length: scene.smoothing_length(),
+            mass: scene.particle_mass() as f32,
+            id: order.iter().map(|&i| snapshot.id[i]).collect(),
+            position,
+            velocity: order.iter().map(|&i| xyz(snapshot.velocity[i])).collect(),
+            density: order.iter().map(|&i| snapshot.density[i]).collect(),
+            pressure: order.iter().map(|&i| snapshot.pressure[i]).collect(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.id.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.id.is_empty()
+    }
+
+    /// Particle `i`'s position (in id order) as f64, whichever precision is stored.
+    pub fn position_f64(&self, i: usize) -> [f64; 3] {
+        match &self.position {
+            Positions::Single(p) => p[i].map(f64::from),
+            Positions::Double(p) => p[i],
+        }
+    }
+}
+
+/// The export of one run: where, how, how often, and (for VTK) the frames written so far.
+pub struct Exporter {
+    dir: PathBuf,
+    format: ExportFormat,
+    every: u32,
+    /// (time, file name) of every frame written, for VTK's collection.
+    written: Vec<(f64, String)>,
+}
+
+impl Exporter {
+    /// Makes `dir` ready (created if missing; an earlier export's files refused, or removed with
+    /// `overwrite`) before any simulation work.
+    pub fn create(dir: &Path, format: ExportFormat, every: u32, overwrite: bool) -> Result<Self> {
+        prepare_directory(dir, "--out", Some(EXPORT_FILES), overwrite)?;
+        Ok(Self { dir: dir.to_path_buf(), format, every: every.max(1), written: Vec::new() })
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Whether frame `frame` is one the run exports (frame 0 and every `every`-th after it).
+    pub fn is_due(&self, frame: u32) -> bool {
+        frame.is_multiple_of(self.every)
+    }
+
+    /// Writes `frame` and, for VTK, rewrites the collection so that it lists every frame so far
+    /// (a run that stops early still leaves a complete series).
+    pub fn write(&mut self, frame: &ExportFrame) -> Result<PathBuf> {
+        let name = format!("frame_{:06}.{}", frame.frame, self.format.extension());
+        let path = self.dir.join(&name);
+        let written = match self.format {
+            ExportFormat::Vtk => vtk::write_unstructured_grid(&path, frame),
+            ExportFormat::Ply => ply::write(&path, frame),
+            ExportFormat::Csv => csv::write(&path, frame),
+        };
+        written.with_context(|| format!("cannot write {}", path.display()))?;
+        if self.format == ExportFormat::Vtk {
+            self.written.push((frame.time, name));
+            let collection = self.dir.join(vtk::COLLECTION_FILE);
+            vtk::write_collection(&collection, &self.written)
+                .with_context(|| format!("cannot write {}", collection.display()))?;
+        }
+        Ok(path)
+    }
+}

@@ -1,0 +1,215 @@
+//! The particle exports read by parsers that share nothing with Tamshy's writers: VTK's `.vtu`
+//! by vtkio, its `.pvd` collection and field data by roxmltree (a generic XML parser), PLY by
+//! ply-rs, CSV by splitting lines. Each must hold the World's particles exactly (the same f32
+//! bits, in id order), the particle mass, the simulated time and h; and `tamshy run --export`
+//! writes the frames `--every` asks for, with a collection ParaView opens as one series.
+
+mod common;
+
+use common::{assert_clean_failure, column, gpu, stderr, tamshy};
+use ply_rs::ply::{Property, PropertyAccess};
+use tamshy::export::{ExportFormat, ExportFrame, Exporter};
+use tamshy::scene::Scene;
+use tamshy::sim::World;
+use vtkio::model::{Attribute, CellType, DataSet, VertexNumbers};
+
+/// The column, stepped 20 steps so velocity, density and pressure are not their initial values,
+/// with its domain's lower corner at `origin`.
+fn stepped(origin: [f64; 3]) -> (Scene, ExportFrame) {
+    let add = |p: [f64; 3]| [p[0] + origin[0], p[1] + origin[1], p[2] + origin[2]];
+    let scene = column()
+        .set("domain.min", origin)
+        .set("domain.max", add([0.4, 0.25, 0.1]))
+        .clear_blocks()
+        .add_box(origin, add([0.1, 0.2, 0.1]))
+        .scene()
+        .unwrap();
+    let mut world = World::new(gpu(), &scene).unwrap();
+    world.step(20);
+    let frame = ExportFrame::new(&scene, 3, &world.read_particles());
+    (scene, frame)
+}
+
+fn export(frame: &ExportFrame, format: ExportFormat, name: &str) -> std::path::PathBuf {
+    let dir = common::temp_dir(name);
+    let mut exporter = Exporter::create(&dir, format, 1, false).unwrap();
+    exporter.write(frame).unwrap()
+}
+
+fn bits(values: impl IntoIterator<Item = f32>) -> Vec<u32> {
+    values.into_iter().map(f32::to_bits).collect()
+}
+
+fn flat_velocity(frame: &ExportFrame) -> Vec<f32> {
+    frame.velocity.iter().flatten().copied().collect()
+}
+
+fn flat_position(frame: &ExportFrame) -> Vec<f64> {
+    (0..frame.len()).flat_map(|i| frame.position_f64(i)).collect()
+}
+
+#[test]
+fn the_frame_is_in_id_order_and_carries_mass_time_and_h() {
+    let (scene, frame) = stepped([0.0; 3]);
+    assert!(frame.len() > 1000);
+    assert_eq!(frame.id, (0..frame.len() as u32).collect::<Vec<_>>());
+    assert_eq!(frame.mass, scene.particle_mass() as f32);
+    assert!(frame.time > 0.0 && frame.smoothing_length == scene.smoothing_length());
+    assert!(frame.velocity.iter().any(|v| v[1] != 0.0), "the fluid moved");
+}
+
+#[test]
+fn vtk_read_by_vtkio_holds_every_particle_exactly() {
+    for (origin, name) in [([0.0; 3], "vtk-origin"), ([1e6, -2.0, 3.0], "vtk-far")] {
+        let (_, frame) = stepped(origin);
+        let path = export(&frame, ExportFormat::Vtk, name);
+        let vtk = vtkio::Vtk::import(&path).unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+        let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else { panic!("not an unstructured grid") };
+        assert_eq!(pieces.len(), 1);
+        let piece = pieces.into_iter().next().unwrap().into_loaded_piece_data(None).unwrap();
+        let n = frame.len();
+        let points: Vec<f64> = piece.points.cast_into().unwrap();
+        assert_eq!(points, flat_position(&frame), "{name}: points");
+        let VertexNumbers::XML { connectivity, offsets } = piece.cells.cell_verts else { panic!("legacy cells") };
+        assert_eq!(connectivity, (0..n as u64).collect::<Vec<_>>());
+        assert_eq!(offsets, (1..=n as u64).collect::<Vec<_>>());
+        assert!(piece.cells.types.len() == n && piece.cells.types.iter().all(|&t| t == CellType::Vertex));
+        let array = |wanted: &str| {
+            let found = piece.data.point.iter().find(|a| a.name() == wanted);
+            let Some(Attribute::DataArray(array)) = found else { panic!("{name}: no point array {wanted}") };
+            array.clone()
+        };
+        assert_eq!(array("id").data.into_vec::<u32>().unwrap(), frame.id);
+        let velocity = array("velocity");
+        assert_eq!(velocity.elem.num_comp(), 3);
+        assert_eq!(bits(velocity.data.into_vec::<f32>().unwrap()), bits(flat_velocity(&frame)));
+        assert_eq!(bits(array("density").data.into_vec::<f32>().unwrap()), bits(frame.density.clone()));
+        assert_eq!(bits(array("pressure").data.into_vec::<f32>().unwrap()), bits(frame.pressure.clone()));
+        assert_eq!(array("mass").data.into_vec::<f32>().unwrap(), vec![frame.mass; n]);
+
+        // vtkio leaves out field data: read the time and h with a generic XML parser.
+        let text = std::fs::read_to_string(&path).unwrap();
+        let xml = roxmltree::Document::parse(&text).unwrap();
+        let field = |wanted: &str| -> f64 {
+            let node = xml.descendants().find(|n| n.attribute("Name") == Some(wanted)).unwrap();
+            assert_eq!(node.parent().unwrap().tag_name().name(), "FieldData");
+            node.text().unwrap().trim().parse().unwrap()
+        };
+        assert_eq!(field("TimeValue"), frame.time);
+        assert_eq!(field("SmoothingLength"), frame.smoothing_length);
+    }
+}
+
+#[test]
+fn ply_read_by_ply_rs_holds_every_particle_exactly() {
+    for (origin, name, coordinate) in [([0.0; 3], "ply-origin", "Float"), ([1e6, -2.0, 3.0], "ply-far", "Double")] {
+        let (_, frame) = stepped(origin);
+        let path = export(&frame, ExportFormat::Ply, name);
+        let mut file = std::fs::File::open(&path).unwrap();
+        let ply = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new().read_ply(&mut file).unwrap();
+        assert_eq!(ply.header.encoding, ply_rs::ply::Encoding::BinaryLittleEndian);
+        let comments = ply.header.comments.join("\n");
+        assert!(comments.contains(&format!("time_s {}", frame.time)), "{comments}");
+        assert!(comments.contains(&format!("smoothing_length_m {}", frame.smoothing_length)), "{comments}");
+        let vertex = &ply.header.elements["vertex"];
+        assert_eq!(vertex.count, frame.len());
+        assert!(format!("{:?}", vertex.properties["x"].data_type).contains(coordinate), "{name}");
+        let vertices = &ply.payload["vertex"];
+        assert_eq!(vertices.len(), frame.len());
+        for (i, v) in vertices.iter().enumerate() {
+            let coordinate = |axis: &str| match v[axis] {
+                Property::Float(x) => x as f64,
+                Property::Double(x) => x,
+                ref other => panic!("{axis}: {other:?}"),
+            };
+            assert_eq!([coordinate("x"), coordinate("y"), coordinate("z")], frame.position_f64(i), "{name} {i}");
+            let float = |key: &str| v.get_float(&key.to_string()).unwrap_or_else(|| panic!("{key}"));
+            let expected = [frame.velocity[i][0], frame.velocity[i][1], frame.velocity[i][2]];
+            assert_eq!(bits([float("vx"), float("vy"), float("vz")]), bits(expected));
+            assert_eq!(float("density").to_bits(), frame.density[i].to_bits());
+            assert_eq!(float("pressure").to_bits(), frame.pressure[i].to_bits());
+            assert_eq!(float("mass"), frame.mass);
+            assert_eq!(v.get_uint(&"id".to_string()), Some(frame.id[i]));
+        }
+    }
+}
+
+#[test]
+fn csv_rows_read_back_to_the_same_values() {
+    let (_, frame) = stepped([1e6, -2.0, 3.0]);
+    let path = export(&frame, ExportFormat::Csv, "csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("id,time,x,y,z,vx,vy,vz,density,pressure,mass"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), frame.len());
+    for (i, row) in rows.iter().enumerate() {
+        let f32_at = |k: usize| row[k].parse::<f32>().unwrap().to_bits();
+        assert_eq!(row[0].parse::<u32>().unwrap(), frame.id[i]);
+        assert_eq!(row[1].parse::<f64>().unwrap(), frame.time);
+        let position: Vec<f64> = row[2..5].iter().map(|x| x.parse().unwrap()).collect();
+        assert_eq!(position, frame.position_f64(i));
+        assert_eq!([f32_at(5), f32_at(6), f32_at(7)], frame.velocity[i].map(f32::to_bits));
+        assert_eq!(
+            [f32_at(8), f32_at(9), f32_at(10)],
+            [frame.density[i], frame.pressure[i], frame.mass].map(f32::to_bits)
+        );
+    }
+}
+
+#[test]
+fn tamshy_run_exports_every_kth_frame_and_a_collection_paraview_opens() {
+    let dir = common::temp_dir("run-vtk");
+    let out = dir.join("vtk");
+    let run = ["run", "hydrostatic", "--particles", "800", "--steps", "30", "--export", "vtk", "--every", "2"];
+    let mut args = run.to_vec();
+    args.extend(["--out", out.to_str().unwrap()]);
+    let output = tamshy(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let mut names: Vec<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    names.sort();
+    assert_eq!(names, ["frame_000000.vtu", "frame_000002.vtu", "particles.pvd"]);
+
+    let text = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
+    let pvd = roxmltree::Document::parse(&text).unwrap();
+    assert_eq!(pvd.root_element().attribute("type"), Some("Collection"));
+    let sets: Vec<(f64, &str)> = pvd
+        .descendants()
+        .filter(|n| n.has_tag_name("DataSet"))
+        .map(|n| (n.attribute("timestep").unwrap().parse().unwrap(), n.attribute("file").unwrap()))
+        .collect();
+    assert_eq!(sets.iter().map(|s| s.1).collect::<Vec<_>>(), ["frame_000000.vtu", "frame_000002.vtu"]);
+    assert!(sets[0].0 == 0.0 && sets[1].0 > 0.0, "{sets:?}");
+    for (time, file) in &sets {
+        let vtu = std::fs::read_to_string(out.join(file)).unwrap();
+        let vtu = roxmltree::Document::parse(&vtu).unwrap();
+        let value = vtu.descendants().find(|n| n.attribute("Name") == Some("TimeValue")).unwrap();
+        assert_eq!(value.text().unwrap().parse::<f64>().unwrap(), *time, "{file}");
+        vtkio::Vtk::import(out.join(file)).unwrap();
+    }
+
+    // A second export into the same directory is refused, naming the files; --overwrite
+    // replaces them, the collection included, and leaves other files alone.
+    std::fs::write(out.join("notes.txt"), b"mine").unwrap();
+    assert_clean_failure(&tamshy(&args), &["--out", "already holds 3 files", "--overwrite"]);
+    let mut ply = run.to_vec();
+    ply[7] = "ply";
+    ply.extend(["--out", out.to_str().unwrap(), "--overwrite"]);
+    let output = tamshy(&ply);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let mut names: Vec<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    names.sort();
+    assert_eq!(names, ["frame_000000.ply", "frame_000002.ply", "notes.txt"]);
+}
+
+#[test]
+fn export_options_are_refused_without_what_they_need() {
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--export", "vtk"]), &["--out"]);
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--out", "x"]), &["--export"]);
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--every", "2"]), &["--export"]);
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--export", "obj", "--out", "x"]), &["obj", "vtk, ply, csv"]);
+    let output = tamshy(&["run", "hydrostatic", "--export", "csv", "--out", "x", "--every", "0"]);
+    assert_clean_failure(&output, &["--every", "0"]);
+}
