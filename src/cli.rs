@@ -1,12 +1,12 @@
 //! The `tamshy` command line.
 
 use crate::app::{self, ViewOptions, DEFAULT_MAX_SUBSTEPS};
-use crate::export::ExportFormat;
+use crate::export::{ExportFormat, ExportOptions};
 use crate::gpu::context::{backend_names, describe_adapter, list_adapters};
 use crate::gpu::{AdapterChoice, BackendChoice, GpuContext};
 use crate::interaction::{ScriptedStir, StirScript, StirSettings};
 use crate::render::{ColourMode, FrameSize};
-use crate::runner::{self, Duration, ExportOptions, RunOptions};
+use crate::runner::{self, Duration, RunOptions};
 use crate::scene::{catalogue, Scene};
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
@@ -189,6 +189,12 @@ pub struct RunArgs {
     /// Directory for the exported frames (created if missing; with --export).
     #[arg(long, requires = "export")]
     pub out: Option<PathBuf>,
+    /// Also write the whole simulation state into every VTK frame, so that --resume can continue from it.
+    #[arg(long, requires = "export")]
+    pub with_state: bool,
+    /// Continue from a .vtu of an earlier `--export vtk --with-state` (its frame, time and state), to --time.
+    #[arg(long, value_name = "FILE.vtu", conflicts_with = "steps")]
+    pub resume: Option<PathBuf>,
     /// Export every K-th frame (K >= 1; with --export), starting with frame 0.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..), requires = "export")]
     pub every: u32,
@@ -463,7 +469,9 @@ fn run(gpu: &GpuArgs, args: &RunArgs) -> Result<()> {
             dir,
             every: args.every,
             overwrite: args.overwrite,
+            with_state: args.with_state,
         }),
+        resume: args.resume.clone(),
         verbose: args.verbose,
     };
     runner::run(&ctx, &scene, &options)?;

@@ -5,7 +5,8 @@
 //! time step below dt_min). With `--probes`, the probes' pressures and the solids' loads per
 //! frame (src/measurements.rs). Outputs are checked and the row count bounded before any work.
 
-use crate::export::{ExportFormat, ExportFrame, Exporter};
+use crate::export::vtk::read_checkpoint;
+use crate::export::{ExportOptions, Exporter};
 use crate::gpu::GpuContext;
 use crate::measurements::MeasurementsFile;
 use crate::output::check_file;
@@ -38,18 +39,10 @@ pub struct RunOptions {
     pub probes: Option<PathBuf>,
     /// Particle files (src/export/).
     pub export: Option<ExportOptions>,
+    /// A `.vtu` of an earlier `--export vtk` to continue from (its frame, time and whole state).
+    pub resume: Option<PathBuf>,
     /// Print every row to stdout (otherwise about 20 rows per run).
     pub verbose: bool,
-}
-
-#[derive(Clone, Debug)]
-pub struct ExportOptions {
-    pub format: ExportFormat,
-    pub dir: PathBuf,
-    /// Export every this many frames (rows), starting with frame 0.
-    pub every: u32,
-    /// Replace the files an earlier export left in `dir` (otherwise they are refused).
-    pub overwrite: bool,
 }
 
 impl Duration {
@@ -174,11 +167,7 @@ fn solve_columns(stats: &FrameStats) -> String {
 /// Checks the run's outputs and opens them, before any simulation work: the statistics file is
 /// created (with its header) and the export directory made ready.
 fn open_outputs(options: &RunOptions) -> Result<(Option<std::io::BufWriter<std::fs::File>>, Option<Exporter>)> {
-    let exporter = options
-        .export
-        .as_ref()
-        .map(|export| Exporter::create(&export.dir, export.format, export.every, export.overwrite))
-        .transpose()?;
+    let exporter = options.export.as_ref().map(Exporter::create).transpose()?;
     let Some(path) = &options.stats else { return Ok((None, exporter)) };
     check_file(path, "--stats")?;
     let file = std::fs::File::create(path).with_context(|| format!("--stats {}: cannot create it", path.display()))?;
@@ -191,7 +180,24 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     let rows_expected = options.duration.rows(scene.time.frame_interval)?;
     let (csv, mut exporter) = open_outputs(options)?;
     let mut measurements = options.probes.as_deref().map(|path| MeasurementsFile::create(path, scene)).transpose()?;
+    let resumed = options.resume.as_deref().map(read_checkpoint).transpose()?;
+    if let (Some(resumed), Duration::Time(end)) = (&resumed, &options.duration) {
+        if *end <= resumed.time {
+            bail!(
+                "--time {} ends before the resumed frame's time, {} s: --time is the simulated time to run to",
+                number(*end),
+                resumed.time as f32
+            );
+        }
+    }
     let mut world = World::new(ctx, scene)?;
+    let first_frame = match (&resumed, &options.resume) {
+        (Some(resumed), Some(path)) => {
+            world.restore(&resumed.checkpoint).map_err(|e| anyhow::anyhow!("--resume {}: {e}", path.display()))?;
+            resumed.frame
+        }
+        _ => 0,
+    };
     let row_interval = match options.duration {
         Duration::Time(_) => scene.time.frame_interval,
         Duration::Steps(_) => STEPS_PER_ROW as f64 * scene.time.dt_max,
@@ -215,12 +221,12 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     let solve_header = if rows[0].solves.is_empty() { "" } else { SOLVE_HEADER };
     println!("{TABLE_HEADER}{solve_header}");
     let started = Instant::now();
-    out.row(0, &rows[0], false)?;
-    export_frame(&mut exporter, &world, scene, 0)?;
+    out.row(first_frame as u64, &rows[0], false)?;
+    export_frame(&mut exporter, &world, first_frame)?;
     if let Some(file) = &mut measurements {
         file.write(&world, rows[0].time)?;
     }
-    for frame in 1..=rows_expected {
+    for frame in first_frame as u64 + 1..=rows_expected {
         match options.duration {
             Duration::Time(t) => {
                 world.advance_to((frame as f64 * scene.time.frame_interval).min(t));
@@ -240,7 +246,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
             let report = world.fault_report(fault);
             let exported = match &mut exporter {
                 Some(exporter) => {
-                    let path = exporter.write(&ExportFrame::new(scene, frame as u32, &world.read_particles()))?;
+                    let path = exporter.write_world(&world, frame as u32)?;
                     format!(
                         "\n  the state the run stopped in (before the faulty step) is frame {frame}: {}",
                         path.display()
@@ -260,7 +266,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
                 rows.last().map_or(0.0, |r| r.max_speed)
             );
         }
-        export_frame(&mut exporter, &world, scene, frame as u32)?;
+        export_frame(&mut exporter, &world, frame as u32)?;
         if let Some(file) = &mut measurements {
             file.write(&world, stats.time)?;
         }
@@ -284,10 +290,10 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     Ok(summary)
 }
 
-fn export_frame(exporter: &mut Option<Exporter>, world: &World, scene: &Scene, frame: u32) -> Result<()> {
+fn export_frame(exporter: &mut Option<Exporter>, world: &World, frame: u32) -> Result<()> {
     match exporter {
         Some(exporter) if exporter.is_due(frame) => {
-            exporter.write(&ExportFrame::new(scene, frame, &world.read_particles()))?;
+            exporter.write_world(world, frame)?;
             Ok(())
         }
         _ => Ok(()),

@@ -8,7 +8,7 @@ mod common;
 
 use common::{assert_clean_failure, column, gpu, stderr, tamshy};
 use ply_rs::ply::{Property, PropertyAccess};
-use tamshy::export::{ExportFormat, ExportFrame, Exporter};
+use tamshy::export::{ExportFormat, ExportFrame, ExportOptions, Exporter};
 use tamshy::scene::Scene;
 use tamshy::sim::World;
 use vtkio::model::{Attribute, CellType, DataSet, VertexNumbers};
@@ -32,7 +32,8 @@ fn stepped(origin: [f64; 3]) -> (Scene, ExportFrame) {
 
 fn export(frame: &ExportFrame, format: ExportFormat, name: &str) -> std::path::PathBuf {
     let dir = common::temp_dir(name);
-    let mut exporter = Exporter::create(&dir, format, 1, false).unwrap();
+    let options = ExportOptions { format, dir, every: 1, overwrite: false, with_state: false };
+    let mut exporter = Exporter::create(&options).unwrap();
     exporter.write(frame).unwrap()
 }
 
@@ -212,4 +213,105 @@ fn export_options_are_refused_without_what_they_need() {
     assert_clean_failure(&tamshy(&["run", "hydrostatic", "--export", "obj", "--out", "x"]), &["obj", "vtk, ply, csv"]);
     let output = tamshy(&["run", "hydrostatic", "--export", "csv", "--out", "x", "--every", "0"]);
     assert_clean_failure(&output, &["--every", "0"]);
+}
+
+/// The files `tamshy run` exported into `dir`, by name.
+fn exported(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_run_resumed_from_an_exported_frame_continues_bit_for_bit() {
+    // One scene per solver family: WCSPH, DFSPH (warm starts carried between steps) and PBF
+    // (the predicted positions and last dt carried), each with its time step adapting.
+    for (scene, particles) in [("hydrostatic", "800"), ("dam_break_large", "1200"), ("dam_break_pbf", "1200")] {
+        let dir = common::temp_dir(&format!("resume-{scene}"));
+        let (whole, resumed) = (dir.join("whole"), dir.join("resumed"));
+        let run = ["run", scene, "--particles", particles, "--time", "0.1", "--export", "vtk", "--with-state"];
+        let mut args = run.to_vec();
+        args.extend(["--out", whole.to_str().unwrap()]);
+        let output = tamshy(&args);
+        assert!(output.status.success(), "{scene}: {}", stderr(&output));
+        let from = whole.join("frame_000002.vtu");
+        let mut args = run.to_vec();
+        args.extend(["--out", resumed.to_str().unwrap(), "--resume", from.to_str().unwrap()]);
+        let output = tamshy(&args);
+        assert!(output.status.success(), "{scene}: {}", stderr(&output));
+        let names = exported(&resumed);
+        assert_eq!(names.first().map(String::as_str), Some("frame_000002.vtu"), "{scene}: {names:?}");
+        assert_eq!(names.len(), exported(&whole).len() - 2, "{scene}: frames 2 to the end and the collection");
+        for name in names.iter().filter(|n| n.ends_with(".vtu")) {
+            let (a, b) = (std::fs::read(whole.join(name)).unwrap(), std::fs::read(resumed.join(name)).unwrap());
+            assert!(a == b, "{scene}: {name} differs from the uninterrupted run's");
+        }
+    }
+}
+
+#[test]
+fn resuming_is_refused_for_another_scene_a_file_without_the_state_or_an_earlier_end() {
+    let dir = common::temp_dir("resume-refused");
+    let out = dir.join("vtk");
+    let run = ["run", "hydrostatic", "--particles", "800", "--time", "0.05", "--export", "vtk", "--out"];
+    let mut args = run.to_vec();
+    args.extend([out.to_str().unwrap(), "--with-state"]);
+    let output = tamshy(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let frame = out.join("frame_000001.vtu");
+    let from = frame.to_str().unwrap();
+    let resume = |extra: &[&str]| {
+        let mut args = vec!["run", "--resume", from];
+        args.extend(extra);
+        tamshy(&args)
+    };
+    assert_clean_failure(
+        &resume(&["hydrostatic", "--particles", "2000"]),
+        &["--resume", "another scene or particle count"],
+    );
+    assert_clean_failure(&resume(&["dam_break", "--particles", "800"]), &["another scene or particle count"]);
+    assert_clean_failure(
+        &resume(&["hydrostatic", "--particles", "800", "--time", "0.01"]),
+        &["--time 0.01", "ends before"],
+    );
+    assert_clean_failure(&resume(&["hydrostatic", "--particles", "800", "--steps", "10"]), &["--steps", "--resume"]);
+
+    // A file without Tamshy's state, or with it damaged, is refused naming what is wrong.
+    let foreign = dir.join("foreign.vtu");
+    let text = std::fs::read_to_string(&frame).unwrap();
+    let start = text.find(r#"<DataArray type="UInt32" Name="tamshy.frame""#).unwrap();
+    let end = text.find("</FieldData>").unwrap();
+    std::fs::write(&foreign, format!("{}{}", &text[..start], &text[end..])).unwrap();
+    let output = tamshy(&["run", "hydrostatic", "--particles", "800", "--resume", foreign.to_str().unwrap()]);
+    assert_clean_failure(&output, &["no field `tamshy.frame`", "--export vtk"]);
+    let damaged = dir.join("damaged.vtu");
+    let at = text.find(r#"Name="tamshy.state.velocity""#).unwrap();
+    let cut = text[at..].find("format=\"binary\">").unwrap() + at + 20;
+    std::fs::write(&damaged, format!("{}{}", &text[..cut], &text[cut + 8..])).unwrap();
+    let output = tamshy(&["run", "hydrostatic", "--particles", "800", "--resume", damaged.to_str().unwrap()]);
+    assert_clean_failure(&output, &["tamshy.state.velocity", "says"]);
+    let lean = dir.join("lean");
+    let mut args = run.to_vec();
+    args.push(lean.to_str().unwrap());
+    assert!(tamshy(&args).status.success());
+    let output = tamshy(&[
+        "run",
+        "hydrostatic",
+        "--particles",
+        "800",
+        "--resume",
+        lean.join("frame_000001.vtu").to_str().unwrap(),
+    ]);
+    assert_clean_failure(&output, &["no field `tamshy.frame`", "--with-state"]);
+    let ply_dir = dir.join("ply");
+    let mut args = run.to_vec();
+    args[7] = "ply";
+    args.extend([ply_dir.to_str().unwrap(), "--with-state"]);
+    assert_clean_failure(&tamshy(&args), &["--with-state", "only VTK"]);
+    assert_clean_failure(&tamshy(&["run", "hydrostatic", "--with-state"]), &["--export"]);
+    let csv = dir.join("frame.csv");
+    std::fs::write(&csv, "id,time\n0,0\n").unwrap();
+    let output = tamshy(&["run", "hydrostatic", "--resume", csv.to_str().unwrap()]);
+    assert_clean_failure(&output, &["--resume", "not an XML file"]);
 }

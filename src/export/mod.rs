@@ -17,8 +17,8 @@ pub mod vtk;
 
 use crate::output::{prepare_directory, NumberedFiles};
 use crate::scene::Scene;
-use crate::sim::ParticleSnapshot;
-use anyhow::{Context, Result};
+use crate::sim::{Checkpoint, ParticleSnapshot, World};
+use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
 /// The files of an export: the numbered frames and VTK's time collection.
@@ -70,6 +70,8 @@ pub struct ExportFrame {
     pub velocity: Vec<[f32; 3]>,
     pub density: Vec<f32>,
     pub pressure: Vec<f32>,
+    /// The World's whole state, which a VTK export carries so that the frame can be resumed.
+    pub checkpoint: Option<Checkpoint>,
 }
 
 impl ExportFrame {
@@ -93,6 +95,7 @@ impl ExportFrame {
             velocity: order.iter().map(|&i| xyz(snapshot.velocity[i])).collect(),
             density: order.iter().map(|&i| snapshot.density[i]).collect(),
             pressure: order.iter().map(|&i| snapshot.pressure[i]).collect(),
+            checkpoint: None,
         }
     }
 
@@ -113,46 +116,70 @@ impl ExportFrame {
     }
 }
 
-/// The export of one run: where, how, how often, and (for VTK) the frames written so far.
+/// What a run exports, where and how often.
+#[derive(Clone, Debug)]
+pub struct ExportOptions {
+    pub format: ExportFormat,
+    pub dir: PathBuf,
+    /// Export every this many frames (rows), starting with frame 0.
+    pub every: u32,
+    /// Replace the files an earlier export left in `dir` (otherwise they are refused).
+    pub overwrite: bool,
+    /// Also write the World's whole state into every frame, for `--resume` (VTK only).
+    pub with_state: bool,
+}
+
+/// The export of one run: its options and (for VTK) the frames written so far.
 pub struct Exporter {
-    dir: PathBuf,
-    format: ExportFormat,
-    every: u32,
+    options: ExportOptions,
     /// (time, file name) of every frame written, for VTK's collection.
     written: Vec<(f64, String)>,
 }
 
 impl Exporter {
-    /// Makes `dir` ready (created if missing; an earlier export's files refused, or removed with
-    /// `overwrite`) before any simulation work.
-    pub fn create(dir: &Path, format: ExportFormat, every: u32, overwrite: bool) -> Result<Self> {
-        prepare_directory(dir, "--out", Some(EXPORT_FILES), overwrite)?;
-        Ok(Self { dir: dir.to_path_buf(), format, every: every.max(1), written: Vec::new() })
+    /// Makes the directory ready (created if missing; an earlier export's files refused, or
+    /// removed with `overwrite`) before any simulation work.
+    pub fn create(options: &ExportOptions) -> Result<Self> {
+        if options.with_state && options.format != ExportFormat::Vtk {
+            bail!("--with-state: only VTK frames carry the state (use --export vtk)");
+        }
+        prepare_directory(&options.dir, "--out", Some(EXPORT_FILES), options.overwrite)?;
+        Ok(Self { options: ExportOptions { every: options.every.max(1), ..options.clone() }, written: Vec::new() })
     }
 
     pub fn dir(&self) -> &Path {
-        &self.dir
+        &self.options.dir
     }
 
     /// Whether frame `frame` is one the run exports (frame 0 and every `every`-th after it).
     pub fn is_due(&self, frame: u32) -> bool {
-        frame.is_multiple_of(self.every)
+        frame.is_multiple_of(self.options.every)
+    }
+
+    /// Writes `world`'s particles as frame `frame`, with its state if the options ask for it.
+    pub fn write_world(&mut self, world: &World, frame: u32) -> Result<PathBuf> {
+        let mut exported = ExportFrame::new(world.scene(), frame, &world.read_particles());
+        if self.options.with_state {
+            exported.checkpoint = Some(world.checkpoint());
+        }
+        self.write(&exported)
     }
 
     /// Writes `frame` and, for VTK, rewrites the collection so that it lists every frame so far
     /// (a run that stops early still leaves a complete series).
     pub fn write(&mut self, frame: &ExportFrame) -> Result<PathBuf> {
-        let name = format!("frame_{:06}.{}", frame.frame, self.format.extension());
-        let path = self.dir.join(&name);
-        let written = match self.format {
+        let format = self.options.format;
+        let name = format!("frame_{:06}.{}", frame.frame, format.extension());
+        let path = self.options.dir.join(&name);
+        let written = match format {
             ExportFormat::Vtk => vtk::write_unstructured_grid(&path, frame),
             ExportFormat::Ply => ply::write(&path, frame),
             ExportFormat::Csv => csv::write(&path, frame),
         };
         written.with_context(|| format!("cannot write {}", path.display()))?;
-        if self.format == ExportFormat::Vtk {
+        if format == ExportFormat::Vtk {
             self.written.push((frame.time, name));
-            let collection = self.dir.join(vtk::COLLECTION_FILE);
+            let collection = self.options.dir.join(vtk::COLLECTION_FILE);
             vtk::write_collection(&collection, &self.written)
                 .with_context(|| format!("cannot write {}", collection.display()))?;
         }

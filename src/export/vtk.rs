@@ -9,8 +9,15 @@
 //! byte count then the little-endian values, base64-encoded together (VTK's `format="binary"`
 //! with `header_type="UInt32"`). Points are Float32, or Float64 for a domain away from the
 //! file's zero (see the module above).
+//!
+//! The field data also holds the World's checkpoint (src/sim/checkpoint.rs), so that any frame
+//! can be continued by `tamshy run --resume`: `tamshy.frame` and `tamshy.fingerprint` (ascii),
+//! and per saved buffer `tamshy.state.NAME`, its raw bytes as UInt8 tuples of one element each,
+//! in the GPU's storage order. `read_checkpoint` reads them back with a generic XML parser.
 
 use super::{ExportFrame, Positions};
+use crate::sim::checkpoint::{Checkpoint, SavedBuffer};
+use anyhow::{bail, Context, Result};
 use base64::Engine;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -32,6 +39,9 @@ pub fn write_unstructured_grid(path: &Path, frame: &ExportFrame) -> std::io::Res
     writeln!(out, "    <FieldData>")?;
     field_value(&mut out, "TimeValue", frame.time)?;
     field_value(&mut out, "SmoothingLength", frame.smoothing_length)?;
+    if let Some(checkpoint) = &frame.checkpoint {
+        write_checkpoint(&mut out, frame.frame, checkpoint)?;
+    }
     writeln!(out, "    </FieldData>")?;
     writeln!(out, r#"    <Piece NumberOfPoints="{n}" NumberOfCells="{n}">"#)?;
     writeln!(out, r#"      <PointData Scalars="density" Vectors="velocity">"#)?;
@@ -82,14 +92,104 @@ fn bytes_of<T: bytemuck::Pod>(values: &[T]) -> Vec<u8> {
 }
 
 fn field_value(out: &mut impl Write, name: &str, value: f64) -> std::io::Result<()> {
+    ascii_value(out, "Float64", name, format!("{value:e}"))
+}
+
+fn ascii_value(out: &mut impl Write, kind: &str, name: &str, value: String) -> std::io::Result<()> {
     writeln!(
         out,
-        r#"      <DataArray type="Float64" Name="{name}" NumberOfTuples="1" format="ascii">{value:e}</DataArray>"#
+        r#"      <DataArray type="{kind}" Name="{name}" NumberOfTuples="1" format="ascii">{value}</DataArray>"#
     )
+}
+
+const FRAME: &str = "tamshy.frame";
+const FINGERPRINT: &str = "tamshy.fingerprint";
+const STATE_PREFIX: &str = "tamshy.state.";
+
+/// The checkpoint's field arrays (see the module comment).
+fn write_checkpoint(out: &mut impl Write, frame: u32, checkpoint: &Checkpoint) -> std::io::Result<()> {
+    ascii_value(out, "UInt32", FRAME, frame.to_string())?;
+    ascii_value(out, "UInt64", FINGERPRINT, checkpoint.fingerprint.to_string())?;
+    for buffer in &checkpoint.buffers {
+        let name = format!("{STATE_PREFIX}{}", buffer.name);
+        let tuples = buffer.bytes.len() / buffer.element_bytes.max(1) as usize;
+        let attributes = format!(r#"NumberOfComponents="{}" NumberOfTuples="{tuples}""#, buffer.element_bytes);
+        data_array_with(out, "UInt8", &name, &attributes, &buffer.bytes)?;
+    }
+    Ok(())
+}
+
+/// What `tamshy run --resume FILE` continues from: the frame, its time and the checkpoint.
+pub struct Resumable {
+    pub frame: u32,
+    pub time: f64,
+    pub checkpoint: Checkpoint,
+}
+
+/// Reads the checkpoint a `.vtu` of `tamshy run --export vtk` holds. Anything else (another
+/// program's VTK file, a truncated or edited one) is refused, saying what is missing or wrong.
+pub fn read_checkpoint(path: &Path) -> Result<Resumable> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path).with_context(|| format!("--resume {shown}: cannot read it"))?;
+    let document = roxmltree::Document::parse(&text).with_context(|| {
+        format!("--resume {shown}: not an XML file (a .vtu of tamshy run --export vtk --with-state is)")
+    })?;
+    let field = document
+        .descendants()
+        .find(|n| n.has_tag_name("FieldData"))
+        .filter(|n| n.parent().is_some_and(|p| p.has_tag_name("UnstructuredGrid")));
+    let Some(field) = field else {
+        bail!("--resume {shown}: has no unstructured grid with field data; resume from a .vtu of tamshy run --export vtk --with-state")
+    };
+    let arrays: Vec<_> = field.children().filter(|n| n.has_tag_name("DataArray")).collect();
+    let ascii = |name: &str| -> Result<String> {
+        let node = arrays.iter().find(|n| n.attribute("Name") == Some(name));
+        let Some(text) = node.and_then(|n| n.text()) else {
+            bail!("--resume {shown}: has no field `{name}`; resume from a .vtu of tamshy run --export vtk --with-state")
+        };
+        Ok(text.trim().to_owned())
+    };
+    let number_error = |name: &str| format!("--resume {shown}: the field `{name}` is not a number");
+    let frame: u32 = ascii(FRAME)?.parse().with_context(|| number_error(FRAME))?;
+    let fingerprint: u64 = ascii(FINGERPRINT)?.parse().with_context(|| number_error(FINGERPRINT))?;
+    let time: f64 = ascii("TimeValue")?.parse().with_context(|| number_error("TimeValue"))?;
+    let mut buffers = Vec::new();
+    for node in &arrays {
+        let Some(name) = node.attribute("Name").and_then(|n| n.strip_prefix(STATE_PREFIX)) else { continue };
+        let field = format!("--resume {shown}: the field `{STATE_PREFIX}{name}`");
+        let element_bytes: u32 = node.attribute("NumberOfComponents").and_then(|c| c.parse().ok()).unwrap_or(0);
+        let bytes = decode_block(node.text().unwrap_or("")).with_context(|| field.clone())?;
+        if element_bytes == 0 || bytes.len() % element_bytes as usize != 0 {
+            bail!("{field} has {} bytes, not whole elements of {element_bytes}", bytes.len());
+        }
+        buffers.push(SavedBuffer { name: name.to_owned(), element_bytes, bytes });
+    }
+    Ok(Resumable { frame, time, checkpoint: Checkpoint { fingerprint, buffers } })
+}
+
+/// The values of one binary array: base64 of a UInt32 byte count and that many bytes.
+fn decode_block(text: &str) -> Result<Vec<u8>> {
+    let block = base64::engine::general_purpose::STANDARD.decode(text.trim()).context("not base64")?;
+    let Some((size, bytes)) = block.split_first_chunk::<4>() else { bail!("shorter than its byte count") };
+    let size = u32::from_le_bytes(*size) as usize;
+    if size != bytes.len() {
+        bail!("says {size} bytes and holds {}", bytes.len());
+    }
+    Ok(bytes.to_vec())
 }
 
 /// One binary DataArray: the UInt32 byte count and the values, base64-encoded as one block.
 fn data_array(out: &mut impl Write, kind: &str, name: &str, components: u32, bytes: &[u8]) -> std::io::Result<()> {
+    data_array_with(out, kind, name, &format!(r#"NumberOfComponents="{components}""#), bytes)
+}
+
+fn data_array_with(
+    out: &mut impl Write,
+    kind: &str,
+    name: &str,
+    attributes: &str,
+    bytes: &[u8],
+) -> std::io::Result<()> {
     let size = u32::try_from(bytes.len())
         .map_err(|_| std::io::Error::other(format!("the array {name} has more than 4 GiB, past a UInt32 header")))?;
     let mut block = Vec::with_capacity(4 + bytes.len());
@@ -98,6 +198,6 @@ fn data_array(out: &mut impl Write, kind: &str, name: &str, components: u32, byt
     let encoded = base64::engine::general_purpose::STANDARD.encode(&block);
     writeln!(
         out,
-        r#"        <DataArray type="{kind}" Name="{name}" NumberOfComponents="{components}" format="binary">{encoded}</DataArray>"#
+        r#"        <DataArray type="{kind}" Name="{name}" {attributes} format="binary">{encoded}</DataArray>"#
     )
 }

@@ -5,7 +5,8 @@
 //! - `program/`: the program, its composition for a scene, its GPU build, iteration loops;
 //! - `buffers.rs`: the table of named buffers, which also feeds the memory estimate;
 //! - `neighbours/`: the neighbour search (cell keys, counting sort, scan, reorder);
-//! - `solver/`: the pressure solvers behind one trait (SESPH and WCSPH today);
+//! - `solver/`: the pressure solvers behind one trait (SESPH, WCSPH, DFSPH, PBF);
+//! - `checkpoint.rs`: a World's state as bytes, to resume a run bit for bit;
 //! - `params.rs`, `stats.rs`, `fault.rs`, `profile.rs`, `stir.rs`: host mirrors and readouts;
 //! - `measure.rs`: the probes' and the solids' loads readouts, for scenes that have them.
 //!
@@ -13,6 +14,7 @@
 //! windows, cameras or input: the stir reaches it as plain parameters (`StirForce`).
 
 pub mod buffers;
+pub mod checkpoint;
 pub mod fault;
 pub mod measure;
 mod memory;
@@ -25,6 +27,7 @@ pub mod stats;
 pub mod stir;
 mod world;
 
+pub use checkpoint::Checkpoint;
 pub use fault::{DtLimit, Fault, FaultKind, FaultReport};
 pub use measure::ProbeReading;
 pub use memory::{format_bytes, MemoryEstimate, SimError};

@@ -9,6 +9,7 @@
 //! asks. The World builds, encodes, labels and profiles whatever the program lists.
 
 use super::buffers::BufferTable;
+use super::checkpoint::{self, Checkpoint, SavedBuffer};
 use super::fault::{Fault, FaultReport, ParticleReport};
 use super::measure::{self, ProbeReading};
 use super::memory::{MemoryEstimate, SimError};
@@ -19,7 +20,7 @@ use super::stats::{FrameStats, PARTIAL_STRIDE};
 use super::stir::{StirForce, StirParams};
 use crate::boundary::solids::SolidLoad;
 use crate::gpu::binding::NamedBuffer;
-use crate::gpu::readback::{read_pod, AsyncReadback};
+use crate::gpu::readback::{read_buffer, read_pod, AsyncReadback};
 use crate::gpu::GpuContext;
 use crate::scene::{InitialParticles, Scene};
 use std::borrow::Cow;
@@ -386,6 +387,71 @@ impl World {
             pressure: self.read("pressure"),
             origin: self.scene.origin,
         }
+    }
+
+    /// The loops' state buffers, whose iteration totals a checkpoint carries on.
+    fn loop_states(&self) -> Vec<String> {
+        loop_conditions(&self.program).map(Convergence::state_buffer).collect()
+    }
+
+    /// This World's fingerprint: what a checkpoint must match to be restored here.
+    pub fn fingerprint(&self) -> u64 {
+        checkpoint::fingerprint(&self.program.buffers, self.particle_count, &self.loop_states())
+    }
+
+    /// Everything the next steps read from the earlier ones (src/sim/checkpoint.rs), waiting for
+    /// the GPU.
+    pub fn checkpoint(&self) -> Checkpoint {
+        let loop_states = self.loop_states();
+        let buffers = self
+            .program
+            .buffers
+            .iter()
+            .filter(|spec| checkpoint::is_saved(spec, &loop_states))
+            .map(|spec| SavedBuffer {
+                name: spec.name.clone(),
+                element_bytes: spec.element_bytes() as u32,
+                bytes: read_buffer(&self.device, &self.queue, self.buffers.buffer(&spec.name), 0, spec.bytes()),
+            })
+            .collect();
+        Checkpoint { fingerprint: self.fingerprint(), buffers }
+    }
+
+    /// Puts `checkpoint`'s state into this World's buffers, so that its next steps are bit for
+    /// bit those that followed the checkpoint. Refused, changing nothing, if it was taken under
+    /// another scene, particle count or program (the fingerprints differ) or lacks a buffer.
+    pub fn restore(&mut self, checkpoint: &Checkpoint) -> Result<(), String> {
+        if checkpoint.fingerprint != self.fingerprint() {
+            return Err(format!(
+                "it was written for another scene or particle count (fingerprint {:016x}, this run's is {:016x}): \
+                 resume with the scene file and --particles the exporting run used",
+                checkpoint.fingerprint,
+                self.fingerprint()
+            ));
+        }
+        let loop_states = self.loop_states();
+        let wanted: Vec<_> = self.program.buffers.iter().filter(|s| checkpoint::is_saved(s, &loop_states)).collect();
+        for spec in &wanted {
+            let Some(saved) = checkpoint.buffers.iter().find(|b| b.name == spec.name) else {
+                return Err(format!("it lacks the buffer `{}`", spec.name));
+            };
+            if saved.bytes.len() as u64 != spec.bytes() || saved.element_bytes as u64 != spec.element_bytes() {
+                return Err(format!(
+                    "its buffer `{}` has {} bytes of {}-byte elements, this run's {} of {}",
+                    spec.name,
+                    saved.bytes.len(),
+                    saved.element_bytes,
+                    spec.bytes(),
+                    spec.element_bytes()
+                ));
+            }
+        }
+        for spec in wanted {
+            let saved = checkpoint.buffers.iter().find(|b| b.name == spec.name).expect("checked above");
+            self.queue.write_buffer(self.buffers.buffer(&spec.name), 0, &saved.bytes);
+        }
+        self.last_stats = None;
+        Ok(())
     }
 
     /// Runs `readout` and reads `buffer` back, waiting for the GPU.
