@@ -225,9 +225,12 @@ pub struct RenderArgs {
     /// Directory for frame_00000.png, frame_00001.png, ... (created if missing).
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
-    /// What the particle colour shows.
+    /// What the particle colour shows (the sprites view).
     #[arg(long, visible_alias = "colour", value_enum, default_value = "water")]
     pub color: crate::render::ColourMode,
+    /// How the fluid is drawn: shaded spheres, or a smoothed liquid surface.
+    #[arg(long, value_enum, default_value = "sprites")]
+    pub view: crate::render::FluidView,
     /// Camera yaw,pitch,distance in degrees, degrees, metres (default: a view framing the box).
     #[arg(long, allow_hyphen_values = true)]
     pub camera: Option<crate::render::CameraOrbit>,
@@ -252,6 +255,9 @@ pub struct ViewArgs {
     /// Initial colour mode (C cycles through them).
     #[arg(long, visible_alias = "colour", value_enum, default_value = "water")]
     pub color: ColourMode,
+    /// Initial view of the fluid (F cycles through them).
+    #[arg(long, value_enum, default_value = "sprites")]
+    pub view: crate::render::FluidView,
     /// Most steps per frame (>= 1); beyond it simulated time slows down rather than the frame rate.
     #[arg(long, default_value_t = DEFAULT_MAX_SUBSTEPS, value_parser = clap::value_parser!(u32).range(1..))]
     pub max_substeps: u32,
@@ -275,6 +281,7 @@ impl ViewArgs {
             scene: ViewSceneArgs { scene: DEFAULT_VIEW_SCENE.to_string(), particles: None },
             size: FrameSize { width: 1280, height: 720 },
             color: ColourMode::Water,
+            view: crate::render::FluidView::Sprites,
             max_substeps: DEFAULT_MAX_SUBSTEPS,
             stir: None,
             frames: None,
@@ -440,6 +447,7 @@ fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
         adapter: gpu.choice(),
         size: (args.size.width, args.size.height),
         colour: args.color,
+        view: args.view,
         max_substeps: args.max_substeps,
         particles: args.scene.particles,
         catalogue: catalogue::catalogue(),
@@ -495,6 +503,7 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
         end_time,
         fps: args.fps,
         view,
+        fluid: args.view,
         overwrite: args.overwrite,
     };
     let summary = match script {
@@ -506,12 +515,16 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
         None => render_to_directory(&ctx, &scene, &options, &mut NoHook)?,
     };
     println!(
-        "rendered {} of {} ({}, {} colouring, t = 0 to {} s, {}) to {} on {} in {:.2} s \
+        "rendered {} of {} ({}, {}, t = 0 to {} s, {}) to {} on {} in {:.2} s \
          (simulation {:.2} s, drawing + PNG {:.1} ms/frame)",
         crate::show::count(summary.frames as u64, "frame"),
         scene.name,
         crate::show::count(summary.particles as u64, "particle"),
-        args.color.label(),
+        if args.view.is_coloured() {
+            format!("{} colouring", args.color.label())
+        } else {
+            format!("{} view", args.view.name())
+        },
         crate::show::rounded(summary.last_time, 6),
         args.size,
         args.out.display(),

@@ -30,7 +30,8 @@ use tamshy::gpu::shader::{compose_texts, embedded, Flags, ModuleText};
 use tamshy::gpu::ComputeKernel;
 use tamshy::render::colour::{cool_warm, viridis};
 use tamshy::render::{
-    camera_for, read_png, render_frame, write_png, CameraOrbit, ColourMode, OffscreenTarget, OrbitCamera, SceneRenderer,
+    camera_for, read_png, render_frame, write_png, CameraOrbit, ColourMode, FluidView, OffscreenTarget, OrbitCamera,
+    SceneRenderer,
 };
 use tamshy::scene::Scene;
 use tamshy::sim::World;
@@ -59,14 +60,26 @@ fn scene(name: &str, particles: usize) -> Scene {
     load_scene(&format!("{name}.toml")).with_particle_count(particles).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Renders `scene` at simulated time `time`.
+/// Renders `scene` at simulated time `time` as sprites.
 fn shot(scene: &Scene, time: f64, camera: OrbitCamera, mode: ColourMode, size: (u32, u32)) -> Vec<u8> {
+    shot_in(FluidView::Sprites, scene, time, camera, mode, size)
+}
+
+/// Renders `scene` at simulated time `time` in `view`.
+fn shot_in(
+    view: FluidView,
+    scene: &Scene,
+    time: f64,
+    camera: OrbitCamera,
+    mode: ColourMode,
+    size: (u32, u32),
+) -> Vec<u8> {
     let ctx = gpu();
     let mut world = World::new(ctx, scene).unwrap_or_else(|e| panic!("{e}"));
     if time > 0.0 {
         world.advance_to(time);
     }
-    let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, view);
     let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
     render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, mode)
 }
@@ -162,6 +175,78 @@ fn drop_impact_coloured_by_density_error() {
     let orbit = CameraOrbit { yaw_degrees: 35.0, pitch_degrees: 28.0, distance: 1.45 };
     let camera = camera_for(&scene, Some(orbit), Some(glam::Vec3::new(0.3, 0.2, 0.3)));
     check_golden("drop_t0.21_density_error", &shot(&scene, 0.21, camera, ColourMode::DensityError, SIZE));
+}
+
+#[test]
+fn dam_break_surge_as_a_liquid_surface() {
+    let scene = scene("dam_break", 1000);
+    let camera = default_camera(&scene);
+    check_golden("dam_break_t0.3_surface", &shot_in(FluidView::Surface, &scene, 0.3, camera, ColourMode::Water, SIZE));
+}
+
+/// The pixel at `point` (simulation coordinates) of a `size` frame seen by `camera`.
+fn pixel_at(rgba: &[u8], size: (u32, u32), camera: &OrbitCamera, point: glam::Vec3) -> [u8; 3] {
+    let at = camera.project(point, glam::Vec2::new(size.0 as f32, size.1 as f32)).unwrap();
+    let i = 4 * (at.y as u32 * size.0 + at.x as u32) as usize;
+    [rgba[i], rgba[i + 1], rgba[i + 2]]
+}
+
+#[test]
+fn the_surface_shows_water_over_the_background_at_full_and_half_resolution() {
+    // 256 × 144 draws the surface's images at the frame's resolution, 960 × 540 at half of it.
+    let scene = scene("dam_break", 1000);
+    let camera = default_camera(&scene);
+    for size in [SIZE, (960, 540)] {
+        let surface = shot_in(FluidView::Surface, &scene, 0.0, camera, ColourMode::Water, size);
+        let sprites = shot_in(FluidView::Sprites, &scene, 0.0, camera, ColourMode::Water, size);
+        let [r, g, b] = pixel_at(&surface, size, &camera, glam::Vec3::new(0.15, 0.3, 0.15));
+        assert!(b > 80 && b > r + 30 && b > g, "{size:?}: no water at the column's centre: {:?}", [r, g, b]);
+        let background = tamshy::render::BACKGROUND_SRGB.map(|c| (c * 255.0).round() as i32);
+        let corner = [surface[0], surface[1], surface[2]].map(|c| c as i32);
+        assert!(corner.iter().zip(background).all(|(a, e)| (a - e).abs() <= 1), "{size:?}: corner {corner:?}");
+        let (differing, _) = compare(&surface, &sprites);
+        let share = differing as f64 / (size.0 * size.1) as f64;
+        assert!(
+            share > 0.02,
+            "{size:?}: the surface differs from the sprites in only {:.2} % of pixels",
+            100.0 * share
+        );
+        // Beyond the column's silhouette the two views agree: the box and the background.
+        let outside = pixel_at(&surface, size, &camera, glam::Vec3::new(1.2, 0.55, 0.15));
+        assert_eq!(outside, pixel_at(&sprites, size, &camera, glam::Vec3::new(1.2, 0.55, 0.15)), "{size:?}");
+    }
+}
+
+#[test]
+fn the_surface_is_deterministic_survives_resizes_and_draws_nothing_without_particles() {
+    let ctx = gpu();
+    let scene = scene("dam_break", 1000);
+    let camera = default_camera(&scene);
+    let world = World::new(ctx, &scene).unwrap();
+    let format = OffscreenTarget::FORMAT;
+    let (small, large) =
+        (OffscreenTarget::new(&ctx.device, SIZE.0, SIZE.1), OffscreenTarget::new(&ctx.device, 960, 540));
+    let mut renderer = SceneRenderer::with_view(&ctx.device, format, &world, FluidView::Surface);
+    let first = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &small, &camera, ColourMode::Water);
+    // Larger, then back: images regrown and then reused at the smaller size leave nothing behind.
+    render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &large, &camera, ColourMode::Water);
+    let again = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &small, &camera, ColourMode::Water);
+    let mut fresh = SceneRenderer::with_view(&ctx.device, format, &world, FluidView::Surface);
+    let other = render_frame(&ctx.device, &ctx.queue, &world, &mut fresh, &small, &camera, ColourMode::Water);
+    assert!(first == again && first == other, "the same state drew differently");
+    // Switching the view of a built renderer gives what a renderer built for that view draws.
+    let mut switched = SceneRenderer::new(&ctx.device, format, &world);
+    switched.set_view(&ctx.device, &world, FluidView::Surface);
+    let via_switch = render_frame(&ctx.device, &ctx.queue, &world, &mut switched, &small, &camera, ColourMode::Water);
+    assert!(via_switch == first, "set_view(Surface) draws otherwise than a surface renderer");
+
+    let empty = tamshy::scene::InitialParticles { positions: Vec::new(), velocities: Vec::new() };
+    let none = World::with_particles(ctx, &scene, &empty).unwrap();
+    let mut surface = SceneRenderer::with_view(&ctx.device, format, &none, FluidView::Surface);
+    let mut sprites = SceneRenderer::new(&ctx.device, format, &none);
+    let drawn = render_frame(&ctx.device, &ctx.queue, &none, &mut surface, &small, &camera, ColourMode::Water);
+    let box_only = render_frame(&ctx.device, &ctx.queue, &none, &mut sprites, &small, &camera, ColourMode::Water);
+    assert!(drawn == box_only, "with no particles the surface view must draw the box alone");
 }
 
 #[test]

@@ -153,6 +153,25 @@ fn the_window_draws_the_solids() {
     assert!(share > 0.005, "only {:.2} % of the window is the solids' grey", 100.0 * share);
 }
 
+/// The window draws the liquid surface (`--view surface`, what F switches to), through a resize,
+/// over the solids, and the screenshot (a copy of the surface's frame) shows water.
+#[test]
+fn the_window_shows_the_liquid_surface_through_a_resize() {
+    let display = virtual_display();
+    let shot = common::temp_dir("window-surface").join("surface.png");
+    let args = ["view", "dam_break_obstacle", "--particles", "1000", "--size", "320x240", "--view", "surface"];
+    let rest = ["--frames", "6", "--resize", "400x300", "--screenshot", shot.to_str().unwrap()];
+    let output = tamshy(&[&args[..], &rest[..]].concat(), Some(&display.name));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success() && !stderr.contains("panicked"), "tamshy view failed: {stderr}");
+    let (width, height, pixels) = tamshy::render::read_png(&shot).unwrap();
+    assert_eq!((width, height), (400, 300));
+    let water = pixels.chunks_exact(4).filter(|p| p[2] > 80 && p[2] as i32 > p[0] as i32 + 30).count();
+    let share = water as f64 / (width * height) as f64;
+    assert!(share > 0.01, "only {:.2} % of the window is water", 100.0 * share);
+    assert!(common::solid_share(&pixels) > 0.005, "the solids are not drawn under the surface");
+}
+
 #[test]
 fn without_a_display_the_window_points_to_the_headless_commands() {
     let output = tamshy(&["view", "dam_break", "--frames", "1"], None);

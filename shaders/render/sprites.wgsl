@@ -3,7 +3,7 @@
 // fragment stage that casts the pixel's view ray against the true sphere. Pixels whose ray misses
 // the sphere are discarded, the normal comes from the hit point, and frag_depth is the hit point's
 // depth, so neighbouring spheres intersect where real spheres would.
-// in:  frame (frame.wgsl), sprites (src/render/views/sprites.rs `SpriteParams`), and the World's
+// in:  frame (frame.wgsl), impostor.wgsl, sprites (src/render/views/sprites.rs `SpriteParams`), and the World's
 //      position, velocity (xyz; w unused), density, pressure — all N long and indexed alike, in
 //      whatever order the last step left them
 // out: a shaded colour per covered pixel and its depth
@@ -32,9 +32,6 @@ struct SpriteParams {
 @group(0) @binding(auto) var<storage, read> density: array<f32>;
 @group(0) @binding(auto) var<storage, read> pressure: array<f32>;
 
-// A sphere off the view axis projects to an ellipse that overhangs a quad of its own radius
-// (by 1/cos of the angle off-axis, 1.12 at the corners of a 45° view); 1.3 leaves margin.
-const QUAD_MARGIN: f32 = 1.3;
 // Spheres are kept at least this many pixels in radius, so distant particles never vanish
 // between pixel centres.
 const MIN_RADIUS_PIXELS: f32 = 0.75;
@@ -91,8 +88,7 @@ fn pixel_size_at(z: f32) -> f32 {
 fn vs_main(@builtin(vertex_index) corner: u32, @builtin(instance_index) particle: u32) -> SpriteVertex {
     let centre = (frame.view * vec4<f32>(position[particle].xyz, 1.0)).xyz;
     let radius = max(sprites.sprite_radius, MIN_RADIUS_PIXELS * pixel_size_at(centre.z));
-    let offset = vec2<f32>(f32(corner & 1u), f32(corner >> 1u)) * 2.0 - 1.0;
-    let quad_point = centre + vec3<f32>(offset * (QUAD_MARGIN * radius), 0.0);
+    let quad_point = impostor_corner(centre, radius, corner);
     var out: SpriteVertex;
     out.clip = frame.projection * vec4<f32>(quad_point, 1.0);
     out.quad_point = quad_point;
@@ -115,17 +111,12 @@ fn shade(albedo: vec3<f32>, normal: vec3<f32>, towards_eye: vec3<f32>) -> vec3<f
 
 @fragment
 fn fs_main(v: SpriteVertex) -> SpriteFragment {
-    let ray = normalize(v.quad_point);
-    // Distance along the ray to the point nearest the centre, and the squared half-chord there;
-    // measuring the miss distance from the centre avoids the cancellation of |c|² − r².
-    let along = dot(ray, v.centre);
-    let miss = v.centre - along * ray;
-    let half_chord_sq = v.radius * v.radius - dot(miss, miss);
-    let entry = along - sqrt(max(half_chord_sq, 0.0));
-    if (half_chord_sq < 0.0 || entry <= 0.0) {
+    let hit = cast_ray(v.quad_point, v.centre, v.radius);
+    let ray = hit.ray;
+    if (hit.half_chord_sq < 0.0 || hit.entry <= 0.0) {
         discard;
     }
-    let surface = entry * ray;
+    let surface = hit.entry * ray;
     let normal = (surface - v.centre) / v.radius;
     let clip = frame.projection * vec4<f32>(surface, 1.0);
     var out: SpriteFragment;

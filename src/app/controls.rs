@@ -10,6 +10,7 @@ pub enum Action {
     ResetScene,
     ResetView,
     NextColourMode,
+    NextView,
     NextStirMode,
     StirStronger,
     StirWeaker,
@@ -35,6 +36,7 @@ pub const CONTROLS: &[(&str, &str)] = &[
     ("R", "reset the scene"),
     ("V", "reset the view"),
     ("C", "colour mode: water → speed → density error → pressure"),
+    ("F", "fluid view: sprites → liquid surface"),
     ("1-9", "open the n-th scene of assets/scenes (alphabetical)"),
     ("H", "print this help"),
     ("Esc", "quit"),
@@ -55,6 +57,7 @@ fn action_for_character(text: &str) -> Option<Action> {
         "r" => Action::ResetScene,
         "v" => Action::ResetView,
         "c" => Action::NextColourMode,
+        "f" => Action::NextView,
         "m" => Action::NextStirMode,
         "+" | "=" => Action::StirStronger,
         "-" | "_" => Action::StirWeaker,
@@ -85,7 +88,7 @@ mod tests {
 
     #[test]
     fn every_key_in_the_table_does_something() {
-        for key in ["M", "+", "-", "]", "[", "N", "R", "V", "C", "H", "1", "9"] {
+        for key in ["M", "+", "-", "]", "[", "N", "R", "V", "C", "F", "H", "1", "9"] {
             assert!(action_for_character(key).is_some(), "{key}");
             let listed = CONTROLS.iter().any(|(input, _)| input.split([' ', '/']).any(|k| k == key));
             assert!(listed || key.parse::<u8>().is_ok(), "{key} missing from CONTROLS");

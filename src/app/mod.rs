@@ -30,6 +30,8 @@ pub struct ViewOptions {
     pub adapter: AdapterChoice,
     pub size: (u32, u32),
     pub colour: ColourMode,
+    /// How the fluid is drawn (F cycles through the views).
+    pub view: crate::render::FluidView,
     pub max_substeps: u32,
     /// The particle count asked for (`--particles`; the first scene arrives respaced to it, the
     /// scenes opened later are respaced here); without one, every scene opened is respaced to the

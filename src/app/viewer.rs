@@ -178,10 +178,11 @@ impl Viewer {
         surface.configure(&ctx.device, &config);
         let depth = DepthTarget::new(&ctx.device, config.width, config.height);
         // A scene at the asked count arrives respaced already; otherwise the adapter picks it.
-        let sim = match options.particles {
+        let mut sim = match options.particles {
             Some(_) => Simulation::measured(&ctx, format, scene)?,
             None => Simulation::sized(&ctx, format, scene, None)?,
         };
+        sim.renderer.set_view(&ctx.device, &sim.world, options.view);
         let camera = sim.camera();
         println!("tamshy view: {} on {}", sim.describe(), ctx.describe());
         println!("press H for the controls");
@@ -271,6 +272,11 @@ impl Viewer {
             Action::ResetScene => self.load(self.sim.scene.clone())?,
             Action::ResetView => self.camera = self.sim.camera(),
             Action::NextColourMode => self.colour = self.colour.next(),
+            Action::NextView => {
+                self.options.view = self.options.view.next();
+                self.sim.renderer.set_view(&self.ctx.device, &self.sim.world, self.options.view);
+                println!("view: {}", self.options.view.name());
+            }
             Action::NextStirMode => {
                 self.sim.stir.mode = self.sim.stir.mode.next();
                 println!("stir mode: {}", self.sim.stir.mode.label());
@@ -319,6 +325,7 @@ impl Viewer {
     fn show(&mut self, sim: Simulation) {
         let new_scene = sim.scene.name != self.sim.scene.name;
         self.sim = sim;
+        self.sim.renderer.set_view(&self.ctx.device, &self.sim.world, self.options.view);
         if new_scene {
             self.camera = self.sim.camera();
         }
@@ -415,7 +422,7 @@ impl Viewer {
         self.sim.renderer.resize(&self.ctx.device, size);
         self.sim.renderer.update(&self.ctx.queue, &self.camera, size, self.colour);
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
-        self.sim.renderer.draw(&mut encoder, &view, &self.depth.view);
+        self.sim.renderer.draw(&mut encoder, &frame.texture, &view, &self.depth.view);
         self.ctx.queue.submit([encoder.finish()]);
         self.frames_drawn += 1;
         if let (Some(frames), Some((width, height))) = (self.options.frames, self.options.resize) {
@@ -441,7 +448,8 @@ impl Viewer {
             read_texture_rgba8(&self.ctx.device, &self.ctx.queue, texture)
         } else {
             let target = OffscreenTarget::new(&self.ctx.device, width, height);
-            let mut renderer = SceneRenderer::new(&self.ctx.device, OffscreenTarget::FORMAT, &self.sim.world);
+            let (format, view) = (OffscreenTarget::FORMAT, self.options.view);
+            let mut renderer = SceneRenderer::with_view(&self.ctx.device, format, &self.sim.world, view);
             let (device, queue) = (&self.ctx.device, &self.ctx.queue);
             render_frame(device, queue, &self.sim.world, &mut renderer, &target, &self.camera, self.colour)
         };
@@ -483,7 +491,7 @@ impl Viewer {
             time,
             self.speed,
             100.0 * density_error,
-            self.colour.label(),
+            if self.options.view.is_coloured() { self.colour.label() } else { self.options.view.name() },
             self.sim.stir.mode.label(),
         )
     }

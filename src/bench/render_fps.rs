@@ -1,6 +1,7 @@
-//! Frames per second of the particle renderer at 1280×720, offscreen (no display needed): each
-//! frame is the window's work, uniforms, the render pass and waiting for the GPU, without the
-//! read-back and PNG encoding that only `tamshy render` adds.
+//! Frames per second of the renderer at 1280×720, offscreen (no display needed), for each view
+//! of the fluid (sprites, liquid surface): each frame is the window's work, uniforms, the render
+//! and compute passes and waiting for the GPU, without the read-back and PNG encoding that only
+//! `tamshy render` adds.
 //!
 //! The frames are drawn on a device of their own, with a World of their own. On lavapipe, once a
 //! render pass has run on a device, that device's compute-pass timestamps stop bracketing their
@@ -9,7 +10,7 @@
 
 use super::statistics::median;
 use crate::gpu::GpuContext;
-use crate::render::{camera_for, ColourMode, FrameSize, OffscreenTarget, SceneRenderer};
+use crate::render::{camera_for, ColourMode, FluidView, FrameSize, OffscreenTarget, SceneRenderer};
 use crate::scene::Scene;
 use crate::sim::World;
 use anyhow::Result;
@@ -25,33 +26,51 @@ pub const RENDER_FRAMES: u32 = 3;
 pub struct RenderTiming {
     pub width: u32,
     pub height: u32,
-    /// ms of each timed frame.
+    /// ms of each timed frame, sprites view.
     pub frame_ms: Vec<f64>,
-    /// 1000 / the median frame time.
+    /// 1000 / the median frame time, sprites view.
     pub frames_per_second: f64,
+    /// The same for the liquid surface view.
+    pub surface_frame_ms: Vec<f64>,
+    pub surface_frames_per_second: f64,
 }
 
-/// Draws `scene`'s initial state `frames` times (after one untimed frame) with the default camera,
-/// on a new device of `ctx`'s adapter.
+/// Draws `scene`'s initial state `frames` times (after one untimed frame) with the default camera
+/// in each view, on a new device of `ctx`'s adapter.
 pub fn time_frames(ctx: &GpuContext, scene: &Scene, frames: u32) -> Result<RenderTiming> {
     let mut own = GpuContext::from_adapter(ctx.instance.clone(), ctx.adapter.clone())?;
     own.set_workgroup_size(ctx.workgroup_size)?;
     let ctx = own;
     let world = World::new(&ctx, scene)?;
+    let frame_ms = time_view(&ctx, &world, FluidView::Sprites, frames);
+    let surface_frame_ms = time_view(&ctx, &world, FluidView::Surface, frames);
     let FrameSize { width, height } = RENDER_SIZE;
-    let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    Ok(RenderTiming {
+        width,
+        height,
+        frames_per_second: 1e3 / median(&frame_ms),
+        frame_ms,
+        surface_frames_per_second: 1e3 / median(&surface_frame_ms),
+        surface_frame_ms,
+    })
+}
+
+/// ms of each of `frames` frames of `world` in `view` (after one untimed frame).
+fn time_view(ctx: &GpuContext, world: &World, view: FluidView, frames: u32) -> Vec<f64> {
+    let FrameSize { width, height } = RENDER_SIZE;
+    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, world, view);
+    renderer.resize(&ctx.device, (width, height));
     let target = OffscreenTarget::new(&ctx.device, width, height);
-    let camera = camera_for(scene, None, None);
+    let camera = camera_for(world.scene(), None, None);
     let mut frame = || {
         let started = Instant::now();
         renderer.update(&ctx.queue, &camera, (width, height), ColourMode::Water);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
-        renderer.draw(&mut encoder, &target.colour_view, &target.depth.view);
+        renderer.draw(&mut encoder, &target.colour, &target.colour_view, &target.depth.view);
         ctx.queue.submit([encoder.finish()]);
         ctx.device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU device lost while rendering");
         1e3 * started.elapsed().as_secs_f64()
     };
     frame();
-    let frame_ms: Vec<f64> = (0..frames).map(|_| frame()).collect();
-    Ok(RenderTiming { width, height, frames_per_second: 1e3 / median(&frame_ms), frame_ms })
+    (0..frames).map(|_| frame()).collect()
 }

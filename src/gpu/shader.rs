@@ -69,9 +69,14 @@ const MODULES: &[(&str, &str)] = &[
     ("measure/solid_loads", include_str!("../../shaders/measure/solid_loads.wgsl")),
     ("render/colour_maps", include_str!("../../shaders/render/colour_maps.wgsl")),
     ("render/frame", include_str!("../../shaders/render/frame.wgsl")),
+    ("render/impostor", include_str!("../../shaders/render/impostor.wgsl")),
     ("render/sprites", include_str!("../../shaders/render/sprites.wgsl")),
     ("render/domain_box", include_str!("../../shaders/render/domain_box.wgsl")),
     ("render/solids", include_str!("../../shaders/render/solids.wgsl")),
+    ("render/surface/params", include_str!("../../shaders/render/surface/params.wgsl")),
+    ("render/surface/splat", include_str!("../../shaders/render/surface/splat.wgsl")),
+    ("render/surface/smooth", include_str!("../../shaders/render/surface/smooth.wgsl")),
+    ("render/surface/composite", include_str!("../../shaders/render/surface/composite.wgsl")),
 ];
 
 /// The names of every embedded module.

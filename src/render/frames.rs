@@ -36,7 +36,7 @@ pub fn render_frame(
     renderer.resize(device, target.size());
     renderer.update(queue, camera, target.size(), mode);
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-    renderer.draw(&mut encoder, &target.colour_view, &target.depth.view);
+    renderer.draw(&mut encoder, &target.colour, &target.colour_view, &target.depth.view);
     queue.submit([encoder.finish()]);
     target.read_rgba(device, queue)
 }
@@ -244,6 +244,8 @@ pub struct RenderOptions {
     pub end_time: f64,
     pub fps: f64,
     pub view: FrameView,
+    /// How the fluid is drawn.
+    pub fluid: crate::render::FluidView,
     /// Replace the frames an earlier render left in `out` (otherwise they are refused).
     pub overwrite: bool,
 }
@@ -281,7 +283,7 @@ pub fn render_to_directory(
     prepare_directory(&options.out, "--out", Some(FRAME_FILES), options.overwrite)?;
     let started = Instant::now();
     let mut world = World::new(ctx, scene)?;
-    let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, options.fluid);
     let target = OffscreenTarget::new(&ctx.device, width, height);
     let mut progress = Progress::new();
     let mut write_frame = |frame: FrameTime, rgba: &[u8]| -> Result<()> {

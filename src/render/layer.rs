@@ -1,6 +1,5 @@
 //! The seam renderers plug into. A `Layer` is one thing drawn into a frame: a view of the fluid
-//! (the sphere sprites of views/sprites.rs today; a screen-space surface or a surface mesh
-//! beside them) or an overlay (the domain box of overlays/domain_box.rs; a legend, text). The
+//! (the sphere sprites of views/sprites.rs, the screen-space surface of views/surface/) or an overlay (the domain box of overlays/domain_box.rs; a legend, text). The
 //! scene renderer (scene_renderer.rs) clears the target, writes the shared frame uniform, and
 //! has each layer update and draw, in order, into the same colour and depth targets; the window
 //! and the offscreen frames both draw through it.
@@ -20,10 +19,12 @@ pub struct ViewState<'a> {
     pub colour: ColourMode,
 }
 
-/// The colour and depth targets a frame is drawn into (the depth `Depth32Float`, of the same size).
+/// The colour and depth targets a frame is drawn into (the depth `Depth32Float`, of the same size),
+/// and the colour's texture, which a layer that reads the frame drawn so far copies from.
 #[derive(Clone, Copy)]
 pub struct DrawTarget<'a> {
     pub colour: &'a wgpu::TextureView,
+    pub colour_texture: &'a wgpu::Texture,
     pub depth: &'a wgpu::TextureView,
 }
 
@@ -43,6 +44,26 @@ impl DrawTarget<'_> {
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store }),
                 stencil_ops: None,
             }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+}
+
+impl DrawTarget<'_> {
+    /// A render pass with the colour target only (loaded and kept, no depth): for passes whose
+    /// fragments write storage buffers and no pixels.
+    pub fn begin_colour_only<'e>(&self, encoder: &'e mut wgpu::CommandEncoder, label: &str) -> wgpu::RenderPass<'e> {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: self.colour,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: None,
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,

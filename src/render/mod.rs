@@ -26,3 +26,4 @@ pub use layer::{DrawTarget, Layer, ViewState};
 pub use scene_renderer::{SceneRenderer, BACKGROUND_SRGB};
 pub use target::{bgra_to_rgba, read_png, read_texture_rgba8, write_png, DepthTarget, OffscreenTarget, DEPTH_FORMAT};
 pub use views::sprites::SPRITE_RADIUS_PER_SPACING;
+pub use views::FluidView;

@@ -1,7 +1,8 @@
 //! The scene renderer: what the window and the offscreen frames draw through. It owns the frame
 //! uniform, clears the target to the background and the far plane, and has each of its layers
-//! (src/render/layer.rs) update and draw in order: by default the domain box overlay, then the
-//! sphere-sprite view. Other layers plug in with `add_layer`.
+//! (src/render/layer.rs) update and draw in order: the domain box overlay, the solids, then the
+//! fluid in the chosen view (src/render/views/: sprites or the liquid surface). Other layers
+//! plug in with `add_layer`.
 
 use super::camera::OrbitCamera;
 use super::colour::ColourMode;
@@ -9,7 +10,7 @@ use super::frame::FrameUniforms;
 use super::layer::{DrawTarget, Layer, ViewState};
 use super::overlays::domain_box::DomainBox;
 use super::overlays::solids::Solids;
-use super::views::sprites::Sprites;
+use super::views::FluidView;
 use crate::gpu::binding::BindingError;
 use crate::sim::World;
 
@@ -17,7 +18,7 @@ use crate::sim::World;
 pub const BACKGROUND_SRGB: [f64; 3] = [0.075, 0.085, 0.11];
 
 /// sRGB → linear light, for the clear colour (which wgpu takes in the target's linear space).
-fn srgb_to_linear(c: f64) -> f64 {
+pub(crate) fn srgb_to_linear(c: f64) -> f64 {
     if c <= 0.04045 {
         c / 12.92
     } else {
@@ -25,8 +26,8 @@ fn srgb_to_linear(c: f64) -> f64 {
     }
 }
 
-/// The domain box overlay, the solids where the scene has any, then the sphere sprites of `world`.
-fn default_layers(
+/// The domain box overlay and the solids where the scene has any: what the fluid is drawn over.
+fn scene_layers(
     device: &wgpu::Device,
     format: wgpu::TextureFormat,
     frame: &wgpu::Buffer,
@@ -36,7 +37,6 @@ fn default_layers(
     if !world.scene().solids.is_empty() {
         layers.push(Box::new(Solids::new(device, format, frame, world.scene())?));
     }
-    layers.push(Box::new(Sprites::new(device, format, frame, world)?));
     Ok(layers)
 }
 
@@ -44,19 +44,59 @@ pub struct SceneRenderer {
     format: wgpu::TextureFormat,
     frame_buffer: wgpu::Buffer,
     size: (u32, u32),
+    /// The scene's layers, then the fluid view's at `fluid_layer`, then any added ones.
     layers: Vec<Box<dyn Layer>>,
+    fluid_layer: usize,
+    view: FluidView,
     /// The World's position buffer, to tell whether a world is the one this renderer reads.
     position: wgpu::Buffer,
 }
 
 impl SceneRenderer {
-    /// The box and the sprites of `world` for colour targets of `format` (sRGB or not: a
-    /// non-sRGB target gets the encoding in the shader). Rebuild it when the World is rebuilt.
+    /// The box, the solids and the sprites of `world` for colour targets of `format` (sRGB or
+    /// not: a non-sRGB target gets the encoding in the shader). Rebuild it when the World is
+    /// rebuilt.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, world: &World) -> Self {
+        Self::with_view(device, format, world, FluidView::Sprites)
+    }
+
+    /// As `new`, with the fluid drawn in `view`.
+    pub fn with_view(device: &wgpu::Device, format: wgpu::TextureFormat, world: &World, view: FluidView) -> Self {
         let frame_buffer = crate::gpu::compute::uniform_buffer(device, "render frame", &FrameUniforms::initial(format));
-        let layers = default_layers(device, format, &frame_buffer, world)
+        let built = scene_layers(device, format, &frame_buffer, world).and_then(|mut layers| {
+            layers.push(view.layer(device, format, &frame_buffer, world)?);
+            Ok(layers)
+        });
+        let layers = built.unwrap_or_else(|e| panic!("the renderer's shaders do not fit its buffers: {e}"));
+        let fluid_layer = layers.len() - 1;
+        Self {
+            format,
+            frame_buffer,
+            size: (0, 0),
+            layers,
+            fluid_layer,
+            view,
+            position: world.position_buffer().clone(),
+        }
+    }
+
+    /// The view the fluid is drawn in.
+    pub fn view(&self) -> FluidView {
+        self.view
+    }
+
+    /// Draws the fluid of `world` (the World this renderer was built for) in `view` from now on,
+    /// building that view's layer (sized at the next `resize`).
+    pub fn set_view(&mut self, device: &wgpu::Device, world: &World, view: FluidView) {
+        if view == self.view {
+            return;
+        }
+        let layer = view
+            .layer(device, self.format, &self.frame_buffer, world)
             .unwrap_or_else(|e| panic!("the renderer's shaders do not fit its buffers: {e}"));
-        Self { format, frame_buffer, size: (0, 0), layers, position: world.position_buffer().clone() }
+        self.layers[self.fluid_layer] = layer;
+        self.view = view;
+        self.size = (0, 0);
     }
 
     /// Draws `layer` after the others (it is sized at the next `resize`, like the rest).
@@ -86,10 +126,16 @@ impl SceneRenderer {
         self.layers.iter_mut().for_each(|layer| layer.update(queue, &view));
     }
 
-    /// Clears `colour` to the background and `depth` to the far plane, then records every
-    /// layer. `colour` must have the format the renderer was built for; `depth` must be
-    /// `Depth32Float` of the same size.
-    pub fn draw(&self, encoder: &mut wgpu::CommandEncoder, colour: &wgpu::TextureView, depth: &wgpu::TextureView) {
+    /// Clears `colour` (a view of `colour_texture`) to the background and `depth` to the far
+    /// plane, then records every layer. `colour` must have the format the renderer was built
+    /// for; `depth` must be `Depth32Float` of the same size.
+    pub fn draw(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        colour_texture: &wgpu::Texture,
+        colour: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+    ) {
         encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("clear"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -107,7 +153,7 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let target = DrawTarget { colour, depth };
+        let target = DrawTarget { colour, colour_texture, depth };
         for layer in &self.layers {
             layer.draw(encoder, &target);
         }

@@ -33,6 +33,9 @@ pub struct BufferSpec {
     pub contents: Option<Vec<u8>>,
     /// Also the source of indirect dispatch sizes (an iteration loop's).
     pub indirect: bool,
+    /// Written within every step before anything reads it (a pass's working space): a
+    /// checkpoint leaves it out (src/sim/checkpoint.rs).
+    pub working: bool,
 }
 
 impl BufferSpec {
@@ -46,7 +49,13 @@ impl BufferSpec {
             extent,
             contents: None,
             indirect: false,
+            working: false,
         }
+    }
+
+    /// The same buffer, marked as working space (see `working`).
+    pub fn working(self) -> Self {
+        Self { working: true, ..self }
     }
 
     /// A storage array of one `stride`-byte element per particle.
@@ -73,6 +82,7 @@ impl BufferSpec {
             extent: Extent::Fixed,
             contents: Some(bytes),
             indirect: false,
+            working: false,
         }
     }
 
@@ -90,6 +100,7 @@ impl BufferSpec {
             extent: Extent::Fixed,
             contents: Some(bytes),
             indirect: false,
+            working: false,
         }
     }
 

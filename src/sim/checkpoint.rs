@@ -4,7 +4,7 @@
 //! (positions, velocities, ids, and what the solvers carry between steps, such as DFSPH's warm
 //! start or PBF's predicted positions), the step state (time, dt, counters, the fault word) and
 //! the iteration loops' states. Everything else is recomputed by every step (the grid, the sort's
-//! cell ranges, the partial sums) or fixed by the scene (uniforms, tables). A checkpoint holds the
+//! keys, ranks and cell ranges, the partial sums) or fixed by the scene (uniforms, tables). A checkpoint holds the
 //! three, each under its buffer's name, in the buffers' own (storage) order, with a fingerprint of
 //! the fixed part, which a restore checks so that a state is never continued under another scene.
 
@@ -27,10 +27,10 @@ pub struct SavedBuffer {
     pub bytes: Vec<u8>,
 }
 
-/// Whether a checkpoint holds `spec`: every per-particle buffer, the step state and the loops'
-/// states (`loop_states`).
+/// Whether a checkpoint holds `spec`: every per-particle buffer but working space, the step state
+/// and the loops' states (`loop_states`).
 pub fn is_saved(spec: &BufferSpec, loop_states: &[String]) -> bool {
-    spec.extent == Extent::Particles || spec.name == "state" || loop_states.contains(&spec.name)
+    (spec.extent == Extent::Particles && !spec.working) || spec.name == "state" || loop_states.contains(&spec.name)
 }
 
 /// FNV-1a (64 bit) over what fixes a program's meaning: the particle count, every buffer's name
@@ -77,6 +77,7 @@ mod tests {
     fn program(table: u8, partials: u64) -> Vec<BufferSpec> {
         vec![
             BufferSpec::per_particle("position", 16, 100),
+            BufferSpec::per_particle("arrival", 4, 100).working(),
             BufferSpec::storage_value("state", &[0u32; 4]),
             BufferSpec::table("table", BufferKind::Storage, DataLayout::Array { stride: 4 }, vec![table; 8]),
             BufferSpec::array("statistics_partials", 4, partials, Extent::Workgroups),
@@ -90,8 +91,9 @@ mod tests {
         assert_ne!(base, fingerprint(&program(2, 4), 100, &[]), "a table's contents count");
         assert_ne!(base, fingerprint(&program(1, 4), 101, &[]), "the particle count counts");
         let mut state = program(1, 4);
-        state[1] = BufferSpec::storage_value("state", &[7u32; 4]);
+        state[2] = BufferSpec::storage_value("state", &[7u32; 4]);
         assert_eq!(base, fingerprint(&state, 100, &[]), "the saved state's initial bytes do not");
-        assert!(is_saved(&state[0], &[]) && is_saved(&state[1], &[]) && !is_saved(&state[2], &[]));
+        let saved: Vec<bool> = state.iter().map(|spec| is_saved(spec, &[])).collect();
+        assert_eq!(saved, [true, false, true, false, false], "position and state; not working space or tables");
     }
 }

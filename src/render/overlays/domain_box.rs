@@ -6,7 +6,7 @@ use crate::gpu::binding::BindingError;
 use crate::gpu::shader::Flags;
 use crate::render::frame::{uniform, FrameUniforms};
 use crate::render::layer::{DrawTarget, Layer, ViewState};
-use crate::render::pipeline::{render_pipeline, PipelineSpec};
+use crate::render::pipeline::{render_pipeline, Output, PipelineSpec};
 use crate::scene::Scene;
 
 /// Vertices of the box's line list.
@@ -44,6 +44,7 @@ impl DomainBox {
             modules: &["render/colour_maps", "render/frame", "render/domain_box"],
             topology: wgpu::PrimitiveTopology::LineList,
             flags: Flags::new(),
+            output: Output::Shaded,
         };
         let (pipeline, group) = render_pipeline(device, format, spec, |name| match name {
             "frame" => Some(uniform::<FrameUniforms>(frame)),

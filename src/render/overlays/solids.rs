@@ -8,7 +8,7 @@ use crate::gpu::binding::{BindingError, BufferKind, BufferShape, DataLayout, Nam
 use crate::gpu::shader::Flags;
 use crate::render::frame::{uniform, FrameUniforms, LIGHT_FROM};
 use crate::render::layer::{DrawTarget, Layer, ViewState};
-use crate::render::pipeline::{render_pipeline, PipelineSpec};
+use crate::render::pipeline::{render_pipeline, Output, PipelineSpec};
 use crate::scene::Scene;
 
 /// Host mirror of `SolidsView` in shaders/render/solids.wgsl.
@@ -65,8 +65,13 @@ impl Solids {
         );
         let mut flags = Flags::new();
         flags.set("SOLID_MESHES", !grids.is_empty());
-        let spec =
-            PipelineSpec { label: "solids", modules: MODULES, topology: wgpu::PrimitiveTopology::TriangleList, flags };
+        let spec = PipelineSpec {
+            label: "solids",
+            modules: MODULES,
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            flags,
+            output: Output::Shaded,
+        };
         let (pipeline, group) = render_pipeline(device, format, spec, |name| match name {
             "frame" => Some(uniform::<FrameUniforms>(frame)),
             "solids_view" => Some(uniform::<SolidsView>(&own)),

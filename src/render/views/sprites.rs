@@ -8,7 +8,7 @@ use crate::gpu::shader::Flags;
 use crate::render::colour::{ColourMode, ColourRange};
 use crate::render::frame::uniform;
 use crate::render::layer::{DrawTarget, Layer, ViewState};
-use crate::render::pipeline::{render_pipeline, PipelineSpec};
+use crate::render::pipeline::{render_pipeline, Output, PipelineSpec};
 use crate::sim::World;
 
 /// Sprite radius as a multiple of the particle spacing. 0.5 would make lattice neighbours just
@@ -61,9 +61,10 @@ impl Sprites {
         let own = crate::gpu::compute::uniform_buffer(device, "sprite params", &params);
         let spec = PipelineSpec {
             label: "particle sprites",
-            modules: &["render/colour_maps", "render/frame", "render/sprites"],
+            modules: &["render/colour_maps", "render/frame", "render/impostor", "render/sprites"],
             topology: wgpu::PrimitiveTopology::TriangleStrip,
             flags: Flags::new(),
+            output: Output::Shaded,
         };
         let (pipeline, group) = render_pipeline(device, format, spec, |name| match name {
             "frame" => Some(uniform::<crate::render::frame::FrameUniforms>(frame)),
@@ -126,6 +127,6 @@ mod tests {
     #[test]
     fn the_parameters_match_the_wgsl() {
         let layout = host_layout!(SpriteParams { sprite_radius, colour_mode, range_min, range_max, rest_density });
-        assert_layout(&["render/colour_maps", "render/frame", "render/sprites"], "SpriteParams", layout);
+        assert_layout(&["render/colour_maps", "render/frame", "render/impostor", "render/sprites"], "SpriteParams", layout);
     }
 }

@@ -46,9 +46,10 @@ impl CountingSort {
     pub fn buffers(&self) -> Vec<BufferSpec> {
         let mut buffers = vec![
             BufferSpec::uniform("sort_config", &SortConfig { n: self.n, key_count: self.key_count, _pad: [0; 2] }),
-            BufferSpec::per_particle("sort_key", 4, self.n),
-            BufferSpec::per_particle("arrival", 4, self.n),
-            BufferSpec::per_particle("slots", 4, self.n),
+            BufferSpec::per_particle("sort_key", 4, self.n).working(),
+            // The atomics' arrival order differs from run to run; the last pass removes it.
+            BufferSpec::per_particle("arrival", 4, self.n).working(),
+            BufferSpec::per_particle("slots", 4, self.n).working(),
             BufferSpec::per_particle("sorted_order", 4, self.n),
             BufferSpec::array("cell_start", 4, self.key_count as u64 + 1, Extent::Cells),
         ];
