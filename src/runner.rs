@@ -5,7 +5,7 @@
 //! time step below dt_min). With `--probes`, the probes' pressures and the solids' loads per
 //! frame (src/measurements.rs). Outputs are checked and the row count bounded before any work.
 
-use crate::export::vtk::read_checkpoint;
+use crate::export::vtk::{read_checkpoint, Resumable};
 use crate::export::{ExportOptions, Exporter};
 use crate::gpu::GpuContext;
 use crate::measurements::MeasurementsFile;
@@ -16,7 +16,7 @@ use crate::show::{count, number};
 use crate::sim::{FrameStats, World};
 use anyhow::{bail, Context, Result};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Steps per statistics row in `--steps` mode.
@@ -178,18 +178,13 @@ fn open_outputs(options: &RunOptions) -> Result<(Option<std::io::BufWriter<std::
 
 pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
     let rows_expected = options.duration.rows(scene.time.frame_interval)?;
+    // Read before the outputs are opened: --overwrite must not remove the frame resumed from.
+    let resumed = options.resume.as_deref().map(read_checkpoint).transpose()?;
+    if let (Some(resumed), Some(path)) = (&resumed, &options.resume) {
+        check_resumable(resumed, path, &options.duration, scene.time.frame_interval)?;
+    }
     let (csv, mut exporter) = open_outputs(options)?;
     let mut measurements = options.probes.as_deref().map(|path| MeasurementsFile::create(path, scene)).transpose()?;
-    let resumed = options.resume.as_deref().map(read_checkpoint).transpose()?;
-    if let (Some(resumed), Duration::Time(end)) = (&resumed, &options.duration) {
-        if *end <= resumed.time {
-            bail!(
-                "--time {} ends before the resumed frame's time, {} s: --time is the simulated time to run to",
-                number(*end),
-                resumed.time as f32
-            );
-        }
-    }
     let mut world = World::new(ctx, scene)?;
     let first_frame = match (&resumed, &options.resume) {
         (Some(resumed), Some(path)) => {
@@ -288,6 +283,31 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
         summary.throughput()
     );
     Ok(summary)
+}
+
+/// A resumed run goes on with the rows of `--time`, one per `frame_interval`: the run that wrote
+/// the frame must have had the same rows, and `--time` must end after the frame.
+fn check_resumable(resumed: &Resumable, path: &Path, duration: &Duration, frame_interval: f64) -> Result<()> {
+    let Duration::Time(end) = *duration else { return Ok(()) };
+    let shown = path.display();
+    if resumed.row_interval == 0.0 {
+        bail!("--resume {shown}: was written by a run of --steps, whose rows are counted in steps; resume from a run of --time");
+    }
+    if resumed.row_interval != frame_interval {
+        bail!(
+            "--resume {shown}: was written with time.frame_interval = {} s, this scene has {} s: the frames would not line up",
+            number(resumed.row_interval),
+            number(frame_interval)
+        );
+    }
+    if end <= resumed.time {
+        bail!(
+            "--time {} ends before the resumed frame's time, {} s: --time is the simulated time to run to",
+            number(end),
+            resumed.time as f32
+        );
+    }
+    Ok(())
 }
 
 fn export_frame(exporter: &mut Option<Exporter>, world: &World, frame: u32) -> Result<()> {

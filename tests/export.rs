@@ -32,7 +32,7 @@ fn stepped(origin: [f64; 3]) -> (Scene, ExportFrame) {
 
 fn export(frame: &ExportFrame, format: ExportFormat, name: &str) -> std::path::PathBuf {
     let dir = common::temp_dir(name);
-    let options = ExportOptions { format, dir, every: 1, overwrite: false, with_state: false };
+    let options = ExportOptions { format, dir, every: 1, overwrite: false, with_state: false, row_interval: 0.0 };
     let mut exporter = Exporter::create(&options).unwrap();
     exporter.write(frame).unwrap()
 }
@@ -310,6 +310,12 @@ fn resuming_is_refused_for_another_scene_a_file_without_the_state_or_an_earlier_
     args.extend([ply_dir.to_str().unwrap(), "--with-state"]);
     assert_clean_failure(&tamshy(&args), &["--with-state", "only VTK"]);
     assert_clean_failure(&tamshy(&["run", "hydrostatic", "--with-state"]), &["--export"]);
+    let steps_dir = dir.join("steps");
+    let steps = ["run", "hydrostatic", "--particles", "800", "--steps", "20", "--export", "vtk", "--with-state"];
+    assert!(tamshy(&[&steps[..], &["--out", steps_dir.to_str().unwrap()]].concat()).status.success());
+    let from_steps = steps_dir.join("frame_000001.vtu");
+    let output = tamshy(&["run", "hydrostatic", "--particles", "800", "--resume", from_steps.to_str().unwrap()]);
+    assert_clean_failure(&output, &["a run of --steps"]);
     let csv = dir.join("frame.csv");
     std::fs::write(&csv, "id,time\n0,0\n").unwrap();
     let output = tamshy(&["run", "hydrostatic", "--resume", csv.to_str().unwrap()]);

@@ -70,8 +70,9 @@ pub struct ExportFrame {
     pub velocity: Vec<[f32; 3]>,
     pub density: Vec<f32>,
     pub pressure: Vec<f32>,
-    /// The World's whole state, which a VTK export carries so that the frame can be resumed.
-    pub checkpoint: Option<Checkpoint>,
+    /// The World's whole state, which a VTK export carries so that the frame can be resumed,
+    /// with the run's seconds per row (0 for a run of `--steps`).
+    pub checkpoint: Option<(Checkpoint, f64)>,
 }
 
 impl ExportFrame {
@@ -127,6 +128,9 @@ pub struct ExportOptions {
     pub overwrite: bool,
     /// Also write the World's whole state into every frame, for `--resume` (VTK only).
     pub with_state: bool,
+    /// Simulated seconds per frame (row), or 0 where the rows are counted in steps: a resumed
+    /// run must go on with the same rows.
+    pub row_interval: f64,
 }
 
 /// The export of one run: its options and (for VTK) the frames written so far.
@@ -160,7 +164,7 @@ impl Exporter {
     pub fn write_world(&mut self, world: &World, frame: u32) -> Result<PathBuf> {
         let mut exported = ExportFrame::new(world.scene(), frame, &world.read_particles());
         if self.options.with_state {
-            exported.checkpoint = Some(world.checkpoint());
+            exported.checkpoint = Some((world.checkpoint(), self.options.row_interval));
         }
         self.write(&exported)
     }

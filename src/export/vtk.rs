@@ -11,7 +11,8 @@
 //! file's zero (see the module above).
 //!
 //! The field data also holds the World's checkpoint (src/sim/checkpoint.rs), so that any frame
-//! can be continued by `tamshy run --resume`: `tamshy.frame` and `tamshy.fingerprint` (ascii),
+//! can be continued by `tamshy run --resume`: `tamshy.frame`, `tamshy.row_interval` (the run's
+//! seconds per frame, 0 for a run of `--steps`) and `tamshy.fingerprint` (ascii),
 //! and per saved buffer `tamshy.state.NAME`, its raw bytes as UInt8 tuples of one element each,
 //! in the GPU's storage order. `read_checkpoint` reads them back with a generic XML parser.
 
@@ -39,8 +40,8 @@ pub fn write_unstructured_grid(path: &Path, frame: &ExportFrame) -> std::io::Res
     writeln!(out, "    <FieldData>")?;
     field_value(&mut out, "TimeValue", frame.time)?;
     field_value(&mut out, "SmoothingLength", frame.smoothing_length)?;
-    if let Some(checkpoint) = &frame.checkpoint {
-        write_checkpoint(&mut out, frame.frame, checkpoint)?;
+    if let Some((checkpoint, row_interval)) = &frame.checkpoint {
+        write_checkpoint(&mut out, frame.frame, *row_interval, checkpoint)?;
     }
     writeln!(out, "    </FieldData>")?;
     writeln!(out, r#"    <Piece NumberOfPoints="{n}" NumberOfCells="{n}">"#)?;
@@ -103,12 +104,19 @@ fn ascii_value(out: &mut impl Write, kind: &str, name: &str, value: String) -> s
 }
 
 const FRAME: &str = "tamshy.frame";
+const ROW_INTERVAL: &str = "tamshy.row_interval";
 const FINGERPRINT: &str = "tamshy.fingerprint";
 const STATE_PREFIX: &str = "tamshy.state.";
 
 /// The checkpoint's field arrays (see the module comment).
-fn write_checkpoint(out: &mut impl Write, frame: u32, checkpoint: &Checkpoint) -> std::io::Result<()> {
+fn write_checkpoint(
+    out: &mut impl Write,
+    frame: u32,
+    row_interval: f64,
+    checkpoint: &Checkpoint,
+) -> std::io::Result<()> {
     ascii_value(out, "UInt32", FRAME, frame.to_string())?;
+    field_value(out, ROW_INTERVAL, row_interval)?;
     ascii_value(out, "UInt64", FINGERPRINT, checkpoint.fingerprint.to_string())?;
     for buffer in &checkpoint.buffers {
         let name = format!("{STATE_PREFIX}{}", buffer.name);
@@ -119,10 +127,12 @@ fn write_checkpoint(out: &mut impl Write, frame: u32, checkpoint: &Checkpoint) -
     Ok(())
 }
 
-/// What `tamshy run --resume FILE` continues from: the frame, its time and the checkpoint.
+/// What `tamshy run --resume FILE` continues from: the frame, its time, the exporting run's
+/// seconds per frame (0 for `--steps`) and the checkpoint.
 pub struct Resumable {
     pub frame: u32,
     pub time: f64,
+    pub row_interval: f64,
     pub checkpoint: Checkpoint,
 }
 
@@ -153,6 +163,7 @@ pub fn read_checkpoint(path: &Path) -> Result<Resumable> {
     let frame: u32 = ascii(FRAME)?.parse().with_context(|| number_error(FRAME))?;
     let fingerprint: u64 = ascii(FINGERPRINT)?.parse().with_context(|| number_error(FINGERPRINT))?;
     let time: f64 = ascii("TimeValue")?.parse().with_context(|| number_error("TimeValue"))?;
+    let row_interval: f64 = ascii(ROW_INTERVAL)?.parse().with_context(|| number_error(ROW_INTERVAL))?;
     let mut buffers = Vec::new();
     for node in &arrays {
         let Some(name) = node.attribute("Name").and_then(|n| n.strip_prefix(STATE_PREFIX)) else { continue };
@@ -164,7 +175,7 @@ pub fn read_checkpoint(path: &Path) -> Result<Resumable> {
         }
         buffers.push(SavedBuffer { name: name.to_owned(), element_bytes, bytes });
     }
-    Ok(Resumable { frame, time, checkpoint: Checkpoint { fingerprint, buffers } })
+    Ok(Resumable { frame, time, row_interval, checkpoint: Checkpoint { fingerprint, buffers } })
 }
 
 /// The values of one binary array: base64 of a UInt32 byte count and that many bytes.

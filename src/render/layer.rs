@@ -31,39 +31,30 @@ pub struct DrawTarget<'a> {
 impl DrawTarget<'_> {
     /// A render pass that draws over what earlier layers left (colour and depth loaded and kept).
     pub fn begin<'e>(&self, encoder: &'e mut wgpu::CommandEncoder, label: &str) -> wgpu::RenderPass<'e> {
+        self.pass(encoder, label, true)
+    }
+
+    /// A render pass with the colour target only (loaded and kept, no depth): for passes whose
+    /// fragments write storage buffers and no pixels.
+    pub fn begin_colour_only<'e>(&self, encoder: &'e mut wgpu::CommandEncoder, label: &str) -> wgpu::RenderPass<'e> {
+        self.pass(encoder, label, false)
+    }
+
+    fn pass<'e>(&self, encoder: &'e mut wgpu::CommandEncoder, label: &str, with_depth: bool) -> wgpu::RenderPass<'e> {
+        let keep = wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store };
         encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(label),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: self.colour,
                 depth_slice: None,
                 resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+                ops: keep,
             })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            depth_stencil_attachment: with_depth.then_some(wgpu::RenderPassDepthStencilAttachment {
                 view: self.depth,
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store }),
                 stencil_ops: None,
             }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        })
-    }
-}
-
-impl DrawTarget<'_> {
-    /// A render pass with the colour target only (loaded and kept, no depth): for passes whose
-    /// fragments write storage buffers and no pixels.
-    pub fn begin_colour_only<'e>(&self, encoder: &'e mut wgpu::CommandEncoder, label: &str) -> wgpu::RenderPass<'e> {
-        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(label),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: self.colour,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
-            })],
-            depth_stencil_attachment: None,
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,

@@ -127,6 +127,10 @@ mod tests {
     #[test]
     fn the_parameters_match_the_wgsl() {
         let layout = host_layout!(SpriteParams { sprite_radius, colour_mode, range_min, range_max, rest_density });
-        assert_layout(&["render/colour_maps", "render/frame", "render/impostor", "render/sprites"], "SpriteParams", layout);
+        assert_layout(
+            &["render/colour_maps", "render/frame", "render/impostor", "render/sprites"],
+            "SpriteParams",
+            layout,
+        );
     }
 }
