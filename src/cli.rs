@@ -192,7 +192,8 @@ pub struct RunArgs {
     /// Also write the whole simulation state into every VTK frame, so that --resume can continue from it.
     #[arg(long, requires = "export")]
     pub with_state: bool,
-    /// Continue from a .vtu of an earlier `--export vtk --with-state` (its frame, time and state), to --time.
+    /// Continue from a .vtu of an earlier `--export vtk --with-state` (its frame, time and state) to --time
+    /// (the simulated time to end at; default the scene's end_time). Give the scene and --particles it was written with.
     #[arg(long, value_name = "FILE.vtu", conflicts_with = "steps")]
     pub resume: Option<PathBuf>,
     /// Export every K-th frame (K >= 1; with --export), starting with frame 0.

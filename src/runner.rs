@@ -85,9 +85,14 @@ impl RunSummary {
         self.rows.last().expect("a run has at least the initial row")
     }
 
+    /// Steps this run took (a resumed run's count starts at the frame it resumed from).
+    pub fn steps(&self) -> u64 {
+        self.last().steps - self.rows[0].steps
+    }
+
     /// Particle-steps per wall-clock second.
     pub fn throughput(&self) -> f64 {
-        self.last().steps as f64 * self.particles as f64 / self.wall_seconds.max(1e-9)
+        self.steps() as f64 * self.particles as f64 / self.wall_seconds.max(1e-9)
     }
 }
 
@@ -182,6 +187,9 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     let resumed = options.resume.as_deref().map(read_checkpoint).transpose()?;
     if let (Some(resumed), Some(path)) = (&resumed, &options.resume) {
         check_resumable(resumed, path, &options.duration, scene.time.frame_interval)?;
+        if let Some(export) = &options.export {
+            check_resume_target(path, &export.dir)?;
+        }
     }
     let (csv, mut exporter) = open_outputs(options)?;
     let mut measurements = options.probes.as_deref().map(|path| MeasurementsFile::create(path, scene)).transpose()?;
@@ -278,7 +286,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     println!(
         "done: {} s simulated in {}, {:.2} s wall, {:.3e} particle-steps/s",
         time_text(summary.last().time, out.fine_time),
-        count(summary.last().steps, "step"),
+        count(summary.steps(), "step"),
         summary.wall_seconds,
         summary.throughput()
     );
@@ -302,9 +310,27 @@ fn check_resumable(resumed: &Resumable, path: &Path, duration: &Duration, frame_
     }
     if end <= resumed.time {
         bail!(
-            "--time {} ends before the resumed frame's time, {} s: --time is the simulated time to run to",
+            "--time {} does not end after the resumed frame's time, {} s: --time is the simulated time to run to",
             number(end),
             resumed.time as f32
+        );
+    }
+    Ok(())
+}
+
+/// A resumed run exports into another directory than the one it resumes from: there, `--overwrite`
+/// would delete the frame and the earlier ones, and without it the directory is refused anyway.
+fn check_resume_target(path: &Path, out: &Path) -> Result<()> {
+    let source = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let same = match (source.canonicalize(), out.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if same {
+        bail!(
+            "--out {}: holds the frame --resume continues from; --overwrite would delete it and the frames \
+             before it. Write the resumed run into another directory",
+            out.display()
         );
     }
     Ok(())

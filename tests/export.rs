@@ -231,15 +231,26 @@ fn a_run_resumed_from_an_exported_frame_continues_bit_for_bit() {
         let dir = common::temp_dir(&format!("resume-{scene}"));
         let (whole, resumed) = (dir.join("whole"), dir.join("resumed"));
         let run = ["run", scene, "--particles", particles, "--time", "0.1", "--export", "vtk", "--with-state"];
+        let (whole_stats, resumed_stats) = (dir.join("whole.csv"), dir.join("resumed.csv"));
         let mut args = run.to_vec();
-        args.extend(["--out", whole.to_str().unwrap()]);
+        args.extend(["--out", whole.to_str().unwrap(), "--stats", whole_stats.to_str().unwrap()]);
         let output = tamshy(&args);
         assert!(output.status.success(), "{scene}: {}", stderr(&output));
         let from = whole.join("frame_000002.vtu");
         let mut args = run.to_vec();
         args.extend(["--out", resumed.to_str().unwrap(), "--resume", from.to_str().unwrap()]);
+        args.extend(["--stats", resumed_stats.to_str().unwrap()]);
         let output = tamshy(&args);
         assert!(output.status.success(), "{scene}: {}", stderr(&output));
+        // The statistics rows after the resumed frame's are the uninterrupted run's; that frame's
+        // own row repeats it with no steps since (the steps before belong to the first run).
+        let rows = |path: &std::path::Path| {
+            std::fs::read_to_string(path).unwrap().lines().skip(1).map(str::to_owned).collect::<Vec<_>>()
+        };
+        let (all, after) = (rows(&whole_stats), rows(&resumed_stats));
+        assert_eq!(all[3..], after[1..], "{scene}: rows after the resumed frame");
+        assert_eq!(after[0].split(',').nth(2), Some("0"), "{scene}: the resumed frame's substeps: {}", after[0]);
+        assert_eq!(all[2].split(',').nth(3), after[0].split(',').nth(3), "{scene}: the resumed frame's step count");
         let names = exported(&resumed);
         assert_eq!(names.first().map(String::as_str), Some("frame_000002.vtu"), "{scene}: {names:?}");
         assert_eq!(names.len(), exported(&whole).len() - 2, "{scene}: frames 2 to the end and the collection");
@@ -273,7 +284,7 @@ fn resuming_is_refused_for_another_scene_a_file_without_the_state_or_an_earlier_
     assert_clean_failure(&resume(&["dam_break", "--particles", "800"]), &["another scene or particle count"]);
     assert_clean_failure(
         &resume(&["hydrostatic", "--particles", "800", "--time", "0.01"]),
-        &["--time 0.01", "ends before"],
+        &["--time 0.01", "does not end after"],
     );
     assert_clean_failure(&resume(&["hydrostatic", "--particles", "800", "--steps", "10"]), &["--steps", "--resume"]);
 
@@ -316,6 +327,17 @@ fn resuming_is_refused_for_another_scene_a_file_without_the_state_or_an_earlier_
     let from_steps = steps_dir.join("frame_000001.vtu");
     let output = tamshy(&["run", "hydrostatic", "--particles", "800", "--resume", from_steps.to_str().unwrap()]);
     assert_clean_failure(&output, &["a run of --steps"]);
+    let mut into_source = vec!["run", "hydrostatic", "--particles", "800", "--time", "0.1", "--resume", from];
+    into_source.extend(["--export", "vtk", "--with-state", "--overwrite", "--out", out.to_str().unwrap()]);
+    assert_clean_failure(&tamshy(&into_source), &["holds the frame --resume continues from", "another directory"]);
+    assert!(frame.exists(), "the refused run deleted the frame");
+    let ply_frame = ply_dir.join("frame_000000.ply");
+    let mut ply_run = run.to_vec();
+    ply_run[7] = "ply";
+    ply_run.push(ply_dir.to_str().unwrap());
+    assert!(tamshy(&ply_run).status.success());
+    let output = tamshy(&["run", "hydrostatic", "--particles", "800", "--resume", ply_frame.to_str().unwrap()]);
+    assert_clean_failure(&output, &["not a text file", "PLY and CSV frames carry no state"]);
     let csv = dir.join("frame.csv");
     std::fs::write(&csv, "id,time\n0,0\n").unwrap();
     let output = tamshy(&["run", "hydrostatic", "--resume", csv.to_str().unwrap()]);

@@ -140,7 +140,10 @@ pub struct Resumable {
 /// program's VTK file, a truncated or edited one) is refused, saying what is missing or wrong.
 pub fn read_checkpoint(path: &Path) -> Result<Resumable> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path).with_context(|| format!("--resume {shown}: cannot read it"))?;
+    let bytes = std::fs::read(path).with_context(|| format!("--resume {shown}: cannot read it"))?;
+    let Ok(text) = String::from_utf8(bytes) else {
+        bail!("--resume {shown}: not a text file (a .vtu of tamshy run --export vtk --with-state is; PLY and CSV frames carry no state)")
+    };
     let document = roxmltree::Document::parse(&text).with_context(|| {
         format!("--resume {shown}: not an XML file (a .vtu of tamshy run --export vtk --with-state is)")
     })?;

@@ -422,9 +422,16 @@ impl World {
     /// another scene, particle count or program (the fingerprints differ) or lacks a buffer.
     pub fn restore(&mut self, checkpoint: &Checkpoint) -> Result<(), String> {
         if checkpoint.fingerprint != self.fingerprint() {
+            let particles = checkpoint.buffers.iter().find(|b| b.name == "particle_id").map(|b| b.bytes.len() / 4);
+            let counts = match particles {
+                Some(n) if n != self.particle_count as usize => {
+                    format!("it holds {n} particles, this run has {}", self.particle_count)
+                }
+                _ => format!("both have {} particles, so the scene's parameters differ", self.particle_count),
+            };
             return Err(format!(
-                "it was written for another scene or particle count (fingerprint {:016x}, this run's is {:016x}): \
-                 resume with the scene file and --particles the exporting run used",
+                "it was written for another scene or particle count ({counts}; fingerprint {:016x}, this run's \
+                 {:016x}): resume with the scene file and --particles the exporting run used",
                 checkpoint.fingerprint,
                 self.fingerprint()
             ));
@@ -446,11 +453,17 @@ impl World {
                 ));
             }
         }
+        let saved = |name: &str| &checkpoint.buffers.iter().find(|b| b.name == name).expect("checked above").bytes;
         for spec in wanted {
-            let saved = checkpoint.buffers.iter().find(|b| b.name == spec.name).expect("checked above");
-            self.queue.write_buffer(self.buffers.buffer(&spec.name), 0, &saved.bytes);
+            self.queue.write_buffer(self.buffers.buffer(&spec.name), 0, saved(&spec.name));
         }
-        self.last_stats = None;
+        // The next statistics row counts its steps and iterations from the checkpoint's: the rows
+        // before it belong to the run that wrote it.
+        let state: StepState = bytemuck::pod_read_unaligned(saved("state"));
+        let loops: Vec<(String, LoopState)> = loop_conditions(&self.program)
+            .map(|c| (c.name.clone(), bytemuck::pod_read_unaligned(saved(&c.state_buffer()))))
+            .collect();
+        self.last_stats = Some(FrameStats::from_gpu(&state, None, &[], self.particle_count, &loops));
         Ok(())
     }
 
