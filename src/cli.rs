@@ -232,6 +232,9 @@ pub struct RenderArgs {
     /// How the fluid is drawn: shaded spheres, or a smoothed liquid surface.
     #[arg(long, value_enum, default_value = "sprites")]
     pub view: crate::render::FluidView,
+    /// Write the simulated time, the particle count and the speed against real time into each frame.
+    #[arg(long)]
+    pub overlay: bool,
     /// Camera yaw,pitch,distance in degrees, degrees, metres (default: a view framing the box).
     #[arg(long, allow_hyphen_values = true)]
     pub camera: Option<crate::render::CameraOrbit>,
@@ -506,6 +509,7 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
         fps: args.fps,
         view,
         fluid: args.view,
+        overlay: args.overlay,
         overwrite: args.overwrite,
     };
     let summary = match script {

@@ -110,3 +110,34 @@ fn render_draws_the_solids_shaded() {
     assert!(with > 0.005, "only {:.2} % of the frame is the solids' grey", 100.0 * with);
     assert!(without < 0.0005, "{:.2} % grey without solids", 100.0 * without);
 }
+
+/// `--overlay` writes the caption (time, particles, speed) into the bottom-left corner of every
+/// frame; without it that corner is the background.
+#[test]
+fn render_overlay_writes_the_caption_into_each_frame() {
+    let ink = tamshy::render::overlays::text::INK;
+    let inked = |path: &std::path::Path| {
+        let (width, height, pixels) = tamshy::render::read_png(path).unwrap();
+        (height - 40..height)
+            .flat_map(|y| (0..200).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let p = &pixels[4 * (y * width + x) as usize..][..3];
+                p.iter().zip(ink).all(|(a, b)| a.abs_diff(b) <= 3)
+            })
+            .count()
+    };
+    let args = ["render", "hydrostatic", "--particles", "300", "--time", "0.05", "--fps", "20", "--size", "480x270"];
+    for (overlay, name) in [(true, "caption-on"), (false, "caption-off")] {
+        let dir = temp_dir(name);
+        let mut all = args.to_vec();
+        all.extend(["--out", dir.to_str().unwrap()]);
+        if overlay {
+            all.push("--overlay");
+        }
+        let output = tamshy(&all);
+        assert!(output.status.success(), "render failed: {}", stderr(&output));
+        let count = inked(&dir.join("frame_00001.png"));
+        assert_eq!(count > 20, overlay, "{name}: {count} caption pixels");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -249,6 +249,47 @@ fn the_surface_is_deterministic_survives_resizes_and_draws_nothing_without_parti
     assert!(drawn == box_only, "with no particles the surface view must draw the box alone");
 }
 
+/// Whether any pixel of the `region` (x, y, width, height) of a `width`-wide frame is within 3 of
+/// `colour` in every channel.
+fn has_colour(rgba: &[u8], width: u32, region: (u32, u32, u32, u32), colour: [u8; 3]) -> bool {
+    let (x0, y0, w, h) = region;
+    (y0..y0 + h).flat_map(|y| (x0..x0 + w).map(move |x| (x, y))).any(|(x, y)| {
+        let i = 4 * (y * width + x) as usize;
+        (0..3).all(|c| rgba[i + c].abs_diff(colour[c]) <= 3)
+    })
+}
+
+#[test]
+fn a_coloured_frame_has_its_legend_and_a_caption_is_drawn_where_set() {
+    let ctx = gpu();
+    let scene = scene("dam_break", 1000);
+    let world = World::new(ctx, &scene).unwrap();
+    let camera = default_camera(&scene);
+    let (width, height) = (640, 360);
+    let target = OffscreenTarget::new(&ctx.device, width, height);
+    let mut renderer = SceneRenderer::new(&ctx.device, OffscreenTarget::FORMAT, &world);
+    let speed = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Speed);
+    let water = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Water);
+    // The legend's bar, top right, runs from viridis' first sample to its last.
+    let corner = (width - 260, 0, 260, 90);
+    let ends = [viridis(0.0), viridis(1.0)].map(|c| c.map(|v| (v * 255.0).round() as u8));
+    for end in ends {
+        assert!(has_colour(&speed, width, corner, end), "no {end:?} in the speed legend");
+        assert!(!has_colour(&water, width, corner, end), "a legend in the water mode");
+    }
+    // The caption, bottom left: light text on its panel, and nothing there without one.
+    let bottom_left = (0, height - 50, 300, 50);
+    let ink = tamshy::render::overlays::text::INK;
+    assert!(!has_colour(&water, width, bottom_left, ink), "text without a caption");
+    renderer.set_caption(Some("t = 1.000 s  ·  1000 particles".into()));
+    let captioned = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Water);
+    assert!(has_colour(&captioned, width, bottom_left, ink), "no caption text");
+    // The surface view colours nothing, so it shows no legend either.
+    renderer.set_view(&ctx.device, &world, FluidView::Surface);
+    let surface = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Speed);
+    assert!(!has_colour(&surface, width, corner, ends[1]), "a legend over the surface view");
+}
+
 #[test]
 fn rendering_the_same_state_twice_gives_identical_bytes() {
     let ctx = gpu();

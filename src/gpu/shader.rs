@@ -73,6 +73,7 @@ const MODULES: &[(&str, &str)] = &[
     ("render/sprites", include_str!("../../shaders/render/sprites.wgsl")),
     ("render/domain_box", include_str!("../../shaders/render/domain_box.wgsl")),
     ("render/solids", include_str!("../../shaders/render/solids.wgsl")),
+    ("render/picture", include_str!("../../shaders/render/picture.wgsl")),
     ("render/surface/params", include_str!("../../shaders/render/surface/params.wgsl")),
     ("render/surface/splat", include_str!("../../shaders/render/surface/splat.wgsl")),
     ("render/surface/smooth", include_str!("../../shaders/render/surface/smooth.wgsl")),

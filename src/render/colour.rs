@@ -107,6 +107,11 @@ impl ColourRange {
         ((value - self.min) / (self.max - self.min)).clamp(0.0, 1.0)
     }
 
+    /// `value` as the range's ends are written (three significant figures), without the unit.
+    pub fn value_text(&self, value: f32) -> String {
+        significant(value)
+    }
+
     /// e.g. "0 .. 3.71 m/s".
     pub fn describe(&self) -> String {
         let unit = if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) };

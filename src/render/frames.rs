@@ -113,6 +113,7 @@ pub fn render_sequence(
     view: &mut FrameView,
     times: &[f64],
     hook: &mut dyn FrameHook,
+    captions: bool,
     output: &mut dyn FnMut(FrameTime, &[u8]) -> Result<()>,
 ) -> Result<SequenceTiming> {
     let mut timing = SequenceTiming::default();
@@ -135,12 +136,27 @@ pub fn render_sequence(
             bail!("{}\n  {written}", report.stopped());
         }
         let simulated = Instant::now();
+        timing.simulate_seconds += (simulated - started).as_secs_f64();
+        if captions {
+            renderer.set_caption(Some(caption(world, time, timing.simulate_seconds)));
+        }
         let rgba = render_frame(&ctx.device, &ctx.queue, world, renderer, target, &view.camera, view.mode);
         output(frame, &rgba)?;
-        timing.simulate_seconds += (simulated - started).as_secs_f64();
         timing.render_seconds += simulated.elapsed().as_secs_f64();
     }
     Ok(timing)
+}
+
+/// The caption of a frame at simulated `time`, `simulated_seconds` of wall time into the run:
+/// the time, the particle count and how fast the simulation ran against real time.
+fn caption(world: &World, time: f64, simulated_seconds: f64) -> String {
+    let particles = crate::show::count(world.particle_count() as u64, "particle");
+    let speed = if simulated_seconds > 0.0 && time > 0.0 {
+        format!("  ·  {:.3}x real time", time / simulated_seconds)
+    } else {
+        String::new()
+    };
+    format!("t = {time:.3} s  ·  {particles}{speed}")
 }
 
 /// A frame size `WIDTHxHEIGHT` in pixels.
@@ -246,6 +262,8 @@ pub struct RenderOptions {
     pub view: FrameView,
     /// How the fluid is drawn.
     pub fluid: crate::render::FluidView,
+    /// Write the time, particle count and speed into each frame (the caption).
+    pub overlay: bool,
     /// Replace the frames an earlier render left in `out` (otherwise they are refused).
     pub overwrite: bool,
 }
@@ -292,7 +310,9 @@ pub fn render_to_directory(
         Ok(())
     };
     let mut view = options.view;
-    let result = render_sequence(ctx, &mut world, &mut renderer, &target, &mut view, &times, hook, &mut write_frame);
+    let captions = options.overlay;
+    let result =
+        render_sequence(ctx, &mut world, &mut renderer, &target, &mut view, &times, hook, captions, &mut write_frame);
     progress.finish();
     Ok(RenderSummary {
         frames: times.len(),

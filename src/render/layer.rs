@@ -16,7 +16,10 @@ pub struct ViewState<'a> {
     pub camera: &'a OrbitCamera,
     /// Target size in pixels.
     pub viewport: (u32, u32),
+    /// What the particles' colour shows (water where the view does not colour them).
     pub colour: ColourMode,
+    /// The caption's text, if any (src/render/overlays/caption.rs).
+    pub caption: Option<&'a str>,
 }
 
 /// The colour and depth targets a frame is drawn into (the depth `Depth32Float`, of the same size),

@@ -25,6 +25,9 @@ pub enum Output {
     /// Nothing but its storage buffers: no colour writes, no depth (the pass has only the
     /// colour attachment, untouched).
     Storage,
+    /// A colour blended over the frame by its alpha, no depth (the pass has only the colour
+    /// attachment): overlays in front of everything.
+    Overlay,
 }
 
 /// A layer's pipeline and what binding it needs; bind groups are made from it by name, as often
@@ -50,6 +53,7 @@ impl LayerPipeline {
             label: Some(spec.label),
             source: wgpu::ShaderSource::Wgsl(source.into()),
         });
+        let blend = (spec.output == Output::Overlay).then_some(wgpu::BlendState::ALPHA_BLENDING);
         let (depth_stencil, write_mask) = match spec.output {
             Output::Shaded => (
                 Some(wgpu::DepthStencilState {
@@ -62,6 +66,7 @@ impl LayerPipeline {
                 wgpu::ColorWrites::ALL,
             ),
             Output::Storage => (None, wgpu::ColorWrites::empty()),
+            Output::Overlay => (None, wgpu::ColorWrites::ALL),
         };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(spec.label),
@@ -79,7 +84,7 @@ impl LayerPipeline {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState { format, blend: None, write_mask })],
+                targets: &[Some(wgpu::ColorTargetState { format, blend, write_mask })],
             }),
             multiview_mask: None,
             cache: None,

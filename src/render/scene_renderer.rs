@@ -1,14 +1,17 @@
 //! The scene renderer: what the window and the offscreen frames draw through. It owns the frame
 //! uniform, clears the target to the background and the far plane, and has each of its layers
-//! (src/render/layer.rs) update and draw in order: the domain box overlay, the solids, then the
-//! fluid in the chosen view (src/render/views/: sprites or the liquid surface). Other layers
-//! plug in with `add_layer`.
+//! (src/render/layer.rs) update and draw in order: the domain box overlay, the solids, the fluid
+//! in the chosen view (src/render/views/: sprites or the liquid surface), then the colour legend
+//! (when a quantity is shown) and the caption (when one is set). Other layers plug in with
+//! `add_layer`.
 
 use super::camera::OrbitCamera;
 use super::colour::ColourMode;
 use super::frame::FrameUniforms;
 use super::layer::{DrawTarget, Layer, ViewState};
+use super::overlays::caption::Caption;
 use super::overlays::domain_box::DomainBox;
+use super::overlays::legend::Legend;
 use super::overlays::solids::Solids;
 use super::views::FluidView;
 use crate::gpu::binding::BindingError;
@@ -44,10 +47,12 @@ pub struct SceneRenderer {
     format: wgpu::TextureFormat,
     frame_buffer: wgpu::Buffer,
     size: (u32, u32),
-    /// The scene's layers, then the fluid view's at `fluid_layer`, then any added ones.
+    /// The scene's layers, then the fluid view's at `fluid_layer`, the legend and the caption,
+    /// then any added ones.
     layers: Vec<Box<dyn Layer>>,
     fluid_layer: usize,
     view: FluidView,
+    caption: Option<String>,
     /// The World's position buffer, to tell whether a world is the one this renderer reads.
     position: wgpu::Buffer,
 }
@@ -63,21 +68,17 @@ impl SceneRenderer {
     /// As `new`, with the fluid drawn in `view`.
     pub fn with_view(device: &wgpu::Device, format: wgpu::TextureFormat, world: &World, view: FluidView) -> Self {
         let frame_buffer = crate::gpu::compute::uniform_buffer(device, "render frame", &FrameUniforms::initial(format));
+        let mut fluid_layer = 0;
         let built = scene_layers(device, format, &frame_buffer, world).and_then(|mut layers| {
+            fluid_layer = layers.len();
             layers.push(view.layer(device, format, &frame_buffer, world)?);
+            layers.push(Box::new(Legend::new(device, format, &frame_buffer, world.scene())?));
+            layers.push(Box::new(Caption::new(device, format, &frame_buffer)?));
             Ok(layers)
         });
         let layers = built.unwrap_or_else(|e| panic!("the renderer's shaders do not fit its buffers: {e}"));
-        let fluid_layer = layers.len() - 1;
-        Self {
-            format,
-            frame_buffer,
-            size: (0, 0),
-            layers,
-            fluid_layer,
-            view,
-            position: world.position_buffer().clone(),
-        }
+        let position = world.position_buffer().clone();
+        Self { format, frame_buffer, size: (0, 0), layers, fluid_layer, view, caption: None, position }
     }
 
     /// The view the fluid is drawn in.
@@ -118,11 +119,18 @@ impl SceneRenderer {
         }
     }
 
+    /// The caption drawn in the frame's corner from the next `update` on (None: none).
+    pub fn set_caption(&mut self, caption: Option<String>) {
+        self.caption = caption;
+    }
+
     /// Writes the camera, viewport size (pixels) and colour mode for the next `draw`.
     pub fn update(&mut self, queue: &wgpu::Queue, camera: &OrbitCamera, viewport: (u32, u32), mode: ColourMode) {
         let frame = FrameUniforms::new(camera, viewport, self.format);
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
-        let view = ViewState { camera, viewport, colour: mode };
+        // The legend follows what the particles show: nothing where the view does not colour them.
+        let colour = if self.view.is_coloured() { mode } else { ColourMode::Water };
+        let view = ViewState { camera, viewport, colour, caption: self.caption.as_deref() };
         self.layers.iter_mut().for_each(|layer| layer.update(queue, &view));
     }
 
