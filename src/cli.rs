@@ -229,7 +229,7 @@ pub struct RenderArgs {
     /// What the particle colour shows (the sprites view).
     #[arg(long, visible_alias = "colour", value_enum, default_value = "water")]
     pub color: crate::render::ColourMode,
-    /// How the fluid is drawn: shaded spheres, or a smoothed liquid surface.
+    /// How the fluid is drawn: shaded spheres, flat points, or a smoothed liquid surface.
     #[arg(long, value_enum, default_value = "sprites")]
     pub view: crate::render::FluidView,
     /// Write the simulated time, the particle count and the speed against real time into each frame.

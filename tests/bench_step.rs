@@ -86,7 +86,7 @@ fn a_measurement_and_its_report_hang_together() {
     assert!((reference.gpu_speedup - speedup).abs() <= 1e-9 * speedup);
     let render = m.render.as_ref().expect("the renderer was asked for");
     assert_eq!((render.width, render.height, render.frame_ms.len()), (1280, 720, 1));
-    assert_eq!(render.surface_frame_ms.len(), 1);
+    assert_eq!((render.surface_frame_ms.len(), render.points_frame_ms.len()), (1, 1));
     assert!(render.surface_frames_per_second > 0.0);
 
     let skipped = Outcome::Skipped(tamshy::bench::Skipped { requested_particles: 9_000_000, reason: "a, b".into() });
@@ -143,7 +143,7 @@ fn bench_step_prints_the_table_and_writes_json() {
     let stdout = String::from_utf8_lossy(&output.stdout);
     let texts =
         ["ms (median of 5 batches of 5 steps", "particle-steps/s", "neighbour interactions/s", "B per particle"];
-    let render = ["frames/s with sprites", "with the liquid surface, at 1280x720 (medians of 3 frames)"];
+    let render = ["frames/s with sprites", "with points", "with the liquid surface, at 1280x720 (medians of 3 frames)"];
     for text in texts.into_iter().chain(render) {
         assert!(stdout.contains(text), "no `{text}` in:\n{stdout}");
     }
@@ -167,6 +167,7 @@ fn bench_step_prints_the_table_and_writes_json() {
     assert_eq!(json["gpu"]["passes"]["stages"][0]["stage"], "cell_key");
     assert_eq!(json["render"]["frame_ms"].as_array().unwrap().len(), 3);
     assert_eq!(json["render"]["surface_frame_ms"].as_array().unwrap().len(), 3);
+    assert_eq!(json["render"]["points_frame_ms"].as_array().unwrap().len(), 3);
     assert!(json["machine"]["workgroup_size"].is_number());
     let _ = std::fs::remove_file(json_path);
 }

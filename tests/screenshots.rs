@@ -260,6 +260,23 @@ fn has_colour(rgba: &[u8], width: u32, region: (u32, u32, u32, u32), colour: [u8
 }
 
 #[test]
+fn the_points_view_draws_one_coloured_pixel_per_particle() {
+    let scene = scene("dam_break", 1000);
+    let camera = default_camera(&scene);
+    let size = (640, 360);
+    let points = shot_in(FluidView::Points, &scene, 0.0, camera, ColourMode::Speed, size);
+    let sprites = shot_in(FluidView::Sprites, &scene, 0.0, camera, ColourMode::Speed, size);
+    // At rest every particle is viridis' first colour, unshaded: the points show it exactly.
+    let slow = viridis(0.0).map(|v| (v * 255.0).round() as u8);
+    let count = |rgba: &[u8]| rgba.chunks_exact(4).filter(|p| (0..3).all(|c| p[c].abs_diff(slow[c]) <= 1)).count();
+    let (lit, particles) = (count(&points), 1000);
+    // A point may hide another behind it, and the legend's bar holds a few such pixels too.
+    assert!(lit > particles / 3 && lit < 3 * particles, "{lit} pixels of the points' colour");
+    assert!(count(&sprites) < lit, "the shaded sprites show the flat colour less often than the points");
+    assert!(points == shot_in(FluidView::Points, &scene, 0.0, camera, ColourMode::Speed, size), "not deterministic");
+}
+
+#[test]
 fn a_coloured_frame_has_its_legend_and_a_caption_is_drawn_where_set() {
     let ctx = gpu();
     let scene = scene("dam_break", 1000);

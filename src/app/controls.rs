@@ -36,7 +36,7 @@ pub const CONTROLS: &[(&str, &str)] = &[
     ("R", "reset the scene"),
     ("V", "reset the view"),
     ("C", "colour mode: water → speed → density error → pressure"),
-    ("F", "fluid view: sprites → liquid surface"),
+    ("F", "fluid view: sprites → points → liquid surface"),
     ("1-9", "open the n-th scene of assets/scenes (alphabetical)"),
     ("H", "print this help"),
     ("Esc", "quit"),

@@ -1,5 +1,5 @@
 //! Frames per second of the renderer at 1280×720, offscreen (no display needed), for each view
-//! of the fluid (sprites, liquid surface): each frame is the window's work, uniforms, the render
+//! of the fluid (sprites, points, liquid surface): each frame is the window's work, uniforms, the render
 //! and compute passes and waiting for the GPU, without the read-back and PNG encoding that only
 //! `tamshy render` adds.
 //!
@@ -30,6 +30,9 @@ pub struct RenderTiming {
     pub frame_ms: Vec<f64>,
     /// 1000 / the median frame time, sprites view.
     pub frames_per_second: f64,
+    /// The same for the flat points view.
+    pub points_frame_ms: Vec<f64>,
+    pub points_frames_per_second: f64,
     /// The same for the liquid surface view.
     pub surface_frame_ms: Vec<f64>,
     pub surface_frames_per_second: f64,
@@ -43,6 +46,7 @@ pub fn time_frames(ctx: &GpuContext, scene: &Scene, frames: u32) -> Result<Rende
     let ctx = own;
     let world = World::new(&ctx, scene)?;
     let frame_ms = time_view(&ctx, &world, FluidView::Sprites, frames);
+    let points_frame_ms = time_view(&ctx, &world, FluidView::Points, frames);
     let surface_frame_ms = time_view(&ctx, &world, FluidView::Surface, frames);
     let FrameSize { width, height } = RENDER_SIZE;
     Ok(RenderTiming {
@@ -50,6 +54,8 @@ pub fn time_frames(ctx: &GpuContext, scene: &Scene, frames: u32) -> Result<Rende
         height,
         frames_per_second: 1e3 / median(&frame_ms),
         frame_ms,
+        points_frames_per_second: 1e3 / median(&points_frame_ms),
+        points_frame_ms,
         surface_frames_per_second: 1e3 / median(&surface_frame_ms),
         surface_frame_ms,
     })

@@ -94,8 +94,9 @@ pub fn measurement_text(m: &Measurement) -> String {
     if let Some(render) = &m.render {
         let _ = writeln!(
             out,
-            "  renderer: {:.2} frames/s with sprites, {:.2} with the liquid surface, at {}x{} (medians of {} frames)",
+            "  renderer: {:.2} frames/s with sprites, {:.2} with points, {:.2} with the liquid surface, at {}x{} (medians of {} frames)",
             render.frames_per_second,
+            render.points_frames_per_second,
             render.surface_frames_per_second,
             render.width,
             render.height,
@@ -145,7 +146,7 @@ fn step_table(report: &SuiteReport) -> String {
     let mut out = String::from(
         "| N asked | particles | neighbours / particle | GPU ms / step | particle-steps / s | neighbour \
          interactions / s | CPU ref ms / step | CPU particle-steps / s | GPU / CPU | B / particle | render fps \
-         1280×720 (sprites / surface) |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+         1280×720 (sprites / points / surface) |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for outcome in &report.outcomes {
         match outcome {
@@ -166,7 +167,10 @@ fn step_table(report: &SuiteReport) -> String {
                     m.memory.bytes_per_particle,
                     m.render.as_ref().map_or_else(
                         || "—".to_string(),
-                        |r| format!("{:.2} / {:.2}", r.frames_per_second, r.surface_frames_per_second)
+                        |r| {
+                            let (sprites, points) = (r.frames_per_second, r.points_frames_per_second);
+                            format!("{sprites:.2} / {points:.2} / {:.2}", r.surface_frames_per_second)
+                        }
                     ),
                 );
             }
@@ -258,7 +262,7 @@ pub fn csv_field(text: &str) -> String {
 
 pub const STEP_CSV_HEADER: &str = "requested_particles,status,particles,neighbours_per_particle,gpu_ms_per_step,\
 particle_steps_per_second,neighbour_interactions_per_second,reference_ms_per_step,reference_particle_steps_per_second,\
-gpu_speedup,bytes_per_particle,render_fps,surface_render_fps,reason";
+gpu_speedup,bytes_per_particle,render_fps,points_render_fps,surface_render_fps,reason";
 
 /// One row per requested count (`STEP_CSV_HEADER`); a skipped count has only its reason.
 pub fn step_csv(report: &SuiteReport) -> String {
@@ -270,7 +274,7 @@ pub fn step_csv(report: &SuiteReport) -> String {
                 let reference = m.reference.as_ref();
                 let _ = writeln!(
                     out,
-                    "{},measured,{},{},{},{},{},{},{},{},{},{},{},",
+                    "{},measured,{},{},{},{},{},{},{},{},{},{},{},{},",
                     m.requested_particles,
                     m.particles,
                     m.neighbours_per_particle,
@@ -282,11 +286,12 @@ pub fn step_csv(report: &SuiteReport) -> String {
                     value(reference.map(|r| r.gpu_speedup)),
                     m.memory.bytes_per_particle,
                     value(m.render.as_ref().map(|r| r.frames_per_second)),
+                    value(m.render.as_ref().map(|r| r.points_frames_per_second)),
                     value(m.render.as_ref().map(|r| r.surface_frames_per_second)),
                 );
             }
             Outcome::Skipped(s) => {
-                let _ = writeln!(out, "{},skipped,,,,,,,,,,,,{}", s.requested_particles, csv_field(&s.reason));
+                let _ = writeln!(out, "{},skipped,,,,,,,,,,,,,{}", s.requested_particles, csv_field(&s.reason));
             }
         }
     }

@@ -71,6 +71,8 @@ const MODULES: &[(&str, &str)] = &[
     ("render/frame", include_str!("../../shaders/render/frame.wgsl")),
     ("render/impostor", include_str!("../../shaders/render/impostor.wgsl")),
     ("render/sprites", include_str!("../../shaders/render/sprites.wgsl")),
+    ("render/sprite_spheres", include_str!("../../shaders/render/sprite_spheres.wgsl")),
+    ("render/sprite_points", include_str!("../../shaders/render/sprite_points.wgsl")),
     ("render/domain_box", include_str!("../../shaders/render/domain_box.wgsl")),
     ("render/solids", include_str!("../../shaders/render/solids.wgsl")),
     ("render/picture", include_str!("../../shaders/render/picture.wgsl")),

@@ -1,6 +1,6 @@
 //! Views of the fluid, each a `Layer` (src/render/layer.rs) with its own WGSL under
-//! shaders/render/: the sphere sprites (sprites.rs) and the screen-space liquid surface
-//! (surface/). `FluidView` names them for the window's key and `tamshy render --view`; only the
+//! shaders/render/: the particles as shaded spheres or flat points (sprites.rs) and the
+//! screen-space liquid surface (surface/). `FluidView` names them for the window's key and `tamshy render --view`; only the
 //! chosen one is built.
 
 pub mod sprites;
@@ -8,22 +8,26 @@ pub mod surface;
 
 use crate::gpu::binding::BindingError;
 use crate::sim::World;
+use sprites::Shape;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum FluidView {
     /// Shaded spheres, coloured by the colour mode.
     #[default]
     Sprites,
+    /// One flat point per particle, coloured by the colour mode: for large counts.
+    Points,
     /// A smoothed liquid surface: reflection, absorption and refraction (the colour mode does not apply).
     Surface,
 }
 
 impl FluidView {
-    pub const ALL: [FluidView; 2] = [FluidView::Sprites, FluidView::Surface];
+    pub const ALL: [FluidView; 3] = [FluidView::Sprites, FluidView::Points, FluidView::Surface];
 
     pub fn name(self) -> &'static str {
         match self {
             FluidView::Sprites => "sprites",
+            FluidView::Points => "points",
             FluidView::Surface => "surface",
         }
     }
@@ -36,7 +40,7 @@ impl FluidView {
 
     /// Whether the colour mode changes what this view shows.
     pub fn is_coloured(self) -> bool {
-        self == FluidView::Sprites
+        self != FluidView::Surface
     }
 
     /// This view's layer of `world`'s fluid, for targets of `format`.
@@ -48,7 +52,8 @@ impl FluidView {
         world: &World,
     ) -> Result<Box<dyn crate::render::Layer>, BindingError> {
         Ok(match self {
-            FluidView::Sprites => Box::new(sprites::Sprites::new(device, format, frame, world)?),
+            FluidView::Sprites => Box::new(sprites::Sprites::new(device, format, frame, world, Shape::Spheres)?),
+            FluidView::Points => Box::new(sprites::Sprites::new(device, format, frame, world, Shape::Points)?),
             FluidView::Surface => Box::new(surface::Surface::new(device, format, frame, world)?),
         })
     }

@@ -1,7 +1,8 @@
-//! The sphere-sprite view: one camera-facing quad per particle, read straight from the World's
-//! buffers (`position`, `velocity`, `density`, `pressure`, bound by name), ray-cast against the
-//! true sphere in the fragment stage (shaders/render/sprites.wgsl), coloured by the colour mode
-//! over its fixed range for the scene.
+//! The particle views: every particle read straight from the World's buffers (`position`,
+//! `velocity`, `density`, `pressure`, bound by name) and coloured by the colour mode over its
+//! fixed range for the scene (shaders/render/sprites.wgsl), in one of two shapes: a camera-facing
+//! quad ray-cast against the true sphere (sprite_spheres.wgsl), or one flat point per particle
+//! for counts where spheres would be smaller than a pixel (sprite_points.wgsl).
 
 use crate::gpu::binding::BindingError;
 use crate::gpu::shader::Flags;
@@ -16,8 +17,21 @@ use crate::sim::World;
 /// surface while single particles of a splash still read as drops.
 pub const SPRITE_RADIUS_PER_SPACING: f64 = 0.6;
 
-/// Vertices per sprite (a triangle strip).
+/// Vertices per sphere sprite (a triangle strip).
 const SPRITE_VERTICES: u32 = 4;
+
+const SPHERE_MODULES: &[&str] =
+    &["render/colour_maps", "render/frame", "render/impostor", "render/sprites", "render/sprite_spheres"];
+const POINT_MODULES: &[&str] = &["render/colour_maps", "render/frame", "render/sprites", "render/sprite_points"];
+
+/// How each particle is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// A shaded sphere of `SPRITE_RADIUS_PER_SPACING` spacings.
+    Spheres,
+    /// One unshaded pixel.
+    Points,
+}
 
 /// Host mirror of `SpriteParams` in shaders/render/sprites.wgsl.
 #[repr(C)]
@@ -38,16 +52,18 @@ pub struct Sprites {
     group: wgpu::BindGroup,
     particle_count: u32,
     ranges: [ColourRange; 4],
+    shape: Shape,
 }
 
 impl Sprites {
-    /// Sprites of `world`'s particles for targets of `format`, reading the scene renderer's
+    /// `world`'s particles as `shape` for targets of `format`, reading the scene renderer's
     /// `frame` uniform. Rebuild them when the World is rebuilt.
     pub fn new(
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
         frame: &wgpu::Buffer,
         world: &World,
+        shape: Shape,
     ) -> Result<Self, BindingError> {
         let scene = world.scene();
         let params = SpriteParams {
@@ -60,9 +76,15 @@ impl Sprites {
         };
         let own = crate::gpu::compute::uniform_buffer(device, "sprite params", &params);
         let spec = PipelineSpec {
-            label: "particle sprites",
-            modules: &["render/colour_maps", "render/frame", "render/impostor", "render/sprites"],
-            topology: wgpu::PrimitiveTopology::TriangleStrip,
+            label: shape.label(),
+            modules: match shape {
+                Shape::Spheres => SPHERE_MODULES,
+                Shape::Points => POINT_MODULES,
+            },
+            topology: match shape {
+                Shape::Spheres => wgpu::PrimitiveTopology::TriangleStrip,
+                Shape::Points => wgpu::PrimitiveTopology::PointList,
+            },
             flags: Flags::new(),
             output: Output::Shaded,
         };
@@ -78,6 +100,7 @@ impl Sprites {
             group,
             particle_count: world.particle_count(),
             ranges: ColourMode::ALL.map(|mode| mode.range(scene)),
+            shape,
         })
     }
 
@@ -92,9 +115,18 @@ impl Sprites {
     }
 }
 
+impl Shape {
+    fn label(self) -> &'static str {
+        match self {
+            Shape::Spheres => "particle sprites",
+            Shape::Points => "particle points",
+        }
+    }
+}
+
 impl Layer for Sprites {
     fn label(&self) -> &str {
-        "particle sprites"
+        self.shape.label()
     }
 
     fn update(&mut self, queue: &wgpu::Queue, view: &ViewState<'_>) {
@@ -115,7 +147,10 @@ impl Layer for Sprites {
         let mut pass = target.begin(encoder, self.label());
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.group, &[]);
-        pass.draw(0..SPRITE_VERTICES, 0..self.particle_count);
+        match self.shape {
+            Shape::Spheres => pass.draw(0..SPRITE_VERTICES, 0..self.particle_count),
+            Shape::Points => pass.draw(0..self.particle_count, 0..1),
+        }
     }
 }
 
@@ -127,10 +162,11 @@ mod tests {
     #[test]
     fn the_parameters_match_the_wgsl() {
         let layout = host_layout!(SpriteParams { sprite_radius, colour_mode, range_min, range_max, rest_density });
+        assert_layout(SPHERE_MODULES, "SpriteParams", layout);
         assert_layout(
-            &["render/colour_maps", "render/frame", "render/impostor", "render/sprites"],
+            POINT_MODULES,
             "SpriteParams",
-            layout,
+            host_layout!(SpriteParams { sprite_radius, colour_mode, range_min, range_max, rest_density }),
         );
     }
 }
