@@ -196,7 +196,7 @@ pub struct RunArgs {
     /// (the simulated time to end at; default the scene's end_time). Give the scene and --particles it was written with.
     #[arg(long, value_name = "FILE.vtu", conflicts_with = "steps")]
     pub resume: Option<PathBuf>,
-    /// Export every K-th frame (K >= 1; with --export), starting with frame 0.
+    /// Export every K-th frame (K >= 1; with --export), starting with frame 0, and the last one.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..), requires = "export")]
     pub every: u32,
     /// Write one CSV row per frame of the probes' pressures and the solids' forces and torques to this file.

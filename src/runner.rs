@@ -225,7 +225,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
     println!("{TABLE_HEADER}{solve_header}");
     let started = Instant::now();
     out.row(first_frame as u64, &rows[0], false)?;
-    export_frame(&mut exporter, &world, first_frame)?;
+    export_frame(&mut exporter, &world, first_frame, false)?;
     if let Some(file) = &mut measurements {
         file.write(&world, rows[0].time)?;
     }
@@ -269,7 +269,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
                 rows.last().map_or(0.0, |r| r.max_speed)
             );
         }
-        export_frame(&mut exporter, &world, frame as u32)?;
+        export_frame(&mut exporter, &world, frame as u32, frame == rows_expected)?;
         if let Some(file) = &mut measurements {
             file.write(&world, stats.time)?;
         }
@@ -336,9 +336,11 @@ fn check_resume_target(path: &Path, out: &Path) -> Result<()> {
     Ok(())
 }
 
-fn export_frame(exporter: &mut Option<Exporter>, world: &World, frame: u32) -> Result<()> {
+/// Exports `frame` if it is due, and the `last` frame of the run in any case (the state a run
+/// ends in is the one to look at, or to resume from).
+fn export_frame(exporter: &mut Option<Exporter>, world: &World, frame: u32, last: bool) -> Result<()> {
     match exporter {
-        Some(exporter) if exporter.is_due(frame) => {
+        Some(exporter) if last || exporter.is_due(frame) => {
             exporter.write_world(world, frame)?;
             Ok(())
         }

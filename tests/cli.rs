@@ -39,7 +39,7 @@ fn run_writes_statistics_and_exports() {
     assert_eq!(rows.len(), 4, "initial row + one per 10 steps");
     assert!(rows.last().unwrap().split(',').nth(3) == Some("30"), "30 steps recorded: {}", rows.last().unwrap());
     let frames: Vec<_> = std::fs::read_dir(&exports).unwrap().map(|e| e.unwrap().path()).collect();
-    assert_eq!(frames.len(), 2, "frames 0 and 2 exported: {frames:?}");
+    assert_eq!(frames.len(), 3, "frames 0 and 2, and the last (3), exported: {frames:?}");
     let text = std::fs::read_to_string(exports.join("frame_000002.csv")).unwrap();
     let particles = text.lines().skip(1).count();
     assert!((700..900).contains(&particles), "{particles} rows");

@@ -159,7 +159,7 @@ fn csv_rows_read_back_to_the_same_values() {
 }
 
 #[test]
-fn tamshy_run_exports_every_kth_frame_and_a_collection_paraview_opens() {
+fn tamshy_run_exports_every_kth_frame_the_last_and_a_collection_paraview_opens() {
     let dir = common::temp_dir("run-vtk");
     let out = dir.join("vtk");
     let run = ["run", "hydrostatic", "--particles", "800", "--steps", "30", "--export", "vtk", "--every", "2"];
@@ -170,7 +170,8 @@ fn tamshy_run_exports_every_kth_frame_and_a_collection_paraview_opens() {
     let mut names: Vec<String> =
         std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     names.sort();
-    assert_eq!(names, ["frame_000000.vtu", "frame_000002.vtu", "particles.pvd"]);
+    // Frames 0 and 2 by --every, and the last, 3: the state the run ends in.
+    assert_eq!(names, ["frame_000000.vtu", "frame_000002.vtu", "frame_000003.vtu", "particles.pvd"]);
 
     let text = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
     let pvd = roxmltree::Document::parse(&text).unwrap();
@@ -180,8 +181,9 @@ fn tamshy_run_exports_every_kth_frame_and_a_collection_paraview_opens() {
         .filter(|n| n.has_tag_name("DataSet"))
         .map(|n| (n.attribute("timestep").unwrap().parse().unwrap(), n.attribute("file").unwrap()))
         .collect();
-    assert_eq!(sets.iter().map(|s| s.1).collect::<Vec<_>>(), ["frame_000000.vtu", "frame_000002.vtu"]);
-    assert!(sets[0].0 == 0.0 && sets[1].0 > 0.0, "{sets:?}");
+    let files: Vec<&str> = sets.iter().map(|s| s.1).collect();
+    assert_eq!(files, ["frame_000000.vtu", "frame_000002.vtu", "frame_000003.vtu"]);
+    assert!(sets[0].0 == 0.0 && sets[1].0 > 0.0 && sets[2].0 > sets[1].0, "{sets:?}");
     for (time, file) in &sets {
         let vtu = std::fs::read_to_string(out.join(file)).unwrap();
         let vtu = roxmltree::Document::parse(&vtu).unwrap();
@@ -193,7 +195,7 @@ fn tamshy_run_exports_every_kth_frame_and_a_collection_paraview_opens() {
     // A second export into the same directory is refused, naming the files; --overwrite
     // replaces them, the collection included, and leaves other files alone.
     std::fs::write(out.join("notes.txt"), b"mine").unwrap();
-    assert_clean_failure(&tamshy(&args), &["--out", "already holds 3 files", "--overwrite"]);
+    assert_clean_failure(&tamshy(&args), &["--out", "already holds 4 files", "--overwrite"]);
     let mut ply = run.to_vec();
     ply[7] = "ply";
     ply.extend(["--out", out.to_str().unwrap(), "--overwrite"]);
@@ -202,7 +204,7 @@ fn tamshy_run_exports_every_kth_frame_and_a_collection_paraview_opens() {
     let mut names: Vec<String> =
         std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     names.sort();
-    assert_eq!(names, ["frame_000000.ply", "frame_000002.ply", "notes.txt"]);
+    assert_eq!(names, ["frame_000000.ply", "frame_000002.ply", "frame_000003.ply", "notes.txt"]);
 }
 
 #[test]
