@@ -5,6 +5,10 @@
 //   kernel_w(q)          W(r)
 //   kernel_dw(q)         dW/dr of the gradient kernel (<= 0)
 //   kernel_laplacian(q)  the viscosity weight standing in for the Laplacian of W (>= 0)
+// and, for every kernel, the pair helpers of the neighbour passes:
+//   is_coincident(r2)           a pair nearer than 1e-6 h, whose direction is unusable (its
+//                               gradient terms are left out)
+//   kernel_gradient(x, r, q)    grad W_ij = W'(r) / r x_ij, for |x_ij| = r = q h
 
 #if KERNEL_MULLER
 fn kernel_w(q: f32) -> f32 {
@@ -62,3 +66,11 @@ fn kernel_laplacian(q: f32) -> f32 {
 }
 #endif
 #endif
+
+fn is_coincident(r2: f32) -> bool {
+    return r2 < 1e-12 * params.h * params.h;
+}
+
+fn kernel_gradient(x_ij: vec3<f32>, r: f32, q: f32) -> vec3<f32> {
+    return (kernel_dw(q) / r) * x_ij;
+}

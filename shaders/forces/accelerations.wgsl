@@ -54,8 +54,7 @@ var<workgroup> workgroup_max_acceleration: atomic<u32>;
 // The constant factors (m, m/2) are applied once per particle in particle_acceleration, and the
 // divisions are folded so a pair costs one reciprocal square root and at most two divisions.
 fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
-    let h = params.h;
-    if (r2 < 1e-12 * h * h) {
+    if (is_coincident(r2)) {
         return;
     }
     let inv_r = inverseSqrt(r2);

@@ -27,7 +27,7 @@ var<workgroup> loads: array<array<vec3<f32>, 3>, WORKGROUP_SIZE>;
 
 // The forces pass's pairs: those closer than 1e-6 h (i itself) are left out.
 fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
-    if (r2 >= 1e-12 * params.h * params.h) {
+    if (!is_coincident(r2)) {
         shepard_add(kernel_w(sqrt(r2) * params.inv_h), density[j], pressure[j]);
     }
 }

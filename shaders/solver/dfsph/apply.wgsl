@@ -24,14 +24,13 @@ var<private> shepard_sum: f32;
 var<private> shepard_weight: f32;
 
 fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
-    let h = params.h;
-    if (r2 < 1e-12 * h * h) {
+    if (is_coincident(r2)) {
         return;
     }
     let r = sqrt(r2);
     let q = r * params.inv_h;
     let kappa_j = dfsph_kappa[j];
-    pair_sum += (kappa_i + kappa_j) * ((kernel_dw(q) / r) * x_ij);
+    pair_sum += (kappa_i + kappa_j) * kernel_gradient(x_ij, r, q);
     let weight = kernel_w(q) / density[j];
     shepard_sum += weight * kappa_j;
     shepard_weight += weight;

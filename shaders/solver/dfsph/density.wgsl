@@ -19,14 +19,13 @@ var<private> gradient_squares: f32;
 var<workgroup> workgroup_max_density_error: atomic<u32>;
 
 fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
-    let h = params.h;
     let r = sqrt(r2);
     let q = r * params.inv_h;
     kernel_sum += kernel_w(q);
-    if (r2 < 1e-12 * h * h) {
+    if (is_coincident(r2)) {
         return;
     }
-    let grad_w = (kernel_dw(q) / r) * x_ij;
+    let grad_w = kernel_gradient(x_ij, r, q);
     gradient_sum += grad_w;
     gradient_squares += dot(grad_w, grad_w);
 }

@@ -36,10 +36,10 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2_start: f32) {
     let r = sqrt(r2);
     let q = r * params.inv_h;
     kernel_sum += kernel_w(q);
-    if (r2 < 1e-12 * h * h) {
+    if (is_coincident(r2)) {
         return;
     }
-    let grad_w = (kernel_dw(q) / r) * y_ij;
+    let grad_w = kernel_gradient(y_ij, r, q);
     gradient_sum += grad_w;
     gradient_squares += dot(grad_w, grad_w);
 }

@@ -26,7 +26,7 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2_start: f32) {
     let h = params.h;
     let y_ij = separation(y_i, pbf_position[j].xyz);
     let r2 = dot(y_ij, y_ij);
-    if (r2 >= h * h || r2 < 1e-12 * h * h) {
+    if (r2 >= h * h || is_coincident(r2)) {
         return;
     }
     let r = sqrt(r2);
@@ -37,7 +37,7 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2_start: f32) {
     let ratio2 = ratio * ratio;
     s = solver.tensile_scale * ratio2 * ratio2;
 #endif
-    pair_sum += (lambda_i + pbf_lambda[j] + s) * ((kernel_dw(q) / r) * y_ij);
+    pair_sum += (lambda_i + pbf_lambda[j] + s) * kernel_gradient(y_ij, r, q);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)

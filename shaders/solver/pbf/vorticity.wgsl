@@ -12,12 +12,11 @@ var<private> v_i: vec3<f32>;
 var<private> curl_sum: vec3<f32>;
 
 fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
-    let h = params.h;
-    if (r2 < 1e-12 * h * h) {
+    if (is_coincident(r2)) {
         return;
     }
     let r = sqrt(r2);
-    let grad_w = (kernel_dw(r * params.inv_h) / r) * x_ij;
+    let grad_w = kernel_gradient(x_ij, r, r * params.inv_h);
     curl_sum += cross(v_i - sorted_velocity[j].xyz, grad_w);
 }
 
