@@ -27,20 +27,29 @@ fn font() -> &'static FontRef<'static> {
     FONT.get_or_init(|| FontRef::try_from_slice(dejavu::sans::regular()).expect("the embedded DejaVu Sans parses"))
 }
 
-/// Width and line height in pixels of `text` at `size` pixels.
-pub fn measure(text: &str, size: f32) -> (u32, u32) {
+/// Each glyph of `text` at `size` pixels with its pen position on a line starting at `start`,
+/// kerned, and where the line ends.
+fn layout(text: &str, size: f32, start: f32) -> (Vec<(ab_glyph::GlyphId, f32)>, f32) {
     let scaled = font().as_scaled(PxScale::from(size));
-    let mut width = 0.0f32;
+    let mut caret = start;
     let mut previous = None;
+    let mut glyphs = Vec::with_capacity(text.len());
     for c in text.chars() {
         let id = scaled.glyph_id(c);
         if let Some(before) = previous {
-            width += scaled.kern(before, id);
+            caret += scaled.kern(before, id);
         }
-        width += scaled.h_advance(id);
+        glyphs.push((id, caret));
+        caret += scaled.h_advance(id);
         previous = Some(id);
     }
-    (width.ceil() as u32, scaled.height().ceil() as u32)
+    (glyphs, caret)
+}
+
+/// Width and line height in pixels of `text` at `size` pixels.
+pub fn measure(text: &str, size: f32) -> (u32, u32) {
+    let (_, width) = layout(text, size, 0.0);
+    (width.ceil() as u32, font().as_scaled(PxScale::from(size)).height().ceil() as u32)
 }
 
 impl Picture {
@@ -60,27 +69,17 @@ impl Picture {
     /// Draws `text` at `size` pixels with its top-left corner at (x, y), blending `ink` over the
     /// picture by each glyph's coverage.
     pub fn draw_text(&mut self, x: f32, y: f32, text: &str, size: f32, ink: [u8; 3]) {
-        let scaled = font().as_scaled(PxScale::from(size));
-        let baseline = y + scaled.ascent();
-        let mut caret = x;
-        let mut previous = None;
-        for c in text.chars() {
-            let id = scaled.glyph_id(c);
-            if let Some(before) = previous {
-                caret += scaled.kern(before, id);
-            }
+        let baseline = y + font().as_scaled(PxScale::from(size)).ascent();
+        for (id, caret) in layout(text, size, x).0 {
             let glyph = id.with_scale_and_position(PxScale::from(size), ab_glyph::point(caret, baseline));
-            if let Some(outline) = font().outline_glyph(glyph) {
-                let bounds = outline.px_bounds();
-                outline.draw(|gx, gy, coverage| {
-                    let (px, py) = (bounds.min.x as i64 + gx as i64, bounds.min.y as i64 + gy as i64);
-                    if let Some(pixel) = self.pixel_mut(px, py) {
-                        *pixel = blend(*pixel, ink, coverage);
-                    }
-                });
-            }
-            caret += scaled.h_advance(id);
-            previous = Some(id);
+            let Some(outline) = font().outline_glyph(glyph) else { continue };
+            let bounds = outline.px_bounds();
+            outline.draw(|gx, gy, coverage| {
+                let (px, py) = (bounds.min.x as i64 + gx as i64, bounds.min.y as i64 + gy as i64);
+                if let Some(pixel) = self.pixel_mut(px, py) {
+                    *pixel = blend(*pixel, ink, coverage);
+                }
+            });
         }
     }
 
