@@ -482,7 +482,6 @@ fn run(gpu: &GpuArgs, args: &RunArgs) -> Result<()> {
             every: args.every,
             overwrite: args.overwrite,
             with_state: args.with_state,
-            row_interval: if args.steps.is_some() { 0.0 } else { scene.time.frame_interval },
         }),
         resume: args.resume.clone(),
         verbose: args.verbose,

@@ -171,8 +171,15 @@ fn solve_columns(stats: &FrameStats) -> String {
 
 /// Checks the run's outputs and opens them, before any simulation work: the statistics file is
 /// created (with its header) and the export directory made ready.
-fn open_outputs(options: &RunOptions) -> Result<(Option<std::io::BufWriter<std::fs::File>>, Option<Exporter>)> {
-    let exporter = options.export.as_ref().map(Exporter::create).transpose()?;
+fn open_outputs(
+    options: &RunOptions,
+    scene: &Scene,
+) -> Result<(Option<std::io::BufWriter<std::fs::File>>, Option<Exporter>)> {
+    let row_interval = match options.duration {
+        Duration::Time(_) => scene.time.frame_interval,
+        Duration::Steps(_) => 0.0,
+    };
+    let exporter = options.export.as_ref().map(|export| Exporter::create(export, row_interval)).transpose()?;
     let Some(path) = &options.stats else { return Ok((None, exporter)) };
     check_file(path, "--stats")?;
     let file = std::fs::File::create(path).with_context(|| format!("--stats {}: cannot create it", path.display()))?;
@@ -191,7 +198,7 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
             check_resume_target(path, &export.dir)?;
         }
     }
-    let (csv, mut exporter) = open_outputs(options)?;
+    let (csv, mut exporter) = open_outputs(options, scene)?;
     let mut measurements = options.probes.as_deref().map(|path| MeasurementsFile::create(path, scene)).transpose()?;
     let mut world = World::new(ctx, scene)?;
     let first_frame = match (&resumed, &options.resume) {

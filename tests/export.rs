@@ -32,8 +32,8 @@ fn stepped(origin: [f64; 3]) -> (Scene, ExportFrame) {
 
 fn export(frame: &ExportFrame, format: ExportFormat, name: &str) -> std::path::PathBuf {
     let dir = common::temp_dir(name);
-    let options = ExportOptions { format, dir, every: 1, overwrite: false, with_state: false, row_interval: 0.0 };
-    let mut exporter = Exporter::create(&options).unwrap();
+    let options = ExportOptions { format, dir, every: 1, overwrite: false, with_state: false };
+    let mut exporter = Exporter::create(&options, 0.0).unwrap();
     exporter.write(frame).unwrap()
 }
 

@@ -128,27 +128,29 @@ pub struct ExportOptions {
     pub overwrite: bool,
     /// Also write the World's whole state into every frame, for `--resume` (VTK only).
     pub with_state: bool,
-    /// Simulated seconds per frame (row), or 0 where the rows are counted in steps: a resumed
-    /// run must go on with the same rows.
-    pub row_interval: f64,
 }
 
 /// The export of one run: its options and (for VTK) the frames written so far.
 pub struct Exporter {
     options: ExportOptions,
+    /// Simulated seconds per frame (row), or 0 where the rows are counted in steps: what a state
+    /// records so that a resumed run goes on with the same rows.
+    row_interval: f64,
     /// (time, file name) of every frame written, for VTK's collection.
     written: Vec<(f64, String)>,
 }
 
 impl Exporter {
     /// Makes the directory ready (created if missing; an earlier export's files refused, or
-    /// removed with `overwrite`) before any simulation work.
-    pub fn create(options: &ExportOptions) -> Result<Self> {
+    /// removed with `overwrite`) before any simulation work, for a run of `row_interval`
+    /// simulated seconds per frame (0: frames counted in steps).
+    pub fn create(options: &ExportOptions, row_interval: f64) -> Result<Self> {
         if options.with_state && options.format != ExportFormat::Vtk {
             bail!("--with-state: only VTK frames carry the state (use --export vtk)");
         }
         prepare_directory(&options.dir, "--out", Some(EXPORT_FILES), options.overwrite)?;
-        Ok(Self { options: ExportOptions { every: options.every.max(1), ..options.clone() }, written: Vec::new() })
+        let options = ExportOptions { every: options.every.max(1), ..options.clone() };
+        Ok(Self { options, row_interval, written: Vec::new() })
     }
 
     pub fn dir(&self) -> &Path {
@@ -164,7 +166,7 @@ impl Exporter {
     pub fn write_world(&mut self, world: &World, frame: u32) -> Result<PathBuf> {
         let mut exported = ExportFrame::new(world.scene(), frame, &world.read_particles());
         if self.options.with_state {
-            exported.checkpoint = Some((world.checkpoint(), self.options.row_interval));
+            exported.checkpoint = Some((world.checkpoint(), self.row_interval));
         }
         self.write(&exported)
     }
