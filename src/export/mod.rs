@@ -19,7 +19,7 @@ use crate::output::{prepare_directory, NumberedFiles};
 use crate::scene::Scene;
 use crate::sim::{Checkpoint, ParticleSnapshot, World};
 use anyhow::{bail, Context, Result};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The files of an export: the numbered frames and VTK's time collection.
 pub const EXPORT_FILES: NumberedFiles = NumberedFiles {
@@ -151,10 +151,6 @@ impl Exporter {
         prepare_directory(&options.dir, "--out", Some(EXPORT_FILES), options.overwrite)?;
         let options = ExportOptions { every: options.every.max(1), ..options.clone() };
         Ok(Self { options, row_interval, written: Vec::new() })
-    }
-
-    pub fn dir(&self) -> &Path {
-        &self.options.dir
     }
 
     /// Whether frame `frame` is one the run exports (frame 0 and every `every`-th after it).

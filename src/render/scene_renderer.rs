@@ -81,11 +81,6 @@ impl SceneRenderer {
         Self { format, frame_buffer, size: (0, 0), layers, fluid_layer, view, caption: None, position }
     }
 
-    /// The view the fluid is drawn in.
-    pub fn view(&self) -> FluidView {
-        self.view
-    }
-
     /// Draws the fluid of `world` (the World this renderer was built for) in `view` from now on,
     /// building that view's layer (sized at the next `resize`).
     pub fn set_view(&mut self, device: &wgpu::Device, world: &World, view: FluidView) {
