@@ -223,10 +223,14 @@ pub struct RenderArgs {
     /// Frame size in pixels, WIDTHxHEIGHT.
     #[arg(long, default_value = "640x360")]
     pub size: crate::render::FrameSize,
-    /// Directory for frame_00000.png, frame_00001.png, ... (created if missing).
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
-    /// What the particle colour shows (the sprites view).
+    /// Directory for frame_00000.png, frame_00001.png, ... (created if missing; default `out`
+    /// unless --video is given).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Also (or, without --out, only) encode the frames into this video with ffmpeg, e.g. dam.mp4.
+    #[arg(long)]
+    pub video: Option<PathBuf>,
+    /// What the particle colour shows (the sprites and points views).
     #[arg(long, visible_alias = "colour", value_enum, default_value = "water")]
     pub color: crate::render::ColourMode,
     /// How the fluid is drawn: shaded spheres, flat points, or a smoothed liquid surface.
@@ -447,6 +451,10 @@ fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
         crate::output::check_file(path, "--screenshot")?;
     }
     let script = args.stir.as_deref().map(StirScript::load).transpose()?;
+    if let (Some(script), Some(path)) = (&script, &args.stir) {
+        let is_key = |name: &str| app::controls::action_for_name(name).is_some();
+        script.check_presses(&path.display().to_string(), is_key, app::controls::KEY_NAMES)?;
+    }
     let options = ViewOptions {
         adapter: gpu.choice(),
         size: (args.size.width, args.size.height),
@@ -497,12 +505,25 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
     // Refuse bad numbers before the (slow) device and World creation.
     crate::render::frame_times(end_time, args.fps)?;
     let script = args.stir.as_deref().map(StirScript::load).transpose()?;
+    if let (Some(script), Some(path)) = (&script, &args.stir) {
+        if !script.presses.is_empty() {
+            bail!(
+                "{}: press: key presses act in the window only (tamshy view --stir); for tamshy render \
+                 choose the colour and the view with --color and --view",
+                path.display()
+            );
+        }
+    }
     let ctx = GpuContext::headless(&gpu.choice())?;
     // The camera works in the simulation's coordinates, relative to the domain's lower corner.
     let target = args.target.map(|p| (p.0 - scene.origin).as_vec3());
     let view = FrameView { camera: camera_for(&scene, args.camera, target), mode: args.color };
+    // PNG frames where asked, and by default unless a video is.
+    let out = args.out.clone().or_else(|| args.video.is_none().then(|| PathBuf::from("out")));
+    let written: Vec<String> = out.iter().chain(&args.video).map(|path| path.display().to_string()).collect();
     let options = RenderOptions {
-        out: args.out.clone(),
+        out,
+        video: args.video.clone(),
         size: args.size,
         end_time,
         fps: args.fps,
@@ -521,7 +542,7 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
     };
     println!(
         "rendered {} of {} ({}, {}, t = 0 to {} s, {}) to {} on {} in {:.2} s \
-         (simulation {:.2} s, drawing + PNG {:.1} ms/frame)",
+         (simulation {:.2} s, drawing + writing {:.1} ms/frame)",
         crate::show::count(summary.frames as u64, "frame"),
         scene.name,
         crate::show::count(summary.particles as u64, "particle"),
@@ -532,7 +553,7 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
         },
         crate::show::rounded(summary.last_time, 6),
         args.size,
-        args.out.display(),
+        written.join(" and "),
         ctx.describe(),
         summary.wall_seconds,
         summary.timing.simulate_seconds,

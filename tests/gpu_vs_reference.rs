@@ -338,3 +338,53 @@ fn periodic_axes_and_no_slip_walls_match_the_reference() {
         assert!(periodic.separation(x, reference.positions[k]).length() <= 1e-5, "particle {id} position");
     }
 }
+
+/// The block spun rigidly at Ω about its centre, with a shear along x that grows with z on top:
+/// ω = 2Ω + (0, s, 0).
+fn spun_block(scene: &Scene, spin: DVec3, shear: f64) -> tamshy::scene::InitialParticles {
+    let mut initial = scene.spawn();
+    let centre = DVec3::new(0.3, 0.25, 0.3);
+    initial.velocities = initial
+        .positions
+        .iter()
+        .map(|&x| spin.cross(x - centre) + DVec3::new(shear * (x.z - centre.z), 0.0, 0.0))
+        .collect();
+    initial
+}
+
+#[test]
+fn vorticity_matches_the_reference_and_is_twice_a_rigid_spin() {
+    use tamshy::sim::Vorticity;
+    let ctx = common::gpu();
+    let scene = block_scene(KernelKind::WendlandC2, Law::Wcsph, no_external);
+    let (spin, shear) = (DVec3::new(0.5, 2.0, -1.0), 1.5);
+    let world = World::with_particles(ctx, &scene, &spun_block(&scene, spin, shear)).unwrap_or_else(|e| panic!("{e}"));
+    // The pass reads the sorted state, which evaluate() leaves and returns.
+    let state = world.evaluate();
+    let vorticity =
+        Vorticity::new(&ctx.device, &world).unwrap_or_else(|e| panic!("{e}")).measure(&ctx.device, &ctx.queue);
+    let gpu: Vec<DVec3> = to_dvec3(&vorticity);
+    let positions = to_dvec3(&state.position);
+    let cpu = tamshy::reference::vorticity(&reference_for(&scene), &positions, &to_dvec3(&state.velocity));
+    let error = vector_error(&gpu, &cpu);
+    assert!(error <= TOLERANCE, "vorticity error against the reference {error:e}");
+    for (w, g) in vorticity.iter().zip(&gpu) {
+        assert!((w[3] as f64 - g.length()).abs() <= 1e-6 * g.length().max(1.0), "|ω| is the length of ω");
+    }
+    // Away from the free surface (a spacing of kernel support inside the block) the discrete curl
+    // of a linear field is the exact one, up to the jitter's irregularity.
+    let exact = 2.0 * spin + DVec3::new(0.0, shear, 0.0);
+    let h = scene.smoothing_length();
+    let inside: Vec<DVec3> = positions
+        .iter()
+        .zip(&gpu)
+        .filter(|(x, _)| (x.x - 0.05).min(0.55 - x.x).min(x.z - 0.05).min(0.55 - x.z).min(x.y).min(0.5 - x.y) > 1.2 * h)
+        .map(|(_, w)| *w)
+        .collect();
+    assert!(inside.len() > 1000, "{} interior particles", inside.len());
+    let mean = inside.iter().copied().sum::<DVec3>() / inside.len() as f64;
+    let worst = inside.iter().map(|w| (*w - exact).length()).fold(0.0, f64::max);
+    eprintln!("vorticity: error {error:.2e}; interior mean {mean:.4} (exact {exact}), worst deviation {worst:.3}");
+    assert!((mean - exact).length() < 0.02 * exact.length(), "interior mean ω {mean} against {exact}");
+    assert!(worst < 0.25 * exact.length(), "an interior particle's ω is off by {worst} of |{exact}|");
+}

@@ -184,9 +184,7 @@ fn the_projection_is_in_the_step_only_for_pbf() {
     assert!(!stage_source(&pbf, "project").contains("tensile_scale * ratio2"), "no tensile term at k = 0");
     assert!(pbf.buffers.iter().all(|b| !b.name.starts_with("dfsph")), "no DFSPH buffers");
     assert!(pbf.buffer("pbf_velocity").is_some() && pbf.buffer("pbf_boundary").is_some());
-    assert!(
-        pbf.buffer("pbf_vorticity").is_none() && !source(&pbf, "accelerations").contains("confinement_acceleration()")
-    );
+    assert!(pbf.buffer("vorticity").is_none() && !source(&pbf, "accelerations").contains("confinement_acceleration()"));
     scene.solver.method = SolverMethod::Pbf(PositionBased {
         xsph: 0.0,
         tensile_strength: 0.1,
@@ -198,6 +196,20 @@ fn the_projection_is_in_the_step_only_for_pbf() {
     assert!(plain.entries.iter().all(|e| e.name != "xsph") && plain.buffer("pbf_velocity").is_none());
     assert!(plain.buffer("pbf_boundary").is_none(), "no walls, no per-particle wall terms");
     assert!(stage_source(&plain, "project").contains("tensile_scale * ratio2"));
-    assert!(plain.entries.iter().any(|e| e.name == "vorticity") && plain.buffer("pbf_vorticity").is_some());
+    assert!(plain.entries.iter().any(|e| e.name == "vorticity") && plain.buffer("vorticity").is_some());
     assert!(source(&plain, "accelerations").contains("confinement_acceleration()"));
+}
+
+#[test]
+fn the_vorticity_colour_mode_adds_nothing_to_any_step() {
+    // Only PBF's confinement computes the vorticity in the step; the colour mode's pass
+    // (src/sim/vorticity.rs) is the renderer's, outside the program.
+    for name in ["dam_break", "dam_break_pbf", "dam_break_large", "hydrostatic", "dam_break_obstacle"] {
+        let scene = common::load_scene(&format!("{name}.toml"));
+        let plan = program(&scene);
+        let confined = matches!(scene.solver.method, SolverMethod::Pbf(p) if p.vorticity_confinement > 0.0);
+        let has = plan.buffer("vorticity").is_some() || plan.entries.iter().any(|e| e.name == "vorticity");
+        assert_eq!(has, confined, "{name}: a vorticity buffer or entry without the confinement");
+        assert!(plan.readouts.iter().all(|r| r.name != "vorticity"), "{name}");
+    }
 }

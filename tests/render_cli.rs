@@ -141,3 +141,74 @@ fn render_overlay_writes_the_caption_into_each_frame() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// ffmpeg's decoding of frame `index` of `video`, cropped to `width` × `height` (RGBA rows).
+fn decoded_frame(video: &std::path::Path, index: usize, width: u32, height: u32) -> Vec<u8> {
+    let select = format!("select=eq(n\\,{index}),format=rgba,crop={width}:{height}:0:0");
+    let output = std::process::Command::new("ffmpeg")
+        .args(["-v", "error", "-i"])
+        .arg(video)
+        .args(["-vf", &select, "-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "rgba", "-"])
+        .output()
+        .expect("ffmpeg runs (.ci/run installs it where it is missing)");
+    assert!(output.status.success(), "ffmpeg could not decode {}: {}", video.display(), stderr(&output));
+    output.stdout
+}
+
+#[test]
+fn render_encodes_the_frames_into_a_video_with_ffmpeg() {
+    let dir = temp_dir("video");
+    let video = dir.join("dam.mp4");
+    // An odd size: yuv420p needs even sides, so the video is padded by one pixel each way.
+    let args = ["render", "dam_break", "--particles", "800", "--time", "0.2", "--fps", "20", "--size", "321x181"];
+    let (out, path) = (dir.to_str().unwrap(), video.to_str().unwrap());
+    let output = tamshy(&[&args[..], &["--color", "speed", "--out", out, "--video", path]].concat());
+    assert!(output.status.success(), "render failed: {}", stderr(&output));
+    assert!(String::from_utf8_lossy(&output.stdout).contains(&format!("to {out} and {path}")));
+    let probe = std::process::Command::new("ffprobe")
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args(["-show_entries", "stream=codec_name,width,height,nb_read_frames,r_frame_rate", "-of", "csv=p=0"])
+        .arg(&video)
+        .output()
+        .expect("ffprobe runs (it comes with ffmpeg)");
+    assert_eq!(String::from_utf8_lossy(&probe.stdout).trim(), "h264,322,182,20/1,5", "{}", stderr(&probe));
+    // Each frame of the video is the PNG of the same index, up to the lossy encoding, and
+    // nearer to it than to the other frame's.
+    let png = |index: usize| tamshy::render::read_png(&dir.join(format!("frame_{index:05}.png"))).unwrap().2;
+    let mean = |a: &[u8], b: &[u8]| a.iter().zip(b).map(|(x, y)| x.abs_diff(*y) as f64).sum::<f64>() / a.len() as f64;
+    for (index, other) in [(0, 4), (4, 0)] {
+        let decoded = decoded_frame(&video, index, 321, 181);
+        assert_eq!(decoded.len(), png(index).len());
+        let (own, others) = (mean(&decoded, &png(index)), mean(&decoded, &png(other)));
+        eprintln!("frame {index}: mean channel difference {own:.2} to its PNG, {others:.2} to frame {other}'s");
+        assert!(own < 2.5, "frame {index} of the video differs from its PNG by {own:.2} per channel on average");
+        assert!(own < 0.8 * others, "frame {index} of the video is not nearer its own PNG than frame {other}'s");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_video_without_ffmpeg_or_with_a_failing_one_is_refused_clearly() {
+    let dir = temp_dir("no-ffmpeg");
+    std::fs::create_dir_all(&dir).unwrap();
+    let video = dir.join("v.mp4");
+    let args = ["render", "hydrostatic", "--particles", "300", "--time", "0.05", "--size", "64x48", "--video"];
+    let run_with_path = |path: &std::path::Path| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_tamshy"))
+            .args(args)
+            .arg(&video)
+            .env("PATH", path)
+            .output()
+            .unwrap()
+    };
+    let missing = run_with_path(&dir);
+    common::assert_clean_failure(&missing, &["--video", "needs ffmpeg, which is not on PATH", "--out"]);
+    // An ffmpeg that refuses its input: its message is passed on.
+    let fake = dir.join("ffmpeg");
+    std::fs::write(&fake, "#!/bin/sh\necho 'Unknown encoder for this test' >&2\nexit 1\n").unwrap();
+    std::fs::set_permissions(&fake, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
+    let failing = run_with_path(&dir);
+    common::assert_clean_failure(&failing, &["--video", "ffmpeg", "Unknown encoder for this test"]);
+    common::assert_clean_failure(&tamshy(&[&args[..], &["novideo"]].concat()), &["--video", "extension"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -184,6 +184,54 @@ fn dam_break_surge_as_a_liquid_surface() {
     check_golden("dam_break_t0.3_surface", &shot_in(FluidView::Surface, &scene, 0.3, camera, ColourMode::Water, SIZE));
 }
 
+#[test]
+fn dam_break_surge_coloured_by_vorticity() {
+    let scene = scene("dam_break", 1000);
+    check_golden("dam_break_t0.3_vorticity", &shot(&scene, 0.3, default_camera(&scene), ColourMode::Vorticity, SIZE));
+}
+
+#[test]
+fn dam_break_surge_as_points() {
+    let scene = scene("dam_break", 1000);
+    let camera = default_camera(&scene);
+    check_golden("dam_break_t0.3_points", &shot_in(FluidView::Points, &scene, 0.3, camera, ColourMode::Speed, SIZE));
+}
+
+#[test]
+fn the_vorticity_mode_colours_each_particle_by_its_measured_vorticity() {
+    let ctx = gpu();
+    let scene = scene("dam_break", 1000);
+    let mut world = World::new(ctx, &scene).unwrap();
+    world.advance_to(0.3);
+    let camera = default_camera(&scene);
+    let size = (640, 360);
+    let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
+    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, FluidView::Points);
+    let frame = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Vorticity);
+    let vorticity = tamshy::sim::Vorticity::new(&ctx.device, &world).unwrap().measure(&ctx.device, &ctx.queue);
+    let particles = world.read_particles();
+    // How many particles' pixels (a nearer one may cover a pixel) show `mode`'s colour of `value`.
+    let shown = |mode: ColourMode, value: &dyn Fn(usize) -> f32| {
+        let range = mode.range(&scene);
+        (0..particles.position.len())
+            .filter(|&i| {
+                let p = particles.position[i];
+                let expected = mode.colour_at(range.fraction(value(i))).map(|c| (c * 255.0).round() as u8);
+                let pixel = pixel_at(&frame, size, &camera, glam::Vec3::new(p[0], p[1], p[2]));
+                (0..3).all(|c| pixel[c].abs_diff(expected[c]) <= 2)
+            })
+            .count()
+    };
+    let by_vorticity = shown(ColourMode::Vorticity, &|i| vorticity[i][3]);
+    let speed = |i: usize| glam::Vec3::from_slice(&particles.velocity[i][..3]).length();
+    let by_speed = shown(ColourMode::Speed, &speed);
+    eprintln!("vorticity colours: {by_vorticity}, speed colours: {by_speed}");
+    let spread = vorticity.iter().filter(|w| w[3] > 0.5 * ColourMode::Vorticity.range(&scene).max).count();
+    assert!(spread > 10, "only {spread} particles in the upper half of the vorticity range: nothing swirls");
+    assert!(by_vorticity > 800, "{by_vorticity} of 1000 particles show their vorticity's colour");
+    assert!(by_speed < by_vorticity / 4, "{by_speed} show their speed's colour, {by_vorticity} their vorticity's");
+}
+
 /// The pixel at `point` (simulation coordinates) of a `size` frame seen by `camera`.
 fn pixel_at(rgba: &[u8], size: (u32, u32), camera: &OrbitCamera, point: glam::Vec3) -> [u8; 3] {
     let at = camera.project(point, glam::Vec2::new(size.0 as f32, size.1 as f32)).unwrap();
@@ -247,6 +295,40 @@ fn the_surface_is_deterministic_survives_resizes_and_draws_nothing_without_parti
     let drawn = render_frame(&ctx.device, &ctx.queue, &none, &mut surface, &small, &camera, ColourMode::Water);
     let box_only = render_frame(&ctx.device, &ctx.queue, &none, &mut sprites, &small, &camera, ColourMode::Water);
     assert!(drawn == box_only, "with no particles the surface view must draw the box alone");
+}
+
+#[test]
+fn the_surface_draws_spray_as_drops_over_it() {
+    let ctx = gpu();
+    let scene = scene("dam_break_pbf", 2000);
+    let mut world = World::new(ctx, &scene).unwrap();
+    world.advance_to(0.5);
+    let camera = default_camera(&scene);
+    let size = (480, 270);
+    let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
+    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, FluidView::Surface);
+    let frame = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Water);
+    let particles = world.read_particles();
+    // Foam white where a spray particle's centre is, the water's blue elsewhere in the fluid.
+    let whitish = |[r, g, b]: [u8; 3]| r > 150 && g > 150 && b > 150 && b.abs_diff(r) < 60;
+    let (mut spray, mut spray_white, mut water, mut water_white) = (0, 0, 0, 0);
+    for i in 0..particles.position.len() {
+        let p = particles.position[i];
+        let speed = glam::Vec3::from_slice(&particles.velocity[i][..3]).length();
+        let pixel = pixel_at(&frame, size, &camera, glam::Vec3::new(p[0], p[1], p[2]));
+        if tamshy::render::views::surface::is_spray(&scene, particles.density[i], speed) {
+            spray += 1;
+            spray_white += whitish(pixel) as usize;
+        } else {
+            water += 1;
+            water_white += whitish(pixel) as usize;
+        }
+    }
+    eprintln!("spray: {spray_white} of {spray} white; the rest: {water_white} of {water} white");
+    assert!(spray >= 20, "only {spray} spray particles at 0.5 s");
+    assert!(spray_white * 2 > spray, "{spray_white} of {spray} spray particles are drawn white");
+    // A few lie behind a drop or under the surface's highlight.
+    assert!(water_white * 10 < water, "{water_white} of {water} other particles are drawn white");
 }
 
 /// Whether any pixel of the `region` (x, y, width, height) of a `width`-wide frame is within 3 of

@@ -139,6 +139,57 @@ fn the_window_opens_stirs_takes_a_screenshot_and_quits() {
     assert!(colours.len() > 50, "the screenshot has only {} colours", colours.len());
 }
 
+/// A script's key presses work the window's controls: C four times reaches the vorticity colour,
+/// and F goes through the points and the surface back to the sprites, whose last frame shows the
+/// vorticity's legend.
+#[test]
+fn scripted_key_presses_switch_the_colour_mode_and_the_view() {
+    let display = virtual_display();
+    let dir = common::temp_dir("window-keys");
+    let script = dir.join("keys.toml");
+    let presses: String = [(0.0, "c"), (0.0, "C"), (0.0, "c"), (0.0, "c"), (0.0, "f"), (0.001, "f"), (0.002, "f")]
+        .iter()
+        .map(|(time, key)| format!("[[press]]\ntime = {time}\nkey = \"{key}\"\n"))
+        .collect();
+    let keys = "viewport = [480, 300]\n[[key]]\ntime = 0.0\ncursor = [240, 150]\npressed = false\n";
+    std::fs::write(&script, format!("{keys}{presses}")).unwrap();
+    let shot = dir.join("keys.png");
+    let args = ["view", "dam_break", "--particles", "1000", "--size", "480x300", "--frames", "20"];
+    let rest = ["--stir", script.to_str().unwrap(), "--screenshot", shot.to_str().unwrap()];
+    let output = tamshy(&[&args[..], &rest[..]].concat(), Some(&display.name));
+    let (stdout, stderr) = (String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
+    assert!(output.status.success() && !stderr.contains("panicked"), "tamshy view failed: {stderr}");
+    let said: Vec<&str> = stdout.lines().filter(|l| l.starts_with("colour: ") || l.starts_with("view: ")).collect();
+    assert_eq!(
+        said,
+        [
+            "colour: speed |v|",
+            "colour: density error ρ/ρ0 − 1",
+            "colour: pressure p",
+            "colour: vorticity |ω|",
+            "view: points",
+            "view: surface",
+            "view: sprites"
+        ],
+        "{stdout}"
+    );
+    let (width, _, pixels) = tamshy::render::read_png(&shot).unwrap();
+    // The legend's bar, top right, ends in viridis' last sample.
+    let top = tamshy::render::colour::viridis(1.0).map(|v| (v * 255.0).round() as i32);
+    let in_legend = (0..90u32).flat_map(|y| (width - 260..width).map(move |x| (x, y))).any(|(x, y)| {
+        let i = 4 * (y * width + x) as usize;
+        (0..3).all(|c| (pixels[i + c] as i32 - top[c]).abs() <= 3)
+    });
+    assert!(in_legend, "no vorticity legend in the last frame");
+    // A key the window does not have is refused before a window opens.
+    std::fs::write(&script, format!("{keys}[[press]]\ntime = 0.1\nkey = \"q\"\n")).unwrap();
+    let refused = tamshy(&["view", "--stir", script.to_str().unwrap()], Some(&display.name));
+    common::assert_clean_failure(&refused, &["press[0].key", "`q` is not a window key", "space and escape"]);
+    // tamshy render has no keys to press.
+    let render = common::tamshy(&["render", "--stir", script.to_str().unwrap(), "--time", "0"]);
+    common::assert_clean_failure(&render, &["press", "window only", "--view"]);
+}
+
 /// The window draws the scene's solids shaded, as `tamshy render` does.
 #[test]
 fn the_window_draws_the_solids() {

@@ -8,6 +8,9 @@
 // (by 1/cos of the angle off-axis, 1.12 at the corners of a 45° view); 1.3 leaves margin.
 const QUAD_MARGIN: f32 = 1.3;
 
+// A clip position outside the view volume: a quad whose corners all go there draws nothing.
+const OUTSIDE_VIEW: vec4<f32> = vec4<f32>(2.0, 2.0, 2.0, 1.0);
+
 // Corner `corner` (0..3, a triangle strip) of the quad around the sphere, in view space.
 fn impostor_corner(centre: vec3<f32>, radius: f32, corner: u32) -> vec3<f32> {
     let offset = vec2<f32>(f32(corner & 1u), f32(corner >> 1u)) * 2.0 - 1.0;

@@ -3,7 +3,9 @@
 // against the true sphere. Pixels whose ray misses the sphere are discarded, the normal comes
 // from the hit point, and frag_depth is the hit point's depth, so neighbouring spheres intersect
 // where real spheres would.
-// in:  frame (frame.wgsl), impostor.wgsl, sprites.wgsl (the parameters, buffers and colours)
+// in:  frame (frame.wgsl), impostor.wgsl, and a module saying which particles are drawn, how
+//      large and in what colour (`is_drawn`, `sphere_radius`, `albedo_of`): sprites.wgsl (every
+//      particle, coloured by the colour mode) or surface/spray.wgsl (the spray over the surface)
 // out: a shaded colour per covered pixel and its depth
 
 // Spheres are kept at least this many pixels in radius, so distant particles never vanish
@@ -38,10 +40,10 @@ fn pixel_size_at(z: f32) -> f32 {
 @vertex
 fn vs_main(@builtin(vertex_index) corner: u32, @builtin(instance_index) particle: u32) -> SpriteVertex {
     let centre = (frame.view * vec4<f32>(position[particle].xyz, 1.0)).xyz;
-    let radius = max(sprites.sprite_radius, MIN_RADIUS_PIXELS * pixel_size_at(centre.z));
+    let radius = max(sphere_radius(), MIN_RADIUS_PIXELS * pixel_size_at(centre.z));
     let quad_point = impostor_corner(centre, radius, corner);
     var out: SpriteVertex;
-    out.clip = frame.projection * vec4<f32>(quad_point, 1.0);
+    out.clip = select(OUTSIDE_VIEW, frame.projection * vec4<f32>(quad_point, 1.0), is_drawn(particle));
     out.quad_point = quad_point;
     out.centre = centre;
     out.radius = radius;

@@ -35,12 +35,26 @@ pub const CONTROLS: &[(&str, &str)] = &[
     ("N", "advance one step (pauses)"),
     ("R", "reset the scene"),
     ("V", "reset the view"),
-    ("C", "colour mode: water → speed → density error → pressure"),
+    ("C", "colour mode: water → speed → density error → pressure → vorticity"),
     ("F", "fluid view: sprites → points → liquid surface"),
     ("1-9", "open the n-th scene of assets/scenes (alphabetical)"),
     ("H", "print this help"),
     ("Esc", "quit"),
 ];
+
+/// The action of the key a scripted press names (src/interaction/script.rs): one character, or
+/// `space` or `escape`.
+pub fn action_for_name(name: &str) -> Option<Action> {
+    match name.to_lowercase().as_str() {
+        "space" => Some(Action::TogglePause),
+        "escape" | "esc" => Some(Action::Quit),
+        other if other.chars().count() == 1 => action_for_character(other),
+        _ => None,
+    }
+}
+
+/// The keys `action_for_name` knows, for messages.
+pub const KEY_NAMES: &str = "c, f, h, m, n, r, v, 1-9, +, -, ], [, space and escape";
 
 pub fn action_for_key(key: &Key) -> Option<Action> {
     match key {
@@ -96,5 +110,11 @@ mod tests {
         assert_eq!(action_for_character("3"), Some(Action::PickScene(2)));
         assert_eq!(action_for_key(&Key::Named(NamedKey::Escape)), Some(Action::Quit));
         assert!(action_for_character("q").is_none());
+        assert_eq!(action_for_name("F"), Some(Action::NextView));
+        assert_eq!(action_for_name("space"), Some(Action::TogglePause));
+        assert!(action_for_name("ff").is_none() && action_for_name("q").is_none());
+        for name in KEY_NAMES.replace(" and ", ", ").split(", ") {
+            assert!(name == "1-9" || action_for_name(name).is_some(), "{name}");
+        }
     }
 }

@@ -4,7 +4,7 @@
 //! per frame or per input. A fault the step records pauses the window with the diagnostic in
 //! the title and on stderr, exactly as `tamshy run` prints it, and the window's exit then fails.
 
-use super::controls::{help_text, Action};
+use super::controls::{action_for_name, help_text, Action};
 use super::pacing::Pacing;
 use super::sizing::{fit_to_adapter, measure, Choice};
 use super::ViewOptions;
@@ -145,6 +145,8 @@ pub struct Viewer {
     /// closing summary.
     shown_since: (Instant, u64),
     options: ViewOptions,
+    /// How many of the script's key presses have been carried out.
+    presses_done: usize,
 }
 
 impl Viewer {
@@ -207,6 +209,7 @@ impl Viewer {
             frames_drawn: 0,
             shown_since: (Instant::now(), 0),
             options,
+            presses_done: 0,
         })
     }
 
@@ -271,7 +274,10 @@ impl Viewer {
             }
             Action::ResetScene => self.load(self.sim.scene.clone())?,
             Action::ResetView => self.camera = self.sim.camera(),
-            Action::NextColourMode => self.colour = self.colour.next(),
+            Action::NextColourMode => {
+                self.colour = self.colour.next();
+                println!("colour: {}", self.colour.label());
+            }
             Action::NextView => {
                 self.options.view = self.options.view.next();
                 self.sim.renderer.set_view(&self.ctx.device, &self.sim.world, self.options.view);
@@ -367,6 +373,27 @@ impl Viewer {
         self.stats.as_ref().map_or(self.pacing.target(), |s| s.time)
     }
 
+    /// Carries out the script's key presses due by now (its simulated time); false when one quits.
+    fn press_scripted_keys(&mut self) -> Result<bool> {
+        let Some(script) = &self.options.script else { return Ok(true) };
+        let time = self.pacing.target();
+        let due: Vec<String> = script
+            .presses
+            .iter()
+            .skip(self.presses_done)
+            .take_while(|p| p.time <= time)
+            .map(|p| p.key.clone())
+            .collect();
+        self.presses_done += due.len();
+        for key in due {
+            let action = action_for_name(&key).expect("the command line checked the script's keys");
+            if !self.act(action)? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
     /// The stir this frame: the script's while it runs, else the left button's.
     fn apply_stir(&mut self) {
         let viewport = self.viewport();
@@ -407,6 +434,9 @@ impl Viewer {
 
     /// One frame: step, draw, present. Returns false once the requested frame count is done.
     pub fn frame(&mut self) -> Result<bool> {
+        if !self.press_scripted_keys()? {
+            return Ok(false);
+        }
         self.advance();
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
@@ -419,6 +449,7 @@ impl Viewer {
         };
         let view = frame.texture.create_view(&Default::default());
         let size = (self.config.width, self.config.height);
+        self.sim.renderer.prepare(&self.ctx.device, &self.sim.world, self.colour);
         self.sim.renderer.resize(&self.ctx.device, size);
         self.sim.renderer.update(&self.ctx.queue, &self.camera, size, self.colour);
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());

@@ -251,6 +251,7 @@ pub fn pipeline_layout(
 }
 
 /// A buffer a binding can be given, with its shape for the check.
+#[derive(Clone, Copy)]
 pub struct NamedBuffer<'a> {
     pub buffer: &'a wgpu::Buffer,
     pub shape: BufferShape,

@@ -10,8 +10,13 @@
 //! mode = "swirl"            # optional: "push" | "pull" | "swirl" (default: keep the previous)
 //! speed = 2.0               # optional: stir speed (m/s), > 0 (capped at 0.3 c0)
 //! radius = 0.1              # optional: stir radius (m), > 0 (kept within [h, domain diagonal])
+//! [[press]]                 # optional, window only: a key pressed at a simulated time
+//! time = 0.5                # (s), >= 0, in time order
+//! key = "f"                 # as the window's controls name it: a letter, "space" or "escape"
 //! ```
 //! The cursor moves linearly between keys; button, mode, speed and radius hold until the next key.
+//! Presses are carried out by `tamshy view` (src/app/), which checks their keys; `tamshy render`
+//! refuses a script that has any.
 
 use super::stir::{Stir, StirMode, StirSettings};
 use crate::render::{FrameHook, FrameTime, FrameView, OrbitCamera};
@@ -32,12 +37,22 @@ pub struct StirKey {
     pub radius: Option<f64>,
 }
 
+/// A key the window presses at a simulated time.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct KeyPress {
+    pub time: f64,
+    pub key: String,
+}
+
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StirScript {
     pub viewport: [f32; 2],
     #[serde(rename = "key")]
     pub keys: Vec<StirKey>,
+    #[serde(rename = "press", default)]
+    pub presses: Vec<KeyPress>,
 }
 
 /// Where the scripted cursor is at one time, in the script's viewport.
@@ -90,7 +105,30 @@ impl StirScript {
                 }
             }
         }
+        let mut previous_time = 0.0;
+        for (index, press) in script.presses.iter().enumerate() {
+            if !(press.time.is_finite() && press.time >= previous_time) {
+                return Err(error(
+                    format!("press[{index}].time"),
+                    format!("must be >= {previous_time} (presses in time order), got {}", press.time),
+                ));
+            }
+            previous_time = press.time;
+        }
         Ok(script)
+    }
+
+    /// Checks every press's key with `is_key` (the window's controls), naming the first that is
+    /// not one and the `known` keys.
+    pub fn check_presses(&self, file: &str, is_key: impl Fn(&str) -> bool, known: &str) -> Result<(), SceneError> {
+        match self.presses.iter().position(|press| !is_key(&press.key)) {
+            Some(index) => Err(SceneError::new(
+                file,
+                Some(&format!("press[{index}].key")),
+                format!("`{}` is not a window key; the keys are {known}", self.presses[index].key),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// The cursor at `time`, scaled to a `viewport` pixel frame.
@@ -211,12 +249,26 @@ pressed = false
             ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[11,0]\npressed=true", "key[0].cursor"),
             ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nspeed=-1", "key[0].speed"),
             ("viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nmode=\"spin\"", "key[0].mode"),
+            (
+                "viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\n\
+                 [[press]]\ntime=0.2\nkey=\"f\"\n[[press]]\ntime=0.1\nkey=\"c\"",
+                "press[1].time",
+            ),
         ];
         for (text, key) in cases {
             let error = StirScript::parse(text, "s.toml").unwrap_err();
             assert_eq!(error.key.as_deref(), Some(key), "{error}");
             assert!(error.to_string().starts_with("s.toml: "));
         }
+        // Presses are checked against the keys the caller knows.
+        let script = StirScript::parse(
+            "viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\n[[press]]\ntime=0\nkey=\"f\"\n\
+             [[press]]\ntime=0\nkey=\"zz\"",
+            "s.toml",
+        )
+        .unwrap();
+        let error = script.check_presses("s.toml", |key| key == "f", "f").unwrap_err();
+        assert_eq!(error.key.as_deref(), Some("press[1].key"), "{error}");
         // A syntax error says where it is.
         let error = StirScript::parse(
             "viewport = [10, 10]\n[[key]]\ntime=0\ncursor=[1,0]\npressed=true\nmode=\"spin\"",

@@ -27,6 +27,8 @@
 //!   the loads on each solid are the reaction of its share, the push's normal part and the drag:
 //!   F_s = −Σ_i m ((a_i^s · n̂) n̂ + drag_i^s);
 //! - periodic axes: x_ij is the separation from j's nearest image, and no walls;
+//! - the vorticity ω_i = g V Σ_j v_ij × ∇W_ij (V = m/ρ0), for the colour mode and PBF's
+//!   confinement (vorticity.rs);
 //! - gravity and force fields, then symplectic Euler, wrapping, wall reflection and the solids'
 //!   correction (back to where the step entered a solid).
 //!
@@ -38,9 +40,11 @@ mod neighbours;
 pub mod pbf;
 #[cfg(test)]
 mod tests;
+mod vorticity;
 
 pub use crate::boundary::PeriodicBox;
 pub use neighbours::{NeighbourList, BRUTE_FORCE_BELOW};
+pub use vorticity::vorticity;
 
 use crate::boundary::solids::{SolidLoad, SolidTerms};
 use crate::boundary::{Solid, WallTable, WallTerms};

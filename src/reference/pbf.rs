@@ -208,34 +208,12 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
             .collect()
     }
 
-    /// The pairs of i within h at x (closer than 1e-6 h skipped), as (j, ∇W_ij).
-    fn gradients<'a>(
-        &'a self,
-        neighbours: &'a NeighbourList,
-        x: &'a [DVec3],
-        i: usize,
-    ) -> impl Iterator<Item = (usize, DVec3)> + 'a {
-        let periodic = self.params.periodic_box();
-        let h = self.params.h;
-        neighbours.of(i).iter().filter_map(move |&j| {
-            let j = j as usize;
-            let x_ij = periodic.separation(x[i], x[j]);
-            let r = x_ij.length();
-            (r >= MIN_PAIR_DISTANCE * h).then(|| (j, x_ij * (self.kernel.dw(r) / r)))
-        })
-    }
-
     /// ε (N × ω) at the projected state.
     fn confinement(&self, neighbours: &NeighbourList, state: &ReferenceState, epsilon: f64) -> Vec<DVec3> {
         let p = self.params;
         let (x, v) = (&state.positions, &state.velocities);
         let volume = p.mass / p.rest_density;
-        let vorticity: Vec<DVec3> = (0..x.len())
-            .map(|i| {
-                let curl: DVec3 = self.gradients(neighbours, x, i).map(|(j, grad)| (v[i] - v[j]).cross(grad)).sum();
-                curl * (p.gradient_calibration * volume)
-            })
-            .collect();
+        let vorticity = self.vorticity(neighbours, x, v);
         (0..x.len())
             .map(|i| {
                 let size = vorticity[i].length();

@@ -9,11 +9,15 @@
 //! | `speed` | \|v\| | 0 .. v_max = √(2 \|g\| H) | viridis |
 //! | `density-error` | ρ/ρ0 − 1 | −5 % .. +5 % | cool-warm (blue, grey, red) |
 //! | `pressure` | p | 0 .. ½ ρ0 v_max² = ρ0 \|g\| H | viridis |
+//! | `vorticity` | \|ω\| = \|∇ × v\| | 0 .. v_max / (4 h) | viridis |
 //!
 //! H is the domain's extent along gravity (its height for the shipped scenes), so v_max is the
 //! speed of a free fall from the top of the box to the floor and the pressure range ends at the
 //! hydrostatic pressure under a full box. Without gravity, v_max = 1 m/s and the pressure range is
-//! the stagnation pressure of that speed, ½ ρ0 (1 m/s)².
+//! the stagnation pressure of that speed, ½ ρ0 (1 m/s)². The vorticity's range is the shear of
+//! v_max across four kernel supports h, about the smallest eddy the particles resolve: finer
+//! swirl is mostly particle noise, and saturates. Vorticity is not part of the step: the scene
+//! renderer has it computed once per frame while this mode is shown (src/sim/vorticity.rs).
 //!
 //! The maps live in `shaders/colour_maps.wgsl`; the functions here mirror them on the CPU (for
 //! tests and documentation) and read their tables from that file, so the WGSL is the only copy.
@@ -34,16 +38,20 @@ pub enum ColourMode {
     DensityError,
     /// Pressure p, viridis.
     Pressure,
+    /// Vorticity |ω| = |∇ × v|, viridis.
+    Vorticity,
 }
 
 /// Relative density error at either end of the density-error map.
 pub const DENSITY_ERROR_SPAN: f32 = 0.05;
 /// Speed scale when the scene has no gravity (m/s).
 pub const FALLBACK_SPEED: f64 = 1.0;
+/// Kernel supports across which v_max makes the top of the vorticity range.
+pub const VORTICITY_SUPPORTS: f64 = 4.0;
 
 impl ColourMode {
-    pub const ALL: [ColourMode; 4] =
-        [ColourMode::Water, ColourMode::Speed, ColourMode::DensityError, ColourMode::Pressure];
+    pub const ALL: [ColourMode; 5] =
+        [ColourMode::Water, ColourMode::Speed, ColourMode::DensityError, ColourMode::Pressure, ColourMode::Vorticity];
 
     /// The mode after this one, wrapping around: what a key press cycles to.
     pub fn next(self) -> Self {
@@ -58,6 +66,7 @@ impl ColourMode {
             ColourMode::Speed => "speed |v|",
             ColourMode::DensityError => "density error ρ/ρ0 − 1",
             ColourMode::Pressure => "pressure p",
+            ColourMode::Vorticity => "vorticity |ω|",
         }
     }
 
@@ -69,17 +78,24 @@ impl ColourMode {
             ColourMode::Speed => ColourRange { min: 0.0, max: speed_scale(scene) as f32, unit: "m/s" },
             ColourMode::DensityError => ColourRange { min: -DENSITY_ERROR_SPAN, max: DENSITY_ERROR_SPAN, unit: "" },
             ColourMode::Pressure => ColourRange { min: 0.0, max: pressure_scale(scene) as f32, unit: "Pa" },
+            ColourMode::Vorticity => ColourRange { min: 0.0, max: vorticity_scale(scene) as f32, unit: "1/s" },
         }
     }
 
-    /// The code `shaders/render_frame.wgsl` switches on (`MODE_*`).
+    /// The code shaders/render/sprites.wgsl switches on (`MODE_*`).
     pub fn shader_code(self) -> u32 {
         match self {
             ColourMode::Water => 0,
             ColourMode::Speed => 1,
             ColourMode::DensityError => 2,
             ColourMode::Pressure => 3,
+            ColourMode::Vorticity => 4,
         }
+    }
+
+    /// Whether the mode shows the vorticity, which the step does not compute.
+    pub fn needs_vorticity(self) -> bool {
+        self == ColourMode::Vorticity
     }
 
     /// sRGB colour (0..1 per channel) the mode gives a quantity at fraction `t` of its range;
@@ -87,7 +103,7 @@ impl ColourMode {
     pub fn colour_at(self, t: f32) -> [f32; 3] {
         match self {
             ColourMode::Water => unpack_rgb(table("WATER")[0]),
-            ColourMode::Speed | ColourMode::Pressure => viridis(t),
+            ColourMode::Speed | ColourMode::Pressure | ColourMode::Vorticity => viridis(t),
             ColourMode::DensityError => cool_warm(t),
         }
     }
@@ -150,6 +166,11 @@ pub fn speed_scale(scene: &Scene) -> f64 {
 /// ½ ρ0 v_max²: with gravity, the hydrostatic pressure ρ0 |g| H under a full box.
 pub fn pressure_scale(scene: &Scene) -> f64 {
     0.5 * scene.fluid.rest_density * speed_scale(scene).powi(2)
+}
+
+/// v_max / (4 h): the vorticity at the top of its range.
+pub fn vorticity_scale(scene: &Scene) -> f64 {
+    speed_scale(scene) / (VORTICITY_SUPPORTS * scene.smoothing_length())
 }
 
 /// The `0x…u` literals of the WGSL constant `name` in colour_maps.wgsl.
@@ -253,17 +274,17 @@ mod tests {
     }
 
     #[test]
-    fn modes_cycle_through_all_four() {
+    fn modes_cycle_through_all_five() {
         let mut mode = ColourMode::Water;
         let mut seen = vec![mode];
-        for _ in 0..3 {
+        for _ in 0..4 {
             mode = mode.next();
             seen.push(mode);
         }
         assert_eq!(seen, ColourMode::ALL);
         assert_eq!(mode.next(), ColourMode::Water);
         let codes: Vec<u32> = ColourMode::ALL.iter().map(|m| m.shader_code()).collect();
-        assert_eq!(codes, [0, 1, 2, 3]);
+        assert_eq!(codes, [0, 1, 2, 3, 4]);
     }
 
     #[test]
@@ -273,7 +294,7 @@ mod tests {
             .iter()
             .map(|m| m.to_possible_value().unwrap().get_name().to_string())
             .collect();
-        assert_eq!(names, ["water", "speed", "density-error", "pressure"]);
+        assert_eq!(names, ["water", "speed", "density-error", "pressure", "vorticity"]);
     }
 
     fn scene(gravity: [f64; 3], max: [f64; 3]) -> Scene {
@@ -299,5 +320,9 @@ mod tests {
         assert_eq!(ColourMode::Speed.range(&weightless).max, 1.0);
         assert_eq!(ColourMode::Pressure.range(&weightless).max, 500.0);
         assert_eq!(speed.describe(), "0 .. 3.706 m/s");
+        // v_max over four supports of h = 2 spacings of 0.02 m.
+        let vorticity = ColourMode::Vorticity.range(&s);
+        assert!((vorticity.max as f64 - (2.0 * 9.81 * 0.7f64).sqrt() / 0.16).abs() < 1e-4, "{vorticity:?}");
+        assert_eq!(ColourMode::Vorticity.range(&weightless).max, (1.0 / 0.16) as f32);
     }
 }

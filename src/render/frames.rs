@@ -6,6 +6,7 @@ use super::camera::OrbitCamera;
 use super::colour::ColourMode;
 use super::scene_renderer::SceneRenderer;
 use super::target::{write_png, OffscreenTarget};
+use super::video::VideoEncoder;
 use crate::gpu::GpuContext;
 use crate::output::{prepare_directory, NumberedFiles};
 use crate::progress::Progress;
@@ -33,6 +34,7 @@ pub fn render_frame(
     mode: ColourMode,
 ) -> Vec<u8> {
     assert!(renderer.renders(world), "the renderer was built for another World: rebuild it after recreating the World");
+    renderer.prepare(device, world, mode);
     renderer.resize(device, target.size());
     renderer.update(queue, camera, target.size(), mode);
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
@@ -255,7 +257,10 @@ pub fn camera_for(scene: &Scene, orbit: Option<CameraOrbit>, target: Option<Vec3
 /// What `tamshy render` was asked for.
 #[derive(Clone, Debug)]
 pub struct RenderOptions {
-    pub out: PathBuf,
+    /// The directory of the PNG frames, if any.
+    pub out: Option<PathBuf>,
+    /// The video file ffmpeg writes, if any (src/render/video.rs).
+    pub video: Option<PathBuf>,
     pub size: FrameSize,
     pub end_time: f64,
     pub fps: f64,
@@ -288,7 +293,9 @@ pub fn check_frame_size(largest: u32, flag: &str, size: FrameSize) -> Result<()>
     Ok(())
 }
 
-/// Renders `scene` from t = 0 to `options.end_time` into `options.out`, one PNG per frame.
+/// Renders `scene` from t = 0 to `options.end_time` into `options.out`, one PNG per frame, and
+/// into `options.video` through ffmpeg. Whatever stops the run, the frames drawn before it are
+/// written and the video is closed.
 pub fn render_to_directory(
     ctx: &GpuContext,
     scene: &Scene,
@@ -298,14 +305,23 @@ pub fn render_to_directory(
     let times = frame_times(options.end_time, options.fps)?;
     let FrameSize { width, height } = options.size;
     check_frame_size(ctx.limits.max_texture_dimension_2d, "--size", options.size)?;
-    prepare_directory(&options.out, "--out", Some(FRAME_FILES), options.overwrite)?;
+    if let Some(out) = &options.out {
+        prepare_directory(out, "--out", Some(FRAME_FILES), options.overwrite)?;
+    }
+    let mut video =
+        options.video.as_deref().map(|path| VideoEncoder::start(path, options.size, options.fps)).transpose()?;
     let started = Instant::now();
     let mut world = World::new(ctx, scene)?;
     let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, options.fluid);
     let target = OffscreenTarget::new(&ctx.device, width, height);
     let mut progress = Progress::new();
     let mut write_frame = |frame: FrameTime, rgba: &[u8]| -> Result<()> {
-        write_png(&frame_path(&options.out, frame.index), width, height, rgba)?;
+        if let Some(out) = &options.out {
+            write_png(&frame_path(out, frame.index), width, height, rgba)?;
+        }
+        if let Some(video) = video.as_mut() {
+            video.write(rgba)?;
+        }
         progress.update(|| format!("frame {}/{} (t = {:.4} s)", frame.index + 1, times.len(), frame.time));
         Ok(())
     };
@@ -314,12 +330,15 @@ pub fn render_to_directory(
     let result =
         render_sequence(ctx, &mut world, &mut renderer, &target, &mut view, &times, hook, captions, &mut write_frame);
     progress.finish();
+    let closed = video.map_or(Ok(()), VideoEncoder::finish);
+    let timing = result?;
+    closed?;
     Ok(RenderSummary {
         frames: times.len(),
         last_time: times.last().copied().unwrap_or(0.0),
         particles: world.particle_count(),
         wall_seconds: started.elapsed().as_secs_f64(),
-        timing: result?,
+        timing,
     })
 }
 

@@ -12,6 +12,7 @@ pub mod overlays;
 pub mod pipeline;
 pub mod scene_renderer;
 pub mod target;
+pub mod video;
 pub mod views;
 
 pub use camera::{OrbitCamera, Ray};

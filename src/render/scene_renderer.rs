@@ -15,7 +15,7 @@ use super::overlays::legend::Legend;
 use super::overlays::solids::Solids;
 use super::views::FluidView;
 use crate::gpu::binding::BindingError;
-use crate::sim::World;
+use crate::sim::{Vorticity, World};
 
 /// Background, sRGB: a dark blue-grey that every colour map stands out against.
 pub const BACKGROUND_SRGB: [f64; 3] = [0.075, 0.085, 0.11];
@@ -55,6 +55,10 @@ pub struct SceneRenderer {
     caption: Option<String>,
     /// The World's position buffer, to tell whether a world is the one this renderer reads.
     position: wgpu::Buffer,
+    /// The World's vorticity pass, built by the first `prepare` for a mode that shows it.
+    vorticity: Option<Vorticity>,
+    /// Whether the last `update` showed the vorticity (so `draw` has it computed first).
+    shows_vorticity: bool,
 }
 
 impl SceneRenderer {
@@ -71,24 +75,51 @@ impl SceneRenderer {
         let mut fluid_layer = 0;
         let built = scene_layers(device, format, &frame_buffer, world).and_then(|mut layers| {
             fluid_layer = layers.len();
-            layers.push(view.layer(device, format, &frame_buffer, world)?);
+            layers.push(view.layer(device, format, &frame_buffer, world, None)?);
             layers.push(Box::new(Legend::new(device, format, &frame_buffer, world.scene())?));
             layers.push(Box::new(Caption::new(device, format, &frame_buffer)?));
             Ok(layers)
         });
         let layers = built.unwrap_or_else(|e| panic!("the renderer's shaders do not fit its buffers: {e}"));
         let position = world.position_buffer().clone();
-        Self { format, frame_buffer, size: (0, 0), layers, fluid_layer, view, caption: None, position }
+        Self {
+            format,
+            frame_buffer,
+            size: (0, 0),
+            layers,
+            fluid_layer,
+            view,
+            caption: None,
+            position,
+            vorticity: None,
+            shows_vorticity: false,
+        }
+    }
+
+    /// Builds what showing `mode` needs from `world` (the World this renderer was built for),
+    /// once: for the vorticity, its pass (src/sim/vorticity.rs) and the fluid layer again, bound
+    /// to its output. Call before an `update` in `mode` (after the first, it is free).
+    pub fn prepare(&mut self, device: &wgpu::Device, world: &World, mode: ColourMode) {
+        if mode.needs_vorticity() && self.vorticity.is_none() {
+            let vorticity = Vorticity::new(device, world)
+                .unwrap_or_else(|e| panic!("the vorticity pass does not fit the World's buffers: {e}"));
+            self.vorticity = Some(vorticity);
+            self.rebuild_fluid(device, world, self.view);
+        }
     }
 
     /// Draws the fluid of `world` (the World this renderer was built for) in `view` from now on,
     /// building that view's layer (sized at the next `resize`).
     pub fn set_view(&mut self, device: &wgpu::Device, world: &World, view: FluidView) {
-        if view == self.view {
-            return;
+        if view != self.view {
+            self.rebuild_fluid(device, world, view);
         }
+    }
+
+    fn rebuild_fluid(&mut self, device: &wgpu::Device, world: &World, view: FluidView) {
+        let vorticity = self.vorticity.as_ref().map(Vorticity::buffer);
         let layer = view
-            .layer(device, self.format, &self.frame_buffer, world)
+            .layer(device, self.format, &self.frame_buffer, world, vorticity)
             .unwrap_or_else(|e| panic!("the renderer's shaders do not fit its buffers: {e}"));
         self.layers[self.fluid_layer] = layer;
         self.view = view;
@@ -119,12 +150,19 @@ impl SceneRenderer {
         self.caption = caption;
     }
 
-    /// Writes the camera, viewport size (pixels) and colour mode for the next `draw`.
+    /// Writes the camera, viewport size (pixels) and colour mode for the next `draw` (a mode
+    /// this renderer was `prepare`d for).
     pub fn update(&mut self, queue: &wgpu::Queue, camera: &OrbitCamera, viewport: (u32, u32), mode: ColourMode) {
         let frame = FrameUniforms::new(camera, viewport, self.format);
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
         // The legend follows what the particles show: nothing where the view does not colour them.
         let colour = if self.view.is_coloured() { mode } else { ColourMode::Water };
+        assert!(
+            !colour.needs_vorticity() || self.vorticity.is_some(),
+            "the renderer was not prepared for the {} mode",
+            colour.label()
+        );
+        self.shows_vorticity = colour.needs_vorticity();
         let view = ViewState { camera, viewport, colour, caption: self.caption.as_deref() };
         self.layers.iter_mut().for_each(|layer| layer.update(queue, &view));
     }
@@ -156,6 +194,9 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        if let Some(vorticity) = self.vorticity.as_ref().filter(|_| self.shows_vorticity) {
+            vorticity.encode(encoder);
+        }
         let target = DrawTarget { colour, colour_texture, depth };
         for layer in &self.layers {
             layer.draw(encoder, &target);

@@ -8,7 +8,8 @@
 //! - `solver/`: the pressure solvers behind one trait (SESPH, WCSPH, DFSPH, PBF);
 //! - `checkpoint.rs`: a World's state as bytes, to resume a run bit for bit;
 //! - `params.rs`, `stats.rs`, `fault.rs`, `profile.rs`, `stir.rs`: host mirrors and readouts;
-//! - `measure.rs`: the probes' and the solids' loads readouts, for scenes that have them.
+//! - `measure.rs`: the probes' and the solids' loads readouts, for scenes that have them;
+//! - `vorticity.rs`: the vorticity ω = ∇ × v of the particles, on request (the colour mode's).
 //!
 //! The boundary models the step calls are in src/boundary/. The simulation knows nothing of
 //! windows, cameras or input: the stir reaches it as plain parameters (`StirForce`).
@@ -25,6 +26,7 @@ pub mod program;
 pub mod solver;
 pub mod stats;
 pub mod stir;
+pub mod vorticity;
 mod world;
 
 pub use checkpoint::Checkpoint;
@@ -34,4 +36,5 @@ pub use memory::{format_bytes, MemoryEstimate, SimError};
 pub use profile::{PassTimings, StageTime};
 pub use stats::FrameStats;
 pub use stir::{StirForce, StirPattern};
+pub use vorticity::Vorticity;
 pub use world::{GpuEvaluation, ParticleSnapshot, World};

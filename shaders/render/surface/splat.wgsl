@@ -2,8 +2,9 @@
 // the sprites), whose fragments write no colour: they keep the
 // nearest sphere's view distance per pixel (an atomic max of its depth code) and add the ray's
 // chord through the sphere to the pixel's thickness (fixed point, so the sum does not depend on
-// the order fragments arrive in). Both images are cleared before the pass.
-// in:  frame, impostor.wgsl, surface, position
+// the order fragments arrive in). Both images are cleared before the pass. Spray is left out
+// (its quads collapse to a point outside the view): spray.wgsl draws it.
+// in:  frame, impostor.wgsl, surface (with is_spray), position
 // out: surface_depth (atomic depth codes), surface_thickness (atomic fixed-point metres)
 
 @group(0) @binding(auto) var<storage, read> position: array<vec4<f32>>;
@@ -21,7 +22,7 @@ fn vs_main(@builtin(vertex_index) corner: u32, @builtin(instance_index) particle
     let centre = (frame.view * vec4<f32>(position[particle].xyz, 1.0)).xyz;
     let quad_point = impostor_corner(centre, surface.sphere_radius, corner);
     var out: SplatVertex;
-    out.clip = frame.projection * vec4<f32>(quad_point, 1.0);
+    out.clip = select(frame.projection * vec4<f32>(quad_point, 1.0), OUTSIDE_VIEW, is_spray(particle));
     out.quad_point = quad_point;
     out.centre = centre;
     return out;

@@ -6,20 +6,20 @@
 // solver.vorticity_confinement). The including pass calls clear_confinement(i) before its
 // neighbour loop, add_confinement_pair(j, grad W_ij) for every neighbour (closer than 1e-6 h
 // skipped) and adds confinement_acceleration().
-// in:  solver, pbf_vorticity (solver/pbf/vorticity.wgsl)
+// in:  solver, vorticity (measure/vorticity.wgsl)
 
-@group(0) @binding(auto) var<storage, read> pbf_vorticity: array<vec4<f32>>;
+@group(0) @binding(auto) var<storage, read> vorticity: array<vec4<f32>>;
 
 var<private> vorticity_i: vec4<f32>;
 var<private> swirl_gradient: vec3<f32>;
 
 fn clear_confinement(i: u32) {
-    vorticity_i = pbf_vorticity[i];
+    vorticity_i = vorticity[i];
     swirl_gradient = vec3<f32>(0.0);
 }
 
 fn add_confinement_pair(j: u32, grad_w: vec3<f32>) {
-    swirl_gradient += (pbf_vorticity[j].w - vorticity_i.w) * grad_w;
+    swirl_gradient += (vorticity[j].w - vorticity_i.w) * grad_w;
 }
 
 fn confinement_acceleration() -> vec3<f32> {

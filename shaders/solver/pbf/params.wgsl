@@ -8,7 +8,8 @@
 //   pbf_delta         the displacement the current iteration gives each particle
 //   pbf_lambda_total  the multipliers summed over the step's iterations (its pressure)
 //   pbf_velocity      the projected velocities before the XSPH smoothing (PBF_XSPH)
-//   pbf_vorticity     (omega, |omega|) at the projected state (VORTICITY_CONFINEMENT)
+//   vorticity         (omega, |omega|) at the projected state (VORTICITY_CONFINEMENT;
+//                     measure/vorticity.wgsl, with its vorticity_params)
 
 struct PbfParams {
     // V = m / rho0

@@ -17,7 +17,7 @@ const GAP: u32 = 4;
 
 pub struct Legend {
     overlay: PictureOverlay,
-    ranges: [ColourRange; 4],
+    ranges: [ColourRange; ColourMode::ALL.len()],
     /// The mode and frame size the legend shown was made for.
     shown: Option<(ColourMode, (u32, u32))>,
 }

@@ -6,7 +6,7 @@
 pub mod sprites;
 pub mod surface;
 
-use crate::gpu::binding::BindingError;
+use crate::gpu::binding::{BindingError, NamedBuffer};
 use crate::sim::World;
 use sprites::Shape;
 
@@ -43,17 +43,20 @@ impl FluidView {
         self != FluidView::Surface
     }
 
-    /// This view's layer of `world`'s fluid, for targets of `format`.
+    /// This view's layer of `world`'s fluid, for targets of `format`, with `vorticity` (its
+    /// vorticity, src/sim/vorticity.rs) for the vorticity colour mode where the caller computes it.
     pub fn layer(
         self,
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
         frame: &wgpu::Buffer,
         world: &World,
+        vorticity: Option<NamedBuffer<'_>>,
     ) -> Result<Box<dyn crate::render::Layer>, BindingError> {
+        let sprites = |shape| sprites::Sprites::new(device, format, frame, world, vorticity, shape);
         Ok(match self {
-            FluidView::Sprites => Box::new(sprites::Sprites::new(device, format, frame, world, Shape::Spheres)?),
-            FluidView::Points => Box::new(sprites::Sprites::new(device, format, frame, world, Shape::Points)?),
+            FluidView::Sprites => Box::new(sprites(Shape::Spheres)?),
+            FluidView::Points => Box::new(sprites(Shape::Points)?),
             FluidView::Surface => Box::new(surface::Surface::new(device, format, frame, world)?),
         })
     }

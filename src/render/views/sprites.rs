@@ -4,7 +4,7 @@
 //! quad ray-cast against the true sphere (sprite_spheres.wgsl), or one flat point per particle
 //! for counts where spheres would be smaller than a pixel (sprite_points.wgsl).
 
-use crate::gpu::binding::BindingError;
+use crate::gpu::binding::{BindingError, NamedBuffer};
 use crate::gpu::shader::Flags;
 use crate::render::colour::{ColourMode, ColourRange};
 use crate::render::frame::uniform;
@@ -51,18 +51,22 @@ pub struct Sprites {
     pipeline: wgpu::RenderPipeline,
     group: wgpu::BindGroup,
     particle_count: u32,
-    ranges: [ColourRange; 4],
+    ranges: [ColourRange; ColourMode::ALL.len()],
     shape: Shape,
+    /// Whether `vorticity` is bound to the World's vorticity (not the stand-in).
+    has_vorticity: bool,
 }
 
 impl Sprites {
     /// `world`'s particles as `shape` for targets of `format`, reading the scene renderer's
-    /// `frame` uniform. Rebuild them when the World is rebuilt.
+    /// `frame` uniform, and `vorticity` (src/sim/vorticity.rs) in the vorticity mode: without it
+    /// that mode cannot be shown. Rebuild them when the World is rebuilt.
     pub fn new(
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
         frame: &wgpu::Buffer,
         world: &World,
+        vorticity: Option<NamedBuffer<'_>>,
         shape: Shape,
     ) -> Result<Self, BindingError> {
         let scene = world.scene();
@@ -91,6 +95,9 @@ impl Sprites {
         let (pipeline, group) = render_pipeline(device, format, spec, |name| match name {
             "frame" => Some(uniform::<crate::render::frame::FrameUniforms>(frame)),
             "sprites" => Some(uniform::<SpriteParams>(&own)),
+            // The velocity, of the same shape, stands in where the vorticity is not computed:
+            // the shader reads the binding only in the vorticity mode, which `update` refuses then.
+            "vorticity" => vorticity.or_else(|| world.named_buffer("velocity")),
             other => world.named_buffer(other),
         })?;
         Ok(Self {
@@ -101,6 +108,7 @@ impl Sprites {
             particle_count: world.particle_count(),
             ranges: ColourMode::ALL.map(|mode| mode.range(scene)),
             shape,
+            has_vorticity: vorticity.is_some(),
         })
     }
 
@@ -130,6 +138,7 @@ impl Layer for Sprites {
     }
 
     fn update(&mut self, queue: &wgpu::Queue, view: &ViewState<'_>) {
+        assert!(!view.colour.needs_vorticity() || self.has_vorticity, "the sprites were built without the vorticity");
         let range = self.colour_range(view.colour);
         self.params = SpriteParams {
             colour_mode: view.colour.shader_code(),

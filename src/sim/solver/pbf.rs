@@ -34,7 +34,7 @@
 //! | projection | loop of project, displace, constraint (project.wgsl, positions.wgsl `displace`, constraint.wgsl) |
 //! | projection: finish | v from the displacement, y into sorted_position, the pressure Σλ ρ²/(ρ0 dt²) (positions.wgsl `finish`) |
 //! | xsph | the XSPH smoothing, where c > 0 (xsph.wgsl) |
-//! | vorticity | ω, where ε > 0 (vorticity.wgsl; the accelerations pass adds the confinement, confinement.wgsl) |
+//! | vorticity | ω, where ε > 0 (shaders/measure/vorticity.wgsl; the accelerations pass adds the confinement, confinement.wgsl) |
 //! | accelerations | viscosity, drag, gravity, fields for the next prediction (shaders/forces/accelerations.wgsl under SOLVED_PRESSURE, POSITION_BASED) |
 //!
 //! so the stir, the time step and integration are every solver's: integration's x + dt(v + dt a)
@@ -50,6 +50,7 @@ use crate::scene::{PositionBased, Scene};
 use crate::sim::buffers::BufferSpec;
 use crate::sim::neighbours::NEIGHBOUR_LOOP;
 use crate::sim::program::{Composer, Convergence, Dispatch, Part, ProgramEntry, Repeat, Stage};
+use crate::sim::vorticity::{self, VorticityParams};
 use bytemuck::{Pod, Zeroable};
 
 /// Host mirror of `PbfParams` in shaders/solver/pbf/params.wgsl.
@@ -98,11 +99,18 @@ pub struct Pbf {
     params: PbfParams,
     /// Whether walls or solids push (their per-particle terms are kept then).
     boundaries: bool,
+    /// The confinement's curl (measure/vorticity.wgsl).
+    vorticity: VorticityParams,
 }
 
 impl Pbf {
     pub fn new(scene: &Scene, solve: PositionBased, boundaries: &BoundarySet) -> Self {
-        Self { solve, params: PbfParams::new(scene, &solve), boundaries: boundaries.pushes() }
+        Self {
+            solve,
+            params: PbfParams::new(scene, &solve),
+            boundaries: boundaries.pushes(),
+            vorticity: VorticityParams::new(scene),
+        }
     }
 
     fn xsph(&self) -> bool {
@@ -148,7 +156,8 @@ impl PressureSolver for Pbf {
             buffers.push(BufferSpec::per_particle("pbf_velocity", 16, particles));
         }
         if self.confinement() {
-            buffers.push(BufferSpec::per_particle("pbf_vorticity", 16, particles));
+            buffers.push(BufferSpec::per_particle("vorticity", 16, particles));
+            buffers.push(BufferSpec::uniform("vorticity_params", &self.vorticity));
         }
         buffers
     }
@@ -204,7 +213,7 @@ impl PressureSolver for Pbf {
         }
         let mut solver_modules = vec!["solver/pbf/params"];
         if self.confinement() {
-            let vorticity = composer.compose(&[&shared[..], &["solver/pbf/vorticity"]].concat())?;
+            let vorticity = composer.compose(&vorticity::modules())?;
             entries.push(ProgramEntry::once(
                 "vorticity",
                 Part::Solve,

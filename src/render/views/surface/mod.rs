@@ -8,7 +8,11 @@
 //!   a blur of the thickness;
 //! - composite: normals from the smoothed distances, Fresnel reflection of a sky, Beer-Lambert
 //!   absorption through the thickness, and refraction of the frame drawn before it (the domain
-//!   box, the solids), approximated as a screen-space offset (composite.wgsl).
+//!   box, the solids), approximated as a screen-space offset (composite.wgsl);
+//! - spray: the particles with less than half a kernel of fluid around them that move faster
+//!   than a fifth of the scene's v_max (`is_spray` in params.wgsl) are left out of the splat, where
+//!   they made lumps, and drawn over the surface as small foam-white drops, by the sprites'
+//!   sphere impostors (spray.wgsl with sprite_spheres.wgsl).
 //!
 //! The background is a copy of the frame so far where the target can be copied (the offscreen
 //! frames, and window surfaces that allow it); otherwise the clear colour stands in. The layer
@@ -45,6 +49,28 @@ const THICKNESS_UNITS_PER_SPACING: f64 = 256.0;
 /// lavapipe at full resolution).
 const FULL_RESOLUTION_PIXELS: u32 = 640 * 480;
 
+/// Spray: density below this fraction of ρ0 (an isolated particle has about 0.2, one on a flat
+/// free surface 0.6 and more), speed above this fraction of the colour modes' v_max (so slow
+/// drops resting on the floor stay part of the surface), drops of this radius in spacings.
+const SPRAY_DENSITY_FRACTION: f64 = 0.5;
+const SPRAY_SPEED_FRACTION: f64 = 0.2;
+const SPRAY_RADIUS_PER_SPACING: f64 = 0.35;
+
+/// Whether a particle of `scene` with `density` (kg/m³) and `speed` (m/s) is drawn as spray: the
+/// CPU mirror of `is_spray` in shaders/render/surface/params.wgsl.
+pub fn is_spray(scene: &crate::scene::Scene, density: f32, speed: f32) -> bool {
+    let (limit_density, limit_speed) = spray_limits(scene);
+    density < limit_density && speed > limit_speed
+}
+
+/// The spray's density and speed limits for `scene`, as the shader receives them.
+fn spray_limits(scene: &crate::scene::Scene) -> (f32, f32) {
+    (
+        (SPRAY_DENSITY_FRACTION * scene.fluid.rest_density) as f32,
+        (SPRAY_SPEED_FRACTION * crate::render::colour::speed_scale(scene)) as f32,
+    )
+}
+
 /// Frame pixels per image pixel along each axis for a `width` × `height` frame.
 fn image_scale(width: u32, height: u32) -> u32 {
     if width.saturating_mul(height) > FULL_RESOLUTION_PIXELS {
@@ -67,6 +93,14 @@ const SMOOTH_MODULES: &[&str] =
     &["render/colour_maps", "render/frame", "render/surface/params", "render/surface/smooth"];
 const COMPOSITE_MODULES: &[&str] =
     &["render/colour_maps", "render/frame", "render/surface/params", "render/surface/composite"];
+const SPRAY_MODULES: &[&str] = &[
+    "render/colour_maps",
+    "render/frame",
+    "render/impostor",
+    "render/surface/params",
+    "render/surface/spray",
+    "render/sprite_spheres",
+];
 
 /// Host mirror of `SurfaceParams` in shaders/render/surface/params.wgsl.
 #[repr(C)]
@@ -84,7 +118,10 @@ pub struct SurfaceParams {
     pub thickness_scale: f32,
     pub max_filter_pixels: u32,
     pub scale: u32,
-    pub _pad: u32,
+    pub spray_density: f32,
+    pub spray_speed: f32,
+    pub spray_radius: f32,
+    pub _pad: [u32; 2],
 }
 
 /// How the background copy's bytes are laid out, as `background_layout` says.
@@ -121,6 +158,8 @@ pub struct Surface {
     uniform: wgpu::Buffer,
     frame: wgpu::Buffer,
     position: wgpu::Buffer,
+    velocity: wgpu::Buffer,
+    density: wgpu::Buffer,
     particle_count: u32,
     /// The frame's size at the last update (the images are this over `params.scale`).
     frame_size: (u32, u32),
@@ -129,6 +168,7 @@ pub struct Surface {
     /// SMOOTHING_PASSES, in order.
     smoothing: Vec<ComputeKernel>,
     composite: LayerPipeline,
+    spray: LayerPipeline,
     /// The images and the bind groups that bind them, once the frame size is known.
     bound: Option<Bound>,
 }
@@ -138,6 +178,7 @@ struct Bound {
     splat: wgpu::BindGroup,
     smoothing: Vec<wgpu::BindGroup>,
     composite: wgpu::BindGroup,
+    spray: wgpu::BindGroup,
 }
 
 impl Surface {
@@ -168,7 +209,10 @@ impl Surface {
             thickness_scale: (THICKNESS_UNITS_PER_SPACING / spacing) as f32,
             max_filter_pixels: MAX_FILTER_PIXELS,
             scale: 1,
-            _pad: 0,
+            spray_density: spray_limits(scene).0,
+            spray_speed: spray_limits(scene).1,
+            spray_radius: (SPRAY_RADIUS_PER_SPACING * spacing) as f32,
+            _pad: [0; 2],
         };
         let uniform = crate::gpu::compute::uniform_buffer(device, "surface params", &params);
         let spec =
@@ -182,6 +226,11 @@ impl Surface {
             device,
             format,
             spec("surface composite", COMPOSITE_MODULES, wgpu::PrimitiveTopology::TriangleList, Output::Shaded),
+        )?;
+        let spray = LayerPipeline::new(
+            device,
+            format,
+            spec("surface spray", SPRAY_MODULES, wgpu::PrimitiveTopology::TriangleStrip, Output::Shaded),
         )?;
         let source = compose(SMOOTH_MODULES, &Flags::new()).map_err(|e| BindingError(e.to_string()))?;
         let reflection = crate::gpu::binding::Reflection::of("surface smooth", &source)?;
@@ -198,31 +247,38 @@ impl Surface {
             uniform,
             frame: frame.clone(),
             position: world.position_buffer().clone(),
+            velocity: world.velocity_buffer().clone(),
+            density: world.density_buffer().clone(),
             particle_count: world.particle_count(),
             frame_size: (1, 1),
             layout,
             splat,
             smoothing,
             composite,
+            spray,
             bound: None,
         })
     }
 
     fn bind(&self, device: &wgpu::Device, images: Images) -> Result<Bound, BindingError> {
-        let position_shape = crate::gpu::binding::BufferShape {
-            kind: crate::gpu::binding::BufferKind::Storage,
-            layout: crate::gpu::binding::DataLayout::Array { stride: 16 },
+        use crate::gpu::binding::{BufferKind, BufferShape, DataLayout, NamedBuffer};
+        let array = |buffer, stride| NamedBuffer {
+            buffer,
+            shape: BufferShape { kind: BufferKind::Storage, layout: DataLayout::Array { stride } },
         };
         let lookup = |name: &str| match name {
             "frame" => Some(uniform::<FrameUniforms>(&self.frame)),
             "surface" => Some(uniform::<SurfaceParams>(&self.uniform)),
-            "position" => Some(crate::gpu::binding::NamedBuffer { buffer: &self.position, shape: position_shape }),
+            "position" => Some(array(&self.position, 16)),
+            "velocity" => Some(array(&self.velocity, 16)),
+            "density" => Some(array(&self.density, 4)),
             other => images.named(other),
         };
         Ok(Bound {
             splat: self.splat.bind(device, lookup)?,
             smoothing: self.smoothing.iter().map(|kernel| kernel.bind(device, lookup)).collect::<Result<_, _>>()?,
             composite: self.composite.bind(device, lookup)?,
+            spray: self.spray.bind(device, lookup)?,
             images,
         })
     }
@@ -307,6 +363,11 @@ impl Layer for Surface {
         pass.set_pipeline(&self.composite.pipeline);
         pass.set_bind_group(0, &bound.composite, &[]);
         pass.draw(0..COMPOSITE_VERTICES, 0..1);
+        if self.particle_count > 0 {
+            pass.set_pipeline(&self.spray.pipeline);
+            pass.set_bind_group(0, &bound.spray, &[]);
+            pass.draw(0..SPLAT_VERTICES, 0..self.particle_count);
+        }
     }
 }
 
@@ -330,6 +391,9 @@ mod tests {
             thickness_scale,
             max_filter_pixels,
             scale,
+            spray_density,
+            spray_speed,
+            spray_radius,
         });
         assert_layout(COMPOSITE_MODULES, "SurfaceParams", layout);
     }
