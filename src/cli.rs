@@ -227,7 +227,8 @@ pub struct RenderArgs {
     /// unless --video is given).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Also (or, without --out, only) encode the frames into this video with ffmpeg, e.g. dam.mp4.
+    /// Also (or, without --out, only) encode the frames into this video with ffmpeg, e.g. dam.mp4:
+    /// the extension names the format, the directory must exist, odd sizes are padded to even.
     #[arg(long)]
     pub video: Option<PathBuf>,
     /// What the particle colour shows (the sprites and points views).
@@ -245,7 +246,8 @@ pub struct RenderArgs {
     /// Point the camera orbits, x,y,z in metres (default: the box centre).
     #[arg(long, allow_hyphen_values = true)]
     pub target: Option<crate::render::Point3>,
-    /// A scripted cursor (TOML, as for `tamshy view --stir`) that stirs the fluid.
+    /// A scripted cursor (TOML, as for `tamshy view --stir`, without `[[press]]` keys, which act
+    /// in the window only) that stirs the fluid.
     #[arg(long)]
     pub stir: Option<PathBuf>,
     /// Replace the frames an earlier render left in the --out directory (otherwise they are refused).
@@ -443,10 +445,29 @@ fn stress(gpu: &GpuArgs, args: &StressArgs) -> Result<()> {
     Ok(())
 }
 
+/// Says on stderr when a colour mode is asked for a view it does not colour, or a caption for
+/// frames too small to carry overlays (`overlay_size`), so that neither is dropped unnoticed.
+fn warn_unused_looks(colour: ColourMode, view: crate::render::FluidView, overlay_size: Option<FrameSize>) {
+    if colour != ColourMode::Water && !view.is_coloured() {
+        eprintln!(
+            "tamshy: note: --color {} does not apply to the {} view (it colours the sprites and the points)",
+            colour.label(),
+            view.name()
+        );
+    }
+    let (width, height) = crate::render::overlays::picture::MIN_FRAME;
+    if let Some(size) = overlay_size.filter(|s| s.width < width || s.height < height) {
+        eprintln!(
+            "tamshy: note: --overlay draws nothing on frames smaller than {width}x{height}, and --size is {size}"
+        );
+    }
+}
+
 fn view(gpu: &GpuArgs, args: &ViewArgs) -> Result<()> {
     // Respaced to --particles here, so a bad count is refused before a window opens; the window
     // respaces the scenes it opens later itself.
     let scene = args.scene.load()?;
+    warn_unused_looks(args.color, args.view, None);
     if let Some(path) = &args.screenshot {
         crate::output::check_file(path, "--screenshot")?;
     }
@@ -504,6 +525,7 @@ fn render(gpu: &GpuArgs, args: &RenderArgs) -> Result<()> {
     let end_time = args.time.unwrap_or(scene.end_time);
     // Refuse bad numbers before the (slow) device and World creation.
     crate::render::frame_times(end_time, args.fps)?;
+    warn_unused_looks(args.color, args.view, args.overlay.then_some(args.size));
     let script = args.stir.as_deref().map(StirScript::load).transpose()?;
     if let (Some(script), Some(path)) = (&script, &args.stir) {
         if !script.presses.is_empty() {

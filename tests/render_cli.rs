@@ -212,3 +212,16 @@ fn a_video_without_ffmpeg_or_with_a_failing_one_is_refused_clearly() {
     common::assert_clean_failure(&tamshy(&[&args[..], &["novideo"]].concat()), &["--video", "extension"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn looks_that_a_render_cannot_show_are_noted_not_dropped_silently() {
+    let dir = temp_dir("notes");
+    let args = ["render", "hydrostatic", "--particles", "300", "--time", "0", "--size", "100x60", "--overlay"];
+    let output =
+        tamshy(&[&args[..], &["--view", "surface", "--color", "speed", "--out", dir.to_str().unwrap()]].concat());
+    let err = stderr(&output);
+    assert!(output.status.success(), "render failed: {err}");
+    assert!(err.contains("--color speed |v| does not apply to the surface view"), "{err}");
+    assert!(err.contains("--overlay draws nothing on frames smaller than 400x240, and --size is 100x60"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

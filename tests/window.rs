@@ -140,21 +140,22 @@ fn the_window_opens_stirs_takes_a_screenshot_and_quits() {
 }
 
 /// A script's key presses work the window's controls: C four times reaches the vorticity colour,
-/// and F goes through the points and the surface back to the sprites, whose last frame shows the
-/// vorticity's legend.
+/// F goes through the points and the surface back to the sprites, and Escape ends the run long
+/// before --frames, with the screenshot of its last frame showing the vorticity's legend.
 #[test]
 fn scripted_key_presses_switch_the_colour_mode_and_the_view() {
     let display = virtual_display();
     let dir = common::temp_dir("window-keys");
     let script = dir.join("keys.toml");
-    let presses: String = [(0.0, "c"), (0.0, "C"), (0.0, "c"), (0.0, "c"), (0.0, "f"), (0.001, "f"), (0.002, "f")]
-        .iter()
-        .map(|(time, key)| format!("[[press]]\ntime = {time}\nkey = \"{key}\"\n"))
-        .collect();
+    let presses: String =
+        [(0.0, "c"), (0.0, "C"), (0.0, "c"), (0.0, "c"), (0.0, "f"), (0.001, "f"), (0.002, "f"), (0.003, "escape")]
+            .iter()
+            .map(|(time, key)| format!("[[press]]\ntime = {time}\nkey = \"{key}\"\n"))
+            .collect();
     let keys = "viewport = [480, 300]\n[[key]]\ntime = 0.0\ncursor = [240, 150]\npressed = false\n";
     std::fs::write(&script, format!("{keys}{presses}")).unwrap();
     let shot = dir.join("keys.png");
-    let args = ["view", "dam_break", "--particles", "1000", "--size", "480x300", "--frames", "20"];
+    let args = ["view", "dam_break", "--particles", "1000", "--size", "480x300", "--frames", "100000"];
     let rest = ["--stir", script.to_str().unwrap(), "--screenshot", shot.to_str().unwrap()];
     let output = tamshy(&[&args[..], &rest[..]].concat(), Some(&display.name));
     let (stdout, stderr) = (String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
@@ -173,6 +174,11 @@ fn scripted_key_presses_switch_the_colour_mode_and_the_view() {
         ],
         "{stdout}"
     );
+    let frames: u64 = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("tamshy view: ")?.split(" frame").next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no closing summary: {stdout}"));
+    assert!(frames < 1000, "Escape did not end the run: {frames} frames");
     let (width, _, pixels) = tamshy::render::read_png(&shot).unwrap();
     // The legend's bar, top right, ends in viridis' last sample.
     let top = tamshy::render::colour::viridis(1.0).map(|v| (v * 255.0).round() as i32);

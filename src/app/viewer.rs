@@ -147,6 +147,8 @@ pub struct Viewer {
     options: ViewOptions,
     /// How many of the script's key presses have been carried out.
     presses_done: usize,
+    /// A scripted Escape was pressed: the next frame drawn is the last.
+    quitting: bool,
 }
 
 impl Viewer {
@@ -210,6 +212,7 @@ impl Viewer {
             shown_since: (Instant::now(), 0),
             options,
             presses_done: 0,
+            quitting: false,
         })
     }
 
@@ -263,6 +266,7 @@ impl Viewer {
             Action::TogglePause => {
                 self.paused = !self.paused;
                 self.pacing.restart(self.simulated_time());
+                println!("{}", if self.paused { "paused" } else { "running" });
             }
             Action::SingleStep => {
                 self.paused = true;
@@ -434,9 +438,9 @@ impl Viewer {
 
     /// One frame: step, draw, present. Returns false once the requested frame count is done.
     pub fn frame(&mut self) -> Result<bool> {
-        if !self.press_scripted_keys()? {
-            return Ok(false);
-        }
+        // A scripted Escape ends the run after the next frame drawn, which is then the last one
+        // (and the screenshot's).
+        self.quitting |= !self.press_scripted_keys()?;
         self.advance();
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
@@ -461,7 +465,7 @@ impl Viewer {
                 let _ = self.window.request_inner_size(winit::dpi::PhysicalSize::new(width, height));
             }
         }
-        let last = self.options.frames.is_some_and(|n| self.frames_drawn >= n);
+        let last = self.quitting || self.options.frames.is_some_and(|n| self.frames_drawn >= n);
         if last {
             if let Some(path) = self.options.screenshot.clone() {
                 self.screenshot(&frame.texture, &path)?;
