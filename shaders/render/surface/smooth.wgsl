@@ -4,7 +4,8 @@
 // spheres' bumps), so that the spheres blend into one surface while the silhouette against what
 // lies behind it stays sharp. Each pixel's reach is `filter_radius` metres at its own depth, in
 // image pixels (at most `max_filter_pixels`); a tap's weight is a Gaussian of its pixel distance times
-// a Gaussian of its depth difference over `depth_falloff`, and taps without fluid count not at
+// a Gaussian of its depth difference over `depth_falloff` (half that for taps behind the centre),
+// and taps without fluid count not at
 // all (so the filter never drags the surface towards the background). The first round also
 // blurs the thickness by the spatial Gaussian alone (a sum of chords is patchy where spheres
 // leave gaps).
@@ -88,7 +89,10 @@ fn bilateral(pixel: vec2<i32>, along_x: bool, source: u32, with_thickness: bool)
             continue;
         }
         let difference = d - centre;
-        let w = near * exp(-difference * difference * range);
+        // Taps behind the centre blend over half the range: a silhouette's spheres curve
+        // away from the eye at their rims, and pulled in at full range they left streaks.
+        let behind = select(1.0, 4.0, difference > 0.0);
+        let w = near * exp(-difference * difference * range * behind);
         sum += w * d;
         weights += w;
     }

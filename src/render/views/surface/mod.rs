@@ -37,7 +37,8 @@ use images::Images;
 const SPHERE_RADIUS_PER_SPACING: f64 = 1.0;
 /// The smoothing's reach in particle spacings, and the depth difference (in spacings) it still
 /// blends: wide enough to flatten the spheres' bumps (at 2 and 1.5 they showed), narrow enough to
-/// keep a sheet of fluid in front of another apart.
+/// keep a sheet of fluid in front of another apart. Taps behind a pixel blend over half the depth
+/// range (smooth.wgsl): at the full range the rims of a silhouette's spheres hung streaks down it.
 const FILTER_RADIUS_PER_SPACING: f64 = 5.0;
 const DEPTH_FALLOFF_PER_SPACING: f64 = 4.0;
 /// The smoothing's reach in pixels at most (its cost grows linearly with it).
