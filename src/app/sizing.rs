@@ -6,8 +6,9 @@
 //! (a fixed overhead plus a per-particle part, fitted through two probes, or proportional through
 //! one), and dt scales with the spacing, dt(N) = dt_p (N_p / N)^(1/3), up to time.dt_max. The
 //! count is the largest in [MIN_PARTICLES, MAX_PARTICLES] that runs in real time with one step
-//! under MAX_STEP_SECONDS (so the frame rate stays above 20 fps); where none does, the count
-//! that comes closest to real time. Probes follow the prediction (a GPU that scales up is
+//! under half a frame of the adapter's frame rate (`FrameRate`: 60 fps on a GPU, 20 on a CPU
+//! adapter such as lavapipe, where 60 would leave no count that shows a flow); where none does,
+//! the count that comes closest to real time. Probes follow the prediction (a GPU that scales up is
 //! measured near the count it will run), so the model is only trusted near a measurement.
 
 use crate::gpu::GpuContext;
@@ -23,8 +24,30 @@ pub const MAX_PARTICLES: usize = 2_000_000;
 /// Share of wall time the steps may take in real time; drawing and the rest of the frame get
 /// the remainder.
 pub const STEP_SHARE: f64 = 0.6;
-/// Longest single step that still leaves a 20 fps frame room to be drawn (s).
-pub const MAX_STEP_SECONDS: f64 = 0.025;
+/// The frame rate the window's count is picked to keep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameRate(pub f64);
+
+impl FrameRate {
+    /// On a GPU.
+    pub const GPU: FrameRate = FrameRate(60.0);
+    /// On a CPU adapter (lavapipe, WARP).
+    pub const CPU: FrameRate = FrameRate(20.0);
+
+    /// The rate for an adapter of `device_type`.
+    pub fn for_adapter(device_type: wgpu::DeviceType) -> Self {
+        if device_type == wgpu::DeviceType::Cpu {
+            Self::CPU
+        } else {
+            Self::GPU
+        }
+    }
+
+    /// Longest single step that leaves a frame room to be drawn: half of it (s).
+    pub fn max_step_seconds(self) -> f64 {
+        0.5 / self.0
+    }
+}
 /// Most probes before the choice is final.
 const MAX_PROBES: usize = 4;
 /// Untimed and timed steps of a probe.
@@ -49,6 +72,8 @@ pub struct Choice {
     pub dt: f64,
     /// Predicted simulated seconds per wall second, at most 1.
     pub speed: f64,
+    /// The frame rate it was picked to keep.
+    pub rate: FrameRate,
 }
 
 impl Choice {
@@ -67,9 +92,10 @@ impl Choice {
         };
         format!(
             "chosen for this adapter: a step takes about {:.1} ms at dt = {:.2e} s, {pace}; the window keeps \
-             >= 20 fps and --particles N overrides",
+             >= {} fps and --particles N overrides",
             1e3 * self.step_seconds,
-            self.dt
+            self.dt,
+            self.rate.0
         )
     }
 }
@@ -100,8 +126,8 @@ fn distance(a: usize, b: usize) -> f64 {
     (a as f64 / b as f64).ln().abs()
 }
 
-/// The count to run, from the measurements so far (see the module comment).
-pub fn choose(measurements: &[StepCost], dt_max: f64) -> Choice {
+/// The count to run at `rate`, from the measurements so far (see the module comment).
+pub fn choose(measurements: &[StepCost], dt_max: f64, rate: FrameRate) -> Choice {
     let mut candidates = Vec::new();
     let mut n = MIN_PARTICLES as f64;
     while n <= MAX_PARTICLES as f64 {
@@ -110,10 +136,10 @@ pub fn choose(measurements: &[StepCost], dt_max: f64) -> Choice {
     }
     let evaluate = |particles: usize| {
         let (step_seconds, dt) = predict(measurements, particles, dt_max);
-        Choice { particles, step_seconds, dt, speed: (STEP_SHARE * dt / step_seconds).min(1.0) }
+        Choice { particles, step_seconds, dt, speed: (STEP_SHARE * dt / step_seconds).min(1.0), rate }
     };
     let choices: Vec<Choice> = candidates.into_iter().map(evaluate).collect();
-    let fluent = |c: &&Choice| c.step_seconds <= MAX_STEP_SECONDS;
+    let fluent = |c: &&Choice| c.step_seconds <= rate.max_step_seconds();
     if let Some(largest) = choices.iter().filter(fluent).rfind(|c| c.speed >= 1.0) {
         return *largest;
     }
@@ -138,18 +164,24 @@ pub fn measure(ctx: &GpuContext, scene: &Scene) -> Result<StepCost> {
 /// `scene` respaced to the count this adapter runs best, with the choice.
 pub fn fit_to_adapter(ctx: &GpuContext, scene: &Scene) -> Result<(Scene, Choice)> {
     let start = scene.particle_count().clamp(MIN_PARTICLES, 16 * MIN_PARTICLES);
-    let choice = search(start, scene.time.dt_max, |n| measure(ctx, &scene.with_particle_count(n)?))?;
+    let rate = FrameRate::for_adapter(ctx.adapter.get_info().device_type);
+    let choice = search(start, scene.time.dt_max, rate, |n| measure(ctx, &scene.with_particle_count(n)?))?;
     Ok((scene.with_particle_count(choice.particles)?, choice))
 }
 
 /// Probes from `start` and then near each prediction, until the choice lies within a factor 2
 /// of a measurement or the probes run out.
-fn search(start: usize, dt_max: f64, mut measure: impl FnMut(usize) -> Result<StepCost>) -> Result<Choice> {
+fn search(
+    start: usize,
+    dt_max: f64,
+    rate: FrameRate,
+    mut measure: impl FnMut(usize) -> Result<StepCost>,
+) -> Result<Choice> {
     let mut probe = start;
     let mut measurements = Vec::new();
     loop {
         measurements.push(measure(probe)?);
-        let choice = choose(&measurements, dt_max);
+        let choice = choose(&measurements, dt_max, rate);
         let nearest =
             measurements.iter().map(|m| distance(m.particles, choice.particles)).fold(f64::INFINITY, f64::min);
         if nearest < 2f64.ln() || measurements.len() == MAX_PROBES {
@@ -175,7 +207,7 @@ mod tests {
     fn a_slow_adapter_takes_the_fewest_particles_and_says_how_far_from_real_time() {
         // lavapipe-like: 5 ms overhead, 6 µs per particle.
         let slow = |n| measured(n, 5e-3, 6e-6);
-        let choice = choose(&[slow(6750), slow(1000)], 2e-3);
+        let choice = choose(&[slow(6750), slow(1000)], 2e-3, FrameRate::CPU);
         assert_eq!(choice.particles, MIN_PARTICLES);
         assert!(choice.speed < 0.1 && choice.speed > 0.01, "{choice:?}");
         assert!(choice.describe().contains("x real time, the most"), "{}", choice.describe());
@@ -185,22 +217,37 @@ mod tests {
     fn a_fast_adapter_scales_up_to_the_largest_real_time_count() {
         // GPU-like: 50 µs overhead, 0.1 ns per particle.
         let fast = |n| measured(n, 5e-5, 1e-10);
-        let choice = search(6750, 2e-3, |n| Ok(fast(n))).unwrap();
+        let choice = search(6750, 2e-3, FrameRate::GPU, |n| Ok(fast(n))).unwrap();
         assert!(choice.particles > 50_000, "{choice:?}");
+        assert!(choice.step_seconds <= 0.5 / 60.0, "{choice:?}");
         assert_eq!(choice.speed, 1.0, "{choice:?}");
         // The true cost of the next candidate up would no longer be real time.
         let next = fast((choice.particles as f64 * 1.1) as usize);
         assert!(next.seconds_per_step / next.dt > 0.9 * STEP_SHARE, "{choice:?}: {next:?}");
-        assert!(choice.describe().contains("keep up with real time"));
+        assert!(choice.describe().contains("keep up with real time") && choice.describe().contains(">= 60 fps"));
+    }
+
+    #[test]
+    fn a_gpu_keeps_60_fps_where_a_cpu_adapter_keeps_20() {
+        assert_eq!(FrameRate::for_adapter(wgpu::DeviceType::DiscreteGpu), FrameRate::GPU);
+        assert_eq!(FrameRate::for_adapter(wgpu::DeviceType::Cpu), FrameRate::CPU);
+        // Steps of 4 ms overhead plus 0.1 µs per particle at long time steps (0.2 s at 6 750
+        // particles): in real time up to 25 ms a step, so the frame rate alone sets the count,
+        // and 60 fps takes fewer.
+        let overhead = |n| StepCost { particles: n, seconds_per_step: 4e-3 + 1e-7 * n as f64, dt: 0.2 };
+        let gpu = search(6750, 0.2, FrameRate::GPU, |n| Ok(overhead(n))).unwrap();
+        let cpu = search(6750, 0.2, FrameRate::CPU, |n| Ok(overhead(n))).unwrap();
+        assert!(gpu.step_seconds <= 0.5 / 60.0 && cpu.step_seconds <= 0.5 / 20.0, "{gpu:?} {cpu:?}");
+        assert!(gpu.particles < cpu.particles / 2, "{gpu:?} {cpu:?}");
     }
 
     #[test]
     fn the_count_stays_in_range_and_keeps_the_frame_rate() {
         let huge_gpu = |n| measured(n, 1e-5, 1e-13);
-        let capped = search(6750, 2e-3, |n| Ok(huge_gpu(n))).unwrap().particles;
+        let capped = search(6750, 2e-3, FrameRate::GPU, |n| Ok(huge_gpu(n))).unwrap().particles;
         assert!(capped <= MAX_PARTICLES && capped as f64 > MAX_PARTICLES as f64 / 1.1, "{capped}");
         // A step that never fits the frame: still the fewest particles, never fewer.
         let hopeless = |n| measured(n, 0.2, 1e-5);
-        assert_eq!(search(6750, 2e-3, |n| Ok(hopeless(n))).unwrap().particles, MIN_PARTICLES);
+        assert_eq!(search(6750, 2e-3, FrameRate::GPU, |n| Ok(hopeless(n))).unwrap().particles, MIN_PARTICLES);
     }
 }
