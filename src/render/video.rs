@@ -102,6 +102,15 @@ impl VideoEncoder {
     }
 }
 
+/// A render that stops before `finish` (an error while building its World, say) still closes
+/// ffmpeg's input and waits for it, so no ffmpeg outlives the command.
+impl Drop for VideoEncoder {
+    fn drop(&mut self) {
+        drop(self.stdin.take());
+        let _ = self.child.wait();
+    }
+}
+
 /// Refuses a `--video` path without the extension ffmpeg tells the container from.
 fn check_extension(path: &Path) -> Result<()> {
     match path.extension().and_then(|e| e.to_str()) {

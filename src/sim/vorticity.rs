@@ -48,6 +48,9 @@ pub fn modules() -> Vec<&'static str> {
     [&NEIGHBOUR_LOOP[..], &["measure/vorticity"]].concat()
 }
 
+/// The output's shape: (ω, |ω|) per particle.
+const OUTPUT_SHAPE: BufferShape = BufferShape { kind: BufferKind::Storage, layout: DataLayout::Array { stride: 16 } };
+
 /// The vorticity pass of one World and the buffer it writes.
 pub struct Vorticity {
     buffer: wgpu::Buffer,
@@ -68,14 +71,13 @@ impl Vorticity {
             ComputeKernel::new(device, "vorticity", &source, "main", world.workgroup_size()).map_err(program)?;
         let params = uniform_buffer(device, "vorticity params", &VorticityParams::new(scene));
         let buffer = storage_buffer(device, "vorticity", (particles as u64 * 16).max(16));
-        let array = BufferShape { kind: BufferKind::Storage, layout: DataLayout::Array { stride: 16 } };
         let uniform = BufferShape {
             kind: BufferKind::Uniform,
             layout: DataLayout::Value { size: std::mem::size_of::<VorticityParams>() as u32 },
         };
         let group = kernel
             .bind(device, |name| match name {
-                "vorticity" => Some(NamedBuffer { buffer: &buffer, shape: array }),
+                "vorticity" => Some(NamedBuffer { buffer: &buffer, shape: OUTPUT_SHAPE }),
                 "vorticity_params" => Some(NamedBuffer { buffer: &params, shape: uniform }),
                 other => world.named_buffer(other),
             })
@@ -96,10 +98,7 @@ impl Vorticity {
 
     /// (ω, |ω|) per particle, indexed like the World's `position`.
     pub fn buffer(&self) -> NamedBuffer<'_> {
-        NamedBuffer {
-            buffer: &self.buffer,
-            shape: BufferShape { kind: BufferKind::Storage, layout: DataLayout::Array { stride: 16 } },
-        }
+        NamedBuffer { buffer: &self.buffer, shape: OUTPUT_SHAPE }
     }
 
     /// Runs the pass and reads (ω, |ω|) back, waiting for the GPU.
