@@ -74,6 +74,18 @@ fn shot_in(
     mode: ColourMode,
     size: (u32, u32),
 ) -> Vec<u8> {
+    shot_of_world(view, scene, time, camera, mode, size).1
+}
+
+/// As `shot_in`, with the World it drew, for checks of the frame against the particles.
+fn shot_of_world(
+    view: FluidView,
+    scene: &Scene,
+    time: f64,
+    camera: OrbitCamera,
+    mode: ColourMode,
+    size: (u32, u32),
+) -> (World, Vec<u8>) {
     let ctx = gpu();
     let mut world = World::new(ctx, scene).unwrap_or_else(|e| panic!("{e}"));
     if time > 0.0 {
@@ -81,7 +93,8 @@ fn shot_in(
     }
     let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, view);
     let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
-    render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, mode)
+    let frame = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, mode);
+    (world, frame)
 }
 
 fn default_camera(scene: &Scene) -> OrbitCamera {
@@ -201,13 +214,9 @@ fn dam_break_surge_as_points() {
 fn the_vorticity_mode_colours_each_particle_by_its_measured_vorticity() {
     let ctx = gpu();
     let scene = scene("dam_break", 1000);
-    let mut world = World::new(ctx, &scene).unwrap();
-    world.advance_to(0.3);
     let camera = default_camera(&scene);
     let size = (640, 360);
-    let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
-    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, FluidView::Points);
-    let frame = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Vorticity);
+    let (world, frame) = shot_of_world(FluidView::Points, &scene, 0.3, camera, ColourMode::Vorticity, size);
     let vorticity = tamshy::sim::Vorticity::new(&ctx.device, &world).unwrap().measure(&ctx.device, &ctx.queue);
     let particles = world.read_particles();
     // How many particles' pixels (a nearer one may cover a pixel) show `mode`'s colour of `value`.
@@ -299,15 +308,10 @@ fn the_surface_is_deterministic_survives_resizes_and_draws_nothing_without_parti
 
 #[test]
 fn the_surface_draws_spray_as_drops_over_it() {
-    let ctx = gpu();
     let scene = scene("dam_break_pbf", 2000);
-    let mut world = World::new(ctx, &scene).unwrap();
-    world.advance_to(0.5);
     let camera = default_camera(&scene);
     let size = (480, 270);
-    let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
-    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, FluidView::Surface);
-    let frame = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, ColourMode::Water);
+    let (world, frame) = shot_of_world(FluidView::Surface, &scene, 0.5, camera, ColourMode::Water, size);
     let particles = world.read_particles();
     // Foam white where a spray particle's centre is, the water's blue elsewhere in the fluid.
     let whitish = |[r, g, b]: [u8; 3]| r > 150 && g > 150 && b > 150 && b.abs_diff(r) < 60;
