@@ -514,3 +514,24 @@ fn bundled_scenes_have_the_documented_setup() {
     assert!((tank.sound_speed() - 1000f64.sqrt()).abs() < 1e-12);
     assert_eq!(tank.particle_count(), 12 * 16 * 12);
 }
+
+#[test]
+fn a_respacing_that_breaks_a_check_names_a_count_that_holds() {
+    // The channel's cylinder is clear of the periodic x faces by more than h at the file's
+    // spacing, not at the coarser spacing of 1 000 particles.
+    let scene = Scene::load(&scenes_dir().join("cylinder_channel.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let error = scene.with_particle_count(1000).unwrap_err();
+    assert_eq!(error.key.as_deref(), Some("solids[0]"), "{error}");
+    for needle in ["respaced to 1000 particles", "the scene holds at about", "or more"] {
+        assert!(error.message.contains(needle), "{error} does not mention {needle:?}");
+    }
+    let named: usize = error
+        .message
+        .split("holds at about ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no count in: {error}"));
+    assert!(named > 1000 && named < scene.particle_count(), "{named}");
+    assert!(scene.with_particle_count(named).is_ok(), "{named} particles do not hold: {error}");
+}

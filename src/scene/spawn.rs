@@ -259,10 +259,39 @@ impl Scene {
         }
         let spacing = self.spacing_for_count(n);
         let scene = self.with_spacing(spacing);
-        scene.check_spawn(&self.name)?;
+        scene.check_spawn(&self.name).map_err(|error| self.respacing_error(n, &scene, error))?;
         scene.check_support_fits_domain(n)?;
         super::file::check_steps_and_frames(&scene, &self.name)?;
         Ok(scene)
+    }
+
+    /// `error`, which `respaced` (this scene at `asked` particles) fails with though this scene
+    /// passes, said to come from the respacing, with about the count nearest `asked` at which the
+    /// scene holds (a bisection on the count between the two, for the checks that depend on the
+    /// spacing: a periodic axis's length against 2h, a solid's clearance from its faces).
+    fn respacing_error(&self, asked: usize, respaced: &Scene, error: SceneError) -> SceneError {
+        let own = self.particle_count();
+        let holds = |n: usize| self.with_spacing(self.spacing_for_count(n)).check_spawn(&self.name).is_ok();
+        let (mut failing, mut holding) = (asked as f64, own as f64);
+        while (holding / failing - 1.0).abs() > 0.02 {
+            let middle = (failing * holding).sqrt();
+            if holds(middle.round() as usize) {
+                holding = middle;
+            } else {
+                failing = middle;
+            }
+        }
+        let direction = if own > asked { "or more" } else { "or fewer" };
+        let message = format!(
+            "{} (respaced to {} at spacing {} m, h = {} m; the file's spacing gives {own}: the scene holds at about \
+             {} particles {direction})",
+            error.message,
+            crate::show::count(asked as u64, "particle"),
+            crate::show::rounded(respaced.fluid.spacing, 4),
+            crate::show::rounded(respaced.smoothing_length(), 4),
+            holding.round() as usize
+        );
+        SceneError { message, ..error }
     }
 
     /// A respaced scene whose support radius h is as large as the domain's smallest side has no
