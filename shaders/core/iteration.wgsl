@@ -47,6 +47,7 @@ struct LoopState {
 const LOOP_REDUCTION: u32 = 256u;
 
 var<workgroup> error_sums: array<f32, LOOP_REDUCTION>;
+var<workgroup> finished: u32;
 
 // The body's dispatch sizes times `scale` (1: run, 0: skip).
 fn write_dispatches(scale: u32) {
@@ -69,6 +70,13 @@ fn begin_loop() {
 
 @compute @workgroup_size(256)
 fn end_iteration(@builtin(local_invocation_index) lid: u32) {
+    // A finished loop's remaining iterations skip the reduction (and its barriers) entirely.
+    if (lid == 0u) {
+        finished = loop_state.done;
+    }
+    if (workgroupUniformLoad(&finished) != 0u) {
+        return;
+    }
     var own = 0.0;
     for (var k = lid; k < loop_control.partial_count; k += LOOP_REDUCTION) {
         own += loop_error[k];
