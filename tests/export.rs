@@ -345,3 +345,30 @@ fn resuming_is_refused_for_another_scene_a_file_without_the_state_or_an_earlier_
     let output = tamshy(&["run", "hydrostatic", "--resume", csv.to_str().unwrap()]);
     assert_clean_failure(&output, &["--resume", "not an XML file"]);
 }
+
+#[test]
+fn a_resumed_run_measures_its_first_frame_as_the_uninterrupted_run_did() {
+    // The probes and the loads read the last step's sorted particles and the grid they were
+    // sorted into, so the checkpoint carries the grid too: the resumed frame's row is measured on
+    // the state the first run measured it on.
+    let dir = common::temp_dir("resume-probes");
+    let run = ["run", "submerged_box", "--particles", "1500", "--time", "0.1", "--export", "vtk", "--with-state"];
+    let (whole, resumed) = (dir.join("whole"), dir.join("resumed"));
+    let (whole_probes, resumed_probes) = (dir.join("whole.csv"), dir.join("resumed.csv"));
+    let mut args = run.to_vec();
+    args.extend(["--out", whole.to_str().unwrap(), "--probes", whole_probes.to_str().unwrap()]);
+    let output = tamshy(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let from = whole.join("frame_000002.vtu");
+    let mut args = run.to_vec();
+    args.extend(["--out", resumed.to_str().unwrap(), "--resume", from.to_str().unwrap()]);
+    args.extend(["--probes", resumed_probes.to_str().unwrap()]);
+    let output = tamshy(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let rows =
+        |path: &std::path::Path| std::fs::read_to_string(path).unwrap().lines().map(str::to_owned).collect::<Vec<_>>();
+    let (all, after) = (rows(&whole_probes), rows(&resumed_probes));
+    // Header, then frames 0 and 1 before the resumed frame 2.
+    assert_eq!(all[0], after[0], "the header");
+    assert_eq!(all[3..], after[1..], "the probe rows from the resumed frame on");
+}

@@ -3,10 +3,14 @@
 //! What a step reads from earlier steps lives in three places: the per-particle buffers
 //! (positions, velocities, ids, and what the solvers carry between steps, such as DFSPH's warm
 //! start or PBF's predicted positions), the step state (time, dt, counters, the fault word) and
-//! the iteration loops' states. Everything else is recomputed by every step (the grid, the sort's
-//! keys, ranks and cell ranges, the partial sums) or fixed by the scene (uniforms, tables). A checkpoint holds the
-//! three, each under its buffer's name, in the buffers' own (storage) order, with a fingerprint of
-//! the fixed part, which a restore checks so that a state is never continued under another scene.
+//! the iteration loops' states. What the readouts (probes, loads) and the vorticity read between
+//! steps is the last step's sorted state and the grid it was sorted into, so the per-cell buffers
+//! (`cell_start`, the cell ranges) belong to the state too: without them the first readout after a
+//! restore searched the restored particles with the grid of the World's spawn. Everything else is
+//! recomputed by every step before it is read (the sort's keys, ranks and scan sums, the partial
+//! sums: working space) or fixed by the scene (uniforms, tables). A checkpoint holds these, each
+//! under its buffer's name, in the buffers' own (storage) order, with a fingerprint of the fixed
+//! part, which a restore checks so that a state is never continued under another scene.
 
 use super::buffers::{BufferSpec, Extent};
 
@@ -27,10 +31,11 @@ pub struct SavedBuffer {
     pub bytes: Vec<u8>,
 }
 
-/// Whether a checkpoint holds `spec`: every per-particle buffer but working space, the step state
-/// and the loops' states (`loop_states`).
+/// Whether a checkpoint holds `spec`: every per-particle and per-cell buffer but working space,
+/// the step state and the loops' states (`loop_states`).
 pub fn is_saved(spec: &BufferSpec, loop_states: &[String]) -> bool {
-    (spec.extent == Extent::Particles && !spec.working) || spec.name == "state" || loop_states.contains(&spec.name)
+    let grows = matches!(spec.extent, Extent::Particles | Extent::Cells);
+    (grows && !spec.working) || spec.name == "state" || loop_states.contains(&spec.name)
 }
 
 /// FNV-1a (64 bit) over what fixes a program's meaning: the particle count, every buffer's name
@@ -79,6 +84,8 @@ mod tests {
             BufferSpec::per_particle("position", 16, 100),
             BufferSpec::per_particle("arrival", 4, 100).working(),
             BufferSpec::storage_value("state", &[0u32; 4]),
+            BufferSpec::array("cell_start", 4, 50, Extent::Cells),
+            BufferSpec::array("cell_scan_sums_0", 4, 2, Extent::Cells).working(),
             BufferSpec::table("table", BufferKind::Storage, DataLayout::Array { stride: 4 }, vec![table; 8]),
             BufferSpec::array("statistics_partials", 4, partials, Extent::Workgroups),
         ]
@@ -94,6 +101,10 @@ mod tests {
         state[2] = BufferSpec::storage_value("state", &[7u32; 4]);
         assert_eq!(base, fingerprint(&state, 100, &[]), "the saved state's initial bytes do not");
         let saved: Vec<bool> = state.iter().map(|spec| is_saved(spec, &[])).collect();
-        assert_eq!(saved, [true, false, true, false, false], "position and state; not working space or tables");
+        assert_eq!(
+            saved,
+            [true, false, true, true, false, false, false],
+            "position, state and the cell ranges; not working space or tables"
+        );
     }
 }

@@ -68,7 +68,7 @@ impl PrefixScan {
             .flat_map(|(level, &n)| {
                 [
                     BufferSpec::uniform(self.config(level), &ScanConfig { n, _pad: [0; 3] }),
-                    BufferSpec::array(self.sums(level), 4, n.div_ceil(TILE) as u64, Extent::Cells),
+                    BufferSpec::array(self.sums(level), 4, n.div_ceil(TILE) as u64, Extent::Cells).working(),
                 ]
             })
             .collect()
