@@ -455,8 +455,9 @@ fn warn_unused_looks(colour: ColourMode, view: crate::render::FluidView, overlay
             view.name()
         );
     }
-    let (width, height) = crate::render::overlays::picture::MIN_FRAME;
-    if let Some(size) = overlay_size.filter(|s| s.width < width || s.height < height) {
+    use crate::render::overlays::picture::{too_small, MIN_FRAME};
+    let (width, height) = MIN_FRAME;
+    if let Some(size) = overlay_size.filter(|s| too_small((s.width, s.height))) {
         eprintln!(
             "tamshy: note: --overlay draws nothing on frames smaller than {width}x{height}, and --size is {size}"
         );

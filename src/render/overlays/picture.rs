@@ -15,6 +15,11 @@ pub const MAX_PICTURE: (u32, u32) = (1024, 256);
 /// Frames smaller than this along either axis get no overlays: there a legend would cover a
 /// large part of the picture (the 256×144 screenshot goldens, say).
 pub const MIN_FRAME: (u32, u32) = (400, 240);
+/// Whether frames of `viewport` are too small for overlays (see `MIN_FRAME`).
+pub fn too_small(viewport: (u32, u32)) -> bool {
+    viewport.0 < MIN_FRAME.0 || viewport.1 < MIN_FRAME.1
+}
+
 /// Gap between a picture and the frame's edges, in pixels.
 const INSET: u32 = 10;
 const QUAD_VERTICES: u32 = 4;
@@ -93,14 +98,9 @@ impl PictureOverlay {
         self.place(queue, viewport);
     }
 
-    /// Whether frames of `viewport` are too small for overlays (see `MIN_FRAME`).
-    fn too_small(viewport: (u32, u32)) -> bool {
-        viewport.0 < MIN_FRAME.0 || viewport.1 < MIN_FRAME.1
-    }
-
     /// Puts the picture shown at its corner of a frame of `viewport`.
     pub fn place(&mut self, queue: &wgpu::Queue, viewport: (u32, u32)) {
-        self.hidden = Self::too_small(viewport);
+        self.hidden = too_small(viewport);
         let Some((width, height)) = self.shown else { return };
         let origin = match self.corner {
             Corner::TopRight => [viewport.0.saturating_sub(width + INSET), INSET],

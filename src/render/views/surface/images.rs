@@ -8,7 +8,8 @@ use crate::gpu::binding::{BufferKind, BufferShape, DataLayout, NamedBuffer};
 use crate::render::target::padded_bytes_per_row;
 use wgpu::util::DeviceExt;
 
-/// Pixel buffers for frames of up to `pixels` pixels and background rows of up to `row_bytes`.
+/// Image buffers of up to `pixels` pixels (the images' own resolution, a frame's or a quarter
+/// of it) and a background copy of up to `background_bytes` (always the frame's resolution).
 pub struct Images {
     pub pixels: u64,
     pub background_bytes: u64,
@@ -27,11 +28,12 @@ pub fn background_bytes(width: u32, height: u32) -> u64 {
 }
 
 impl Images {
-    /// Buffers for a `width` × `height` frame; the background starts as `clear_word` (the clear
-    /// colour in the target's byte order), which it keeps where the target cannot be copied.
-    pub fn new(device: &wgpu::Device, width: u32, height: u32, clear_word: u32) -> Self {
-        let pixels = width.max(1) as u64 * height.max(1) as u64;
-        let background_bytes = background_bytes(width.max(1), height.max(1));
+    /// Images of `image` pixels (width, height) for a `frame` of that many; the background
+    /// starts as `clear_word` (the clear colour in the target's byte order), which it keeps where
+    /// the target cannot be copied.
+    pub fn new(device: &wgpu::Device, image: (u32, u32), frame: (u32, u32), clear_word: u32) -> Self {
+        let pixels = image.0.max(1) as u64 * image.1.max(1) as u64;
+        let background_bytes = background_bytes(frame.0.max(1), frame.1.max(1));
         let image = |label: &str| crate::gpu::compute::storage_buffer(device, label, 4 * pixels);
         let words = vec![clear_word; (background_bytes / 4) as usize];
         let background = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -52,9 +54,9 @@ impl Images {
         }
     }
 
-    /// Whether a `width` × `height` frame fits.
-    pub fn fit(&self, width: u32, height: u32) -> bool {
-        width as u64 * height as u64 <= self.pixels && background_bytes(width, height) <= self.background_bytes
+    /// Whether images of `image` pixels for a `frame` of that many fit.
+    pub fn fit(&self, image: (u32, u32), frame: (u32, u32)) -> bool {
+        image.0 as u64 * image.1 as u64 <= self.pixels && background_bytes(frame.0, frame.1) <= self.background_bytes
     }
 
     /// The buffer a pass's binding `name` means, if it is one of these.

@@ -72,13 +72,12 @@ fn spray_limits(scene: &crate::scene::Scene) -> (f32, f32) {
     )
 }
 
-/// Frame pixels per image pixel along each axis for a `width` × `height` frame.
-fn image_scale(width: u32, height: u32) -> u32 {
-    if width.saturating_mul(height) > FULL_RESOLUTION_PIXELS {
-        2
-    } else {
-        1
-    }
+/// The images' size for a frame of `frame` pixels, and their scale (frame pixels per image
+/// pixel along each axis).
+fn image_size(frame: (u32, u32)) -> ((u32, u32), u32) {
+    let (width, height) = (frame.0.max(1), frame.1.max(1));
+    let scale = if width.saturating_mul(height) > FULL_RESOLUTION_PIXELS { 2 } else { 1 };
+    ((width.div_ceil(scale), height.div_ceil(scale)), scale)
 }
 
 /// Invocations per workgroup of the smoothing passes (`SMOOTH_WORKGROUP` in smooth.wgsl).
@@ -296,11 +295,12 @@ impl Layer for Surface {
     }
 
     fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
-        if self.bound.as_ref().is_some_and(|b| b.images.fit(size.0, size.1)) {
+        let (image, _) = image_size(size);
+        if self.bound.as_ref().is_some_and(|b| b.images.fit(image, size)) {
             return;
         }
         let clear_word = self.layout.word(crate::render::scene_renderer::BACKGROUND_SRGB);
-        let images = Images::new(device, size.0, size.1, clear_word);
+        let images = Images::new(device, image, size, clear_word);
         let bound =
             self.bind(device, images).unwrap_or_else(|e| panic!("the surface's shaders do not fit its buffers: {e}"));
         self.bound = Some(bound);
@@ -308,11 +308,11 @@ impl Layer for Surface {
 
     fn update(&mut self, queue: &wgpu::Queue, view: &ViewState<'_>) {
         let (width, height) = (view.viewport.0.max(1), view.viewport.1.max(1));
-        let scale = image_scale(width, height);
+        let ((image_width, image_height), scale) = image_size((width, height));
         self.frame_size = (width, height);
         self.params = SurfaceParams {
-            width: width.div_ceil(scale),
-            height: height.div_ceil(scale),
+            width: image_width,
+            height: image_height,
             background_row: padded_bytes_per_row(width) / 4,
             scale,
             ..self.params
