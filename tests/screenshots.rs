@@ -23,6 +23,7 @@ mod common;
 
 use common::{gpu, load_scene};
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 use tamshy::gpu::binding::{BufferKind, BufferShape, DataLayout, NamedBuffer};
 use tamshy::gpu::compute::storage_buffer;
 use tamshy::gpu::readback::read_pod;
@@ -86,15 +87,38 @@ fn shot_of_world(
     mode: ColourMode,
     size: (u32, u32),
 ) -> (World, Vec<u8>) {
-    let ctx = gpu();
-    let mut world = World::new(ctx, scene).unwrap_or_else(|e| panic!("{e}"));
+    let mut world = World::new(gpu(), scene).unwrap_or_else(|e| panic!("{e}"));
     if time > 0.0 {
         world.advance_to(time);
     }
-    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, &world, view);
-    let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
-    let frame = render_frame(&ctx.device, &ctx.queue, &world, &mut renderer, &target, &camera, mode);
+    let frame = shot_of(&world, view, camera, mode, size);
     (world, frame)
+}
+
+/// Renders `world` as it is in `view`.
+fn shot_of(world: &World, view: FluidView, camera: OrbitCamera, mode: ColourMode, size: (u32, u32)) -> Vec<u8> {
+    let ctx = gpu();
+    let mut renderer = SceneRenderer::with_view(&ctx.device, OffscreenTarget::FORMAT, world, view);
+    let target = OffscreenTarget::new(&ctx.device, size.0, size.1);
+    render_frame(&ctx.device, &ctx.queue, world, &mut renderer, &target, &camera, mode)
+}
+
+/// The dam break respaced to 1 000 particles at t = 0.3 s, its surge: simulated once for all the
+/// shots of it (each draws it with a renderer of its own; nothing steps it after).
+fn surge() -> &'static (Scene, World) {
+    static SURGE: OnceLock<(Scene, World)> = OnceLock::new();
+    SURGE.get_or_init(|| {
+        let scene = scene("dam_break", 1000);
+        let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+        world.advance_to(0.3);
+        (scene, world)
+    })
+}
+
+/// The surge in `view`, from the default camera.
+fn surge_shot(view: FluidView, mode: ColourMode, size: (u32, u32)) -> Vec<u8> {
+    let (scene, world) = surge();
+    shot_of(world, view, default_camera(scene), mode, size)
 }
 
 fn default_camera(scene: &Scene) -> OrbitCamera {
@@ -172,8 +196,7 @@ fn dam_break_at_rest_coloured_by_speed() {
 
 #[test]
 fn dam_break_surge_coloured_by_speed() {
-    let scene = scene("dam_break", 1000);
-    check_golden("dam_break_t0.3_speed", &shot(&scene, 0.3, default_camera(&scene), ColourMode::Speed, SIZE));
+    check_golden("dam_break_t0.3_speed", &surge_shot(FluidView::Sprites, ColourMode::Speed, SIZE));
 }
 
 #[test]
@@ -192,36 +215,31 @@ fn drop_impact_coloured_by_density_error() {
 
 #[test]
 fn dam_break_surge_as_a_liquid_surface() {
-    let scene = scene("dam_break", 1000);
-    let camera = default_camera(&scene);
-    check_golden("dam_break_t0.3_surface", &shot_in(FluidView::Surface, &scene, 0.3, camera, ColourMode::Water, SIZE));
+    check_golden("dam_break_t0.3_surface", &surge_shot(FluidView::Surface, ColourMode::Water, SIZE));
 }
 
 #[test]
 fn dam_break_surge_coloured_by_vorticity() {
-    let scene = scene("dam_break", 1000);
-    check_golden("dam_break_t0.3_vorticity", &shot(&scene, 0.3, default_camera(&scene), ColourMode::Vorticity, SIZE));
+    check_golden("dam_break_t0.3_vorticity", &surge_shot(FluidView::Sprites, ColourMode::Vorticity, SIZE));
 }
 
 #[test]
 fn dam_break_surge_as_points() {
-    let scene = scene("dam_break", 1000);
-    let camera = default_camera(&scene);
-    check_golden("dam_break_t0.3_points", &shot_in(FluidView::Points, &scene, 0.3, camera, ColourMode::Speed, SIZE));
+    check_golden("dam_break_t0.3_points", &surge_shot(FluidView::Points, ColourMode::Speed, SIZE));
 }
 
 #[test]
 fn the_vorticity_mode_colours_each_particle_by_its_measured_vorticity() {
     let ctx = gpu();
-    let scene = scene("dam_break", 1000);
-    let camera = default_camera(&scene);
+    let (scene, world) = surge();
+    let camera = default_camera(scene);
     let size = (640, 360);
-    let (world, frame) = shot_of_world(FluidView::Points, &scene, 0.3, camera, ColourMode::Vorticity, size);
-    let vorticity = tamshy::sim::Vorticity::new(&ctx.device, &world).unwrap().measure(&ctx.device, &ctx.queue);
+    let frame = shot_of(world, FluidView::Points, camera, ColourMode::Vorticity, size);
+    let vorticity = tamshy::sim::Vorticity::new(&ctx.device, world).unwrap().measure(&ctx.device, &ctx.queue);
     let particles = world.read_particles();
     // How many particles' pixels (a nearer one may cover a pixel) show `mode`'s colour of `value`.
     let shown = |mode: ColourMode, value: &dyn Fn(usize) -> f32| {
-        let range = mode.range(&scene);
+        let range = mode.range(scene);
         (0..particles.position.len())
             .filter(|&i| {
                 let p = particles.position[i];
@@ -235,7 +253,7 @@ fn the_vorticity_mode_colours_each_particle_by_its_measured_vorticity() {
     let speed = |i: usize| glam::Vec3::from_slice(&particles.velocity[i][..3]).length();
     let by_speed = shown(ColourMode::Speed, &speed);
     eprintln!("vorticity colours: {by_vorticity}, speed colours: {by_speed}");
-    let spread = vorticity.iter().filter(|w| w[3] > 0.5 * ColourMode::Vorticity.range(&scene).max).count();
+    let spread = vorticity.iter().filter(|w| w[3] > 0.5 * ColourMode::Vorticity.range(scene).max).count();
     assert!(spread > 10, "only {spread} particles in the upper half of the vorticity range: nothing swirls");
     assert!(by_vorticity > 800, "{by_vorticity} of 1000 particles show their vorticity's colour");
     assert!(by_speed < by_vorticity / 4, "{by_speed} show their speed's colour, {by_vorticity} their vorticity's");
