@@ -153,6 +153,28 @@ fn the_pressure_solve_is_in_the_step_only_for_dfsph() {
     assert!(dfsph.buffers.iter().chain(&wcsph.buffers).all(|b| !b.name.starts_with("pbf")), "no PBF buffers");
 }
 
+/// Only DFSPH keeps a neighbour list: its density pass records it, every later pass of its step
+/// reads it (and walks the grid only for a particle that overflowed it); the other solvers walk.
+#[test]
+fn the_neighbour_list_is_kept_only_by_dfsph() {
+    let scene = common::load_scene("dam_break_large.toml").with_particle_count(2000).unwrap();
+    let dfsph = program(&scene);
+    let list = dfsph.buffer("neighbour_list").expect("DFSPH's neighbour list");
+    assert_eq!(list.elements, scene.particle_count() as u64 * 52, "52 neighbours a particle at h = 2 spacings");
+    assert!(source(&dfsph, "density").contains("neighbour_list[neighbours_noted * params.particle_count + i] = j"));
+    for stage in ["accelerations", "divergence: apply", "divergence: predict", "density: apply", "density: predict"] {
+        let wgsl = stage_source(&dfsph, stage);
+        assert!(wgsl.contains("var<storage, read> neighbour_list") && wgsl.contains("walk_grid(i, x_i)"), "{stage}");
+    }
+    let mut pbf = common::load_scene("dam_break.toml");
+    pbf.solver.method = SolverMethod::Pbf(PositionBased::default());
+    pbf.viscosity.artificial = 0.0;
+    for other in [program(&common::load_scene("dam_break.toml")), program(&pbf)] {
+        assert!(other.buffer("neighbour_list").is_none() && other.buffer("neighbour_count").is_none());
+        assert!(other.stages().iter().all(|(_, stage)| !stage.source.contains("neighbour_list")));
+    }
+}
+
 /// PBF's step projects before its forces, all before the time step: its loop, its XSPH pass only
 /// when c > 0, its tensile term only when k > 0, no hydrostatic wall term in its accelerations
 /// (the projection holds the fluid off the walls), and nothing of DFSPH.

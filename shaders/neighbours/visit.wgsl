@@ -1,8 +1,12 @@
-// Neighbour visiting over the sorted particle order (the neighbour search's result: cell k's
+// The grid walk over the sorted particle order (the neighbour search's result: cell k's
 // particles are cell_start[k] .. cell_start[k + 1] of the sorted order, exact for empty cells
-// too). The including pass defines `fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32)`, which
-// is called for every j (i itself included) with r2 = |x_i - x_j|^2 < h^2. Composed after grid.wgsl
-// and core/separation.wgsl.
+// too). `walk_grid(i, x_i)` calls the including pass's
+// `fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32)` for every j (i itself included) with
+// r2 = |x_i - x_j|^2 < h^2, in a fixed order, and before it `note_neighbour(i, j)`. The module
+// composed after this one defines both `note_neighbour` and the passes' `visit_neighbours`:
+// walk.wgsl (the walk itself), record.wgsl (the walk, keeping each particle's neighbours in a
+// list) or listed.wgsl (the list, in the walk's order). Composed after grid.wgsl and
+// core/separation.wgsl.
 // Dense grid (cells of h/2, numbered x-fastest): the cells of one (y, z) row hold one contiguous
 // run of the sorted order, so the loop walks one run per row, with bounds read from cell_start
 // up front. Rows whose y-z extent is farther than h from the particle are skipped, and a row's
@@ -27,12 +31,13 @@ fn visit_candidate(i: u32, j: u32, x_i: vec3<f32>, x_j: vec3<f32>, h2: f32) {
 #endif
     let r2 = dot(x_ij, x_ij);
     if (r2 < h2) {
+        note_neighbour(i, j);
         interact(i, j, x_ij, r2);
     }
 }
 
 #if GRID_HASH
-fn visit_neighbours(i: u32, x_i: vec3<f32>) {
+fn walk_grid(i: u32, x_i: vec3<f32>) {
     let h2 = params.h * params.h;
     let lo = cell_of(x_i - vec3<f32>(params.h));
     let hi = cell_of(x_i + vec3<f32>(params.h));
@@ -106,7 +111,7 @@ fn run_cells(local_x: f32, reach: f32, dims_x: i32) -> vec2<i32> {
     return clamp(vec2<i32>(lo, hi), vec2<i32>(0), vec2<i32>(dims_x - 1));
 }
 
-fn visit_neighbours(i: u32, x_i: vec3<f32>) {
+fn walk_grid(i: u32, x_i: vec3<f32>) {
     let h2 = params.h * params.h;
     let size = 1.0 / params.inv_cell_size;
     let local = x_i - params.domain_min;

@@ -31,8 +31,12 @@ impl MemoryEstimate {
     /// The memory of these buffers.
     pub fn of(buffers: &[BufferSpec], particles: u32) -> Self {
         let sum = |extent: Extent| buffers.iter().filter(|b| b.extent == extent).map(BufferSpec::bytes).sum::<u64>();
-        let per_particle_bytes =
-            buffers.iter().filter(|b| b.extent == Extent::Particles).map(BufferSpec::element_bytes).sum();
+        // A per-particle buffer can hold several elements a particle (the neighbour list).
+        let per_particle = |b: &BufferSpec| match particles {
+            0 => b.element_bytes(),
+            n => b.bytes() / n as u64,
+        };
+        let per_particle_bytes = buffers.iter().filter(|b| b.extent == Extent::Particles).map(per_particle).sum();
         // The first of the largest: the position buffer among the vec4 arrays of equal size.
         let largest = buffers.iter().fold(None::<&BufferSpec>, |best, b| match best {
             Some(best) if best.bytes() >= b.bytes() => Some(best),

@@ -6,7 +6,11 @@
 //!
 //! in:  position, velocity, particle_id (the order the last step left)
 //! out: sorted_position, sorted_velocity, sorted_id; cell_start
+//!
+//! `list.rs` is the neighbour list a solver with several neighbour passes over unmoved positions
+//! (DFSPH) records in its first pass and reads in the others.
 
+pub mod list;
 pub mod scan;
 pub mod sort;
 
@@ -18,10 +22,14 @@ use crate::sim::program::{Composer, Dispatch, Part, ProgramEntry, Stage, StepPro
 use sort::CountingSort;
 
 /// The WGSL modules every pass that visits neighbours is built from (its `interact` and entry point
-/// follow): the core declarations, the guards, the kernels, the periodic separation, and the grid
-/// and its visit.
-pub const NEIGHBOUR_LOOP: [&str; 6] =
-    ["core/common", "core/guards", "core/kernels", "core/separation", "neighbours/grid", "neighbours/visit"];
+/// follow): the core declarations, the guards, the kernels, the periodic separation, the grid and
+/// its walk, and how the pass visits (by the walk; `list.rs` has the other two ways).
+pub const NEIGHBOUR_LOOP: [&str; 7] = visiting_by("neighbours/walk");
+
+/// NEIGHBOUR_LOOP with the visit of module `visit` (shaders/neighbours/walk, record or listed).
+pub const fn visiting_by(visit: &'static str) -> [&'static str; 7] {
+    ["core/common", "core/guards", "core/kernels", "core/separation", "neighbours/grid", "neighbours/visit", visit]
+}
 
 /// The flag of the grid the scene uses (GRID_HASH).
 pub fn flags(scene: &Scene, flags: &mut Flags) {

@@ -20,7 +20,7 @@
 //!
 //! | entry | part | what |
 //! |---|---|---|
-//! | density | solve | ρ, 1/S, (P, 1 − Φ) (shaders/solver/dfsph/density.wgsl) |
+//! | density | solve | ρ, 1/S, (P, 1 − Φ) (shaders/solver/dfsph/density.wgsl); each particle's neighbours, which every later pass reads from the list instead of walking the grid (src/sim/neighbours/list.rs) |
 //! | accelerations | solve | viscosity, drag, gravity, fields, the walls' hydrostatic term, with the maxima for dt (shaders/forces/accelerations.wgsl under SOLVED_PRESSURE) |
 //! | divergence: begin | correct | v from the step; the last step's divergence stiffness as the first increment (the warm start) |
 //! | divergence solve | correct | loop of apply, predict (shaders/solver/dfsph/apply.wgsl, predict.wgsl) |
@@ -38,7 +38,7 @@ use crate::boundary::{BoundarySet, HookSite};
 use crate::gpu::shader::{Flags, ShaderError};
 use crate::scene::{IterativeSolve, Scene};
 use crate::sim::buffers::BufferSpec;
-use crate::sim::neighbours::NEIGHBOUR_LOOP;
+use crate::sim::neighbours::list::{NeighbourList, LISTED_LOOP, RECORDING_LOOP};
 use crate::sim::program::{Composer, Convergence, Dispatch, Part, ProgramEntry, Repeat, Stage};
 use bytemuck::{Pod, Zeroable};
 
@@ -63,6 +63,8 @@ pub struct Dfsph {
     params: DfsphParams,
     /// Whether walls or solids push (their per-particle terms are kept then).
     boundaries: bool,
+    /// The density pass records each particle's neighbours; the passes after it read them.
+    neighbours: NeighbourList,
 }
 
 impl Dfsph {
@@ -77,6 +79,7 @@ impl Dfsph {
                 _pad: 0,
             },
             boundaries: boundaries.pushes(),
+            neighbours: NeighbourList::new(scene),
         }
     }
 
@@ -142,17 +145,20 @@ impl PressureSolver for Dfsph {
         if self.boundaries {
             buffers.push(BufferSpec::per_particle("dfsph_boundary", 16, particles));
         }
+        buffers.extend(self.neighbours.buffers(particles));
         buffers
     }
 
     fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError> {
         let each = Dispatch::Items(particles);
-        let shared = [&NEIGHBOUR_LOOP[..], &["solver/dfsph/params"]].concat();
+        // The density pass records the neighbours; every pass after it reads them.
+        let recording = [&RECORDING_LOOP[..], &["solver/dfsph/params"]].concat();
+        let shared = [&LISTED_LOOP[..], &["solver/dfsph/params"]].concat();
         // The forces site brings the walls' push (and, with no-slip walls, the drag, which reads `forces`).
-        let with_forces = [&shared[..], &["forces/params", "solver/summed_density"]].concat();
+        let with_forces = [&recording[..], &["forces/params", "solver/summed_density"]].concat();
         let density =
             composer.compose_pass(&with_forces, &[HookSite::Density, HookSite::Forces], "solver/dfsph/density")?;
-        let accelerations = accelerations_pass(composer, &["solver/dfsph/params"])?;
+        let accelerations = accelerations_pass(composer, &LISTED_LOOP, &["solver/dfsph/params"])?;
         let with_error = [&shared[..], &["core/iteration_error"]].concat();
         let stages = SolveStages {
             velocities: composer.compose(&["core/common", "solver/dfsph/params", "solver/dfsph/velocities"])?,

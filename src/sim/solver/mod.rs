@@ -33,7 +33,6 @@ pub use pbf::{Pbf, PbfParams};
 pub use state_equation::{StateEquation, StateEquationParams};
 
 use super::buffers::BufferSpec;
-use super::neighbours::NEIGHBOUR_LOOP;
 use super::program::{Composer, ProgramEntry};
 use crate::boundary::{BoundarySet, HookSite};
 use crate::gpu::shader::{Flags, ShaderError};
@@ -64,12 +63,17 @@ pub fn for_scene(scene: &Scene, boundaries: &BoundarySet) -> Box<dyn PressureSol
     }
 }
 
-/// The accelerations pass (shaders/forces/accelerations.wgsl) with the solver's modules
+/// The accelerations pass (shaders/forces/accelerations.wgsl) visiting its neighbours by
+/// `neighbour_loop` (NEIGHBOUR_LOOP, or the list's LISTED_LOOP), with the solver's modules
 /// `solver_modules`: its parameter block (which has its `gradient_calibration`) and any term of
 /// its own the pass calls.
-pub fn accelerations_pass(composer: &Composer<'_>, solver_modules: &[&str]) -> Result<String, ShaderError> {
+pub fn accelerations_pass(
+    composer: &Composer<'_>,
+    neighbour_loop: &[&str],
+    solver_modules: &[&str],
+) -> Result<String, ShaderError> {
     let modules = [
-        &NEIGHBOUR_LOOP[..],
+        neighbour_loop,
         solver_modules,
         &["forces/params", "forces/viscosity", "forces/fields", "boundary/shepard_pressure"],
     ]

@@ -221,7 +221,7 @@ impl PressureSolver for Pbf {
             ));
             solver_modules.push("solver/pbf/confinement");
         }
-        let accelerations = accelerations_pass(composer, &solver_modules)?;
+        let accelerations = accelerations_pass(composer, &NEIGHBOUR_LOOP, &solver_modules)?;
         entries.push(ProgramEntry::once(
             "accelerations",
             Part::Solve,
