@@ -13,12 +13,13 @@
 //! result back in the sorted order. A `Vorticity` owns that buffer and the pass, so a World that is
 //! never asked for its vorticity has neither. The f64 twin is src/reference/vorticity.rs.
 
+use super::buffers::{BufferSpec, BufferTable};
 use super::neighbours::NEIGHBOUR_LOOP;
 use super::program::{domain_boundary, scene_flags, Composer};
 use super::{SimError, World};
 use crate::boundary::BoundarySet;
-use crate::gpu::binding::{BufferKind, BufferShape, DataLayout, NamedBuffer};
-use crate::gpu::compute::{storage_buffer, uniform_buffer, BoundPass, ComputeKernel, Workgroups};
+use crate::gpu::binding::NamedBuffer;
+use crate::gpu::compute::{BoundPass, ComputeKernel, Workgroups};
 use crate::gpu::readback::read_pod;
 use crate::scene::Scene;
 use bytemuck::{Pod, Zeroable};
@@ -48,18 +49,21 @@ pub fn modules() -> Vec<&'static str> {
     [&NEIGHBOUR_LOOP[..], &["measure/vorticity"]].concat()
 }
 
-/// The output's shape: (ω, |ω|) per particle.
-const OUTPUT_SHAPE: BufferShape = BufferShape { kind: BufferKind::Storage, layout: DataLayout::Array { stride: 16 } };
+/// The pass's own buffers (PBF's confinement adds the same to its step): its output `vorticity`,
+/// (ω, |ω|) per particle, and its parameters.
+pub fn buffers(params: &VorticityParams, particles: u32) -> [BufferSpec; 2] {
+    [BufferSpec::per_particle("vorticity", 16, particles), BufferSpec::uniform("vorticity_params", params)]
+}
 
-/// The vorticity pass of one World and the buffer it writes.
+/// The vorticity pass of one World and the buffers it owns.
 pub struct Vorticity {
-    buffer: wgpu::Buffer,
+    buffers: BufferTable,
     pass: BoundPass,
     particles: u32,
 }
 
 impl Vorticity {
-    /// The pass over `world`'s buffers, built on `device` (the World's), with its own buffer of
+    /// The pass over `world`'s buffers, built on `device` (the World's), with its own output of
     /// one vec4 per particle: the size of `position`, so it fits wherever the World did.
     pub fn new(device: &wgpu::Device, world: &World) -> Result<Self, SimError> {
         let scene = world.scene();
@@ -69,21 +73,11 @@ impl Vorticity {
         let program = |e: crate::gpu::binding::BindingError| SimError::Program(e.to_string());
         let kernel =
             ComputeKernel::new(device, "vorticity", &source, "main", world.workgroup_size()).map_err(program)?;
-        let params = uniform_buffer(device, "vorticity params", &VorticityParams::new(scene));
-        let buffer = storage_buffer(device, "vorticity", (particles as u64 * 16).max(16));
-        let uniform = BufferShape {
-            kind: BufferKind::Uniform,
-            layout: DataLayout::Value { size: std::mem::size_of::<VorticityParams>() as u32 },
-        };
-        let group = kernel
-            .bind(device, |name| match name {
-                "vorticity" => Some(NamedBuffer { buffer: &buffer, shape: OUTPUT_SHAPE }),
-                "vorticity_params" => Some(NamedBuffer { buffer: &params, shape: uniform }),
-                other => world.named_buffer(other),
-            })
-            .map_err(program)?;
+        let buffers = BufferTable::allocate(device, &buffers(&VorticityParams::new(scene), particles));
+        let group =
+            kernel.bind(device, |name| buffers.named(name).or_else(|| world.named_buffer(name))).map_err(program)?;
         let size = Workgroups::for_items(particles, kernel.workgroup_size());
-        Ok(Self { buffer, pass: BoundPass { kernel, group, size }, particles })
+        Ok(Self { buffers, pass: BoundPass { kernel, group, size }, particles })
     }
 
     /// Records the pass: `vorticity` then holds ω of the World's last sorted state.
@@ -98,7 +92,7 @@ impl Vorticity {
 
     /// (ω, |ω|) per particle, indexed like the World's `position`.
     pub fn buffer(&self) -> NamedBuffer<'_> {
-        NamedBuffer { buffer: &self.buffer, shape: OUTPUT_SHAPE }
+        self.buffers.named("vorticity").expect("the pass owns its output")
     }
 
     /// Runs the pass and reads (ω, |ω|) back, waiting for the GPU.
@@ -106,7 +100,7 @@ impl Vorticity {
         let mut encoder = device.create_command_encoder(&Default::default());
         self.encode(&mut encoder);
         queue.submit([encoder.finish()]);
-        read_pod(device, queue, &self.buffer, self.particles as usize)
+        read_pod(device, queue, self.buffers.buffer("vorticity"), self.particles as usize)
     }
 }
 

@@ -156,8 +156,7 @@ impl PressureSolver for Pbf {
             buffers.push(BufferSpec::per_particle("pbf_velocity", 16, particles));
         }
         if self.confinement() {
-            buffers.push(BufferSpec::per_particle("vorticity", 16, particles));
-            buffers.push(BufferSpec::uniform("vorticity_params", &self.vorticity));
+            buffers.extend(vorticity::buffers(&self.vorticity, particles));
         }
         buffers
     }
