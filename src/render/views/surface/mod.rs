@@ -20,7 +20,7 @@
 
 mod images;
 
-use crate::gpu::binding::BindingError;
+use crate::gpu::binding::{BindingError, BufferShape, NamedBuffer};
 use crate::gpu::compute::{ComputeKernel, Workgroups};
 use crate::gpu::shader::{compose, Flags};
 use crate::render::frame::{uniform, FrameUniforms};
@@ -93,6 +93,9 @@ const SMOOTH_MODULES: &[&str] =
     &["render/colour_maps", "render/frame", "render/surface/params", "render/surface/smooth"];
 const COMPOSITE_MODULES: &[&str] =
     &["render/colour_maps", "render/frame", "render/surface/params", "render/surface/composite"];
+/// The World's buffers the surface passes read: the splat the positions, the spray also the
+/// velocities and densities.
+const WORLD_BUFFERS: [&str; 3] = ["position", "velocity", "density"];
 const SPRAY_MODULES: &[&str] = &[
     "render/colour_maps",
     "render/frame",
@@ -157,9 +160,9 @@ pub struct Surface {
     params: SurfaceParams,
     uniform: wgpu::Buffer,
     frame: wgpu::Buffer,
-    position: wgpu::Buffer,
-    velocity: wgpu::Buffer,
-    density: wgpu::Buffer,
+    /// The World's buffers the passes read (WORLD_BUFFERS), with their shapes, kept to bind the
+    /// images sized at a resize.
+    world_buffers: Vec<(&'static str, wgpu::Buffer, BufferShape)>,
     particle_count: u32,
     /// The frame's size at the last update (the images are this over `params.scale`).
     frame_size: (u32, u32),
@@ -194,6 +197,7 @@ impl Surface {
         let spacing = scene.fluid.spacing;
         let layout = BackgroundLayout::of(format);
         let clear = crate::render::scene_renderer::BACKGROUND_SRGB.map(crate::render::scene_renderer::srgb_to_linear);
+        let (spray_density, spray_speed) = spray_limits(scene);
         let params = SurfaceParams {
             width: 1,
             height: 1,
@@ -209,8 +213,8 @@ impl Surface {
             thickness_scale: (THICKNESS_UNITS_PER_SPACING / spacing) as f32,
             max_filter_pixels: MAX_FILTER_PIXELS,
             scale: 1,
-            spray_density: spray_limits(scene).0,
-            spray_speed: spray_limits(scene).1,
+            spray_density,
+            spray_speed,
             spray_radius: (SPRAY_RADIUS_PER_SPACING * spacing) as f32,
             _pad: [0; 2],
         };
@@ -246,9 +250,13 @@ impl Surface {
             params,
             uniform,
             frame: frame.clone(),
-            position: world.position_buffer().clone(),
-            velocity: world.velocity_buffer().clone(),
-            density: world.density_buffer().clone(),
+            world_buffers: WORLD_BUFFERS
+                .iter()
+                .map(|&name| {
+                    let named = world.named_buffer(name).expect("every World has its particles' buffers");
+                    (name, named.buffer.clone(), named.shape)
+                })
+                .collect(),
             particle_count: world.particle_count(),
             frame_size: (1, 1),
             layout,
@@ -261,18 +269,16 @@ impl Surface {
     }
 
     fn bind(&self, device: &wgpu::Device, images: Images) -> Result<Bound, BindingError> {
-        use crate::gpu::binding::{BufferKind, BufferShape, DataLayout, NamedBuffer};
-        let array = |buffer, stride| NamedBuffer {
-            buffer,
-            shape: BufferShape { kind: BufferKind::Storage, layout: DataLayout::Array { stride } },
+        let world = |name: &str| {
+            self.world_buffers
+                .iter()
+                .find(|(own, _, _)| *own == name)
+                .map(|(_, buffer, shape)| NamedBuffer { buffer, shape: *shape })
         };
         let lookup = |name: &str| match name {
             "frame" => Some(uniform::<FrameUniforms>(&self.frame)),
             "surface" => Some(uniform::<SurfaceParams>(&self.uniform)),
-            "position" => Some(array(&self.position, 16)),
-            "velocity" => Some(array(&self.velocity, 16)),
-            "density" => Some(array(&self.density, 4)),
-            other => images.named(other),
+            other => world(other).or_else(|| images.named(other)),
         };
         Ok(Bound {
             splat: self.splat.bind(device, lookup)?,
