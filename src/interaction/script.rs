@@ -62,6 +62,20 @@ pub struct CursorState {
     pub pressed: bool,
 }
 
+/// The times of a script's keys or presses, which start at 0 and never go back: the time before.
+struct TimeOrder(f64);
+
+impl TimeOrder {
+    /// Takes the next entry's `time` (an entry of `entries`, e.g. "keys"), or says why not.
+    fn admit(&mut self, time: f64, entries: &str) -> Result<(), String> {
+        if !(time.is_finite() && time >= self.0) {
+            return Err(format!("must be >= {} ({entries} in time order), got {time}", self.0));
+        }
+        self.0 = time;
+        Ok(())
+    }
+}
+
 impl StirScript {
     /// Errors name the file, the key and the allowed range, as a scene's do.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
@@ -80,16 +94,10 @@ impl StirScript {
         if script.keys.is_empty() {
             return Err(error("key".into(), "at least one [[key]] is required".into()));
         }
-        let mut previous_time = 0.0;
+        let mut order = TimeOrder(0.0);
         for (index, key) in script.keys.iter().enumerate() {
             let name = |field: &str| format!("key[{index}].{field}");
-            if !(key.time.is_finite() && key.time >= previous_time) {
-                return Err(error(
-                    name("time"),
-                    format!("must be >= {previous_time} (keys in time order), got {}", key.time),
-                ));
-            }
-            previous_time = key.time;
+            order.admit(key.time, "keys").map_err(|message| error(name("time"), message))?;
             let [x, y] = key.cursor;
             if !(0.0..=width).contains(&x) || !(0.0..=height).contains(&y) {
                 return Err(error(
@@ -105,15 +113,9 @@ impl StirScript {
                 }
             }
         }
-        let mut previous_time = 0.0;
+        let mut order = TimeOrder(0.0);
         for (index, press) in script.presses.iter().enumerate() {
-            if !(press.time.is_finite() && press.time >= previous_time) {
-                return Err(error(
-                    format!("press[{index}].time"),
-                    format!("must be >= {previous_time} (presses in time order), got {}", press.time),
-                ));
-            }
-            previous_time = press.time;
+            order.admit(press.time, "presses").map_err(|message| error(format!("press[{index}].time"), message))?;
         }
         Ok(script)
     }
