@@ -42,7 +42,7 @@
 //! mean error is at most the tolerance, or `max_iterations` have run.
 
 use super::{Evaluator, ReferenceParams, ReferenceState, StepReport, MIN_PAIR_DISTANCE};
-use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};
+use crate::kernel::SmoothingKernel;
 use crate::scene::IterativeSolve;
 use glam::DVec3;
 
@@ -291,10 +291,5 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
 /// One DFSPH step of `state`: its time step and corrections, and how the two solves ended.
 /// `state.stiffness` carries each particle's stiffness to the next step.
 pub fn step(params: &ReferenceParams, solve: &IterativeSolve, state: &mut ReferenceState) -> (StepReport, DfsphReport) {
-    let h = params.h;
-    match params.kernel {
-        KernelKind::Muller => Evaluator::new(params, Muller::new(h)).dfsph_step(solve, state),
-        KernelKind::CubicSpline => Evaluator::new(params, CubicSpline::new(h)).dfsph_step(solve, state),
-        KernelKind::WendlandC2 => Evaluator::new(params, WendlandC2::new(h)).dfsph_step(solve, state),
-    }
+    with_kernel!(params, |evaluator| evaluator.dfsph_step(solve, state))
 }

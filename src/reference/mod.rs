@@ -35,6 +35,29 @@
 //! Pairs closer than 1e-6 h are left out of every force term (x_ij / r is undefined for them) but
 //! still count in the density.
 
+/// `$body` with `$evaluator` the Evaluator of `params`' kernel: one dispatch to a concrete
+/// kernel type, so that the per-pair kernel calls inline.
+macro_rules! with_kernel {
+    ($params:expr, |$evaluator:ident| $body:expr) => {{
+        let params = $params;
+        let h = params.h;
+        match params.kernel {
+            $crate::kernel::KernelKind::Muller => {
+                let $evaluator = $crate::reference::Evaluator::new(params, $crate::kernel::Muller::new(h));
+                $body
+            }
+            $crate::kernel::KernelKind::CubicSpline => {
+                let $evaluator = $crate::reference::Evaluator::new(params, $crate::kernel::CubicSpline::new(h));
+                $body
+            }
+            $crate::kernel::KernelKind::WendlandC2 => {
+                let $evaluator = $crate::reference::Evaluator::new(params, $crate::kernel::WendlandC2::new(h));
+                $body
+            }
+        }
+    }};
+}
+
 pub mod dfsph;
 mod neighbours;
 pub mod pbf;
@@ -48,7 +71,7 @@ pub use vorticity::vorticity;
 
 use crate::boundary::solids::{SolidLoad, SolidTerms};
 use crate::boundary::{Solid, WallTable, WallTerms};
-use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};
+use crate::kernel::{KernelKind, SmoothingKernel};
 use crate::scene::{ForceField, Scene, SolverMethod, StepMode, TimeControl, Viscosity};
 use glam::DVec3;
 
@@ -232,13 +255,7 @@ pub fn evaluate_with(
 ) -> Evaluation {
     assert_eq!(positions.len(), velocities.len(), "one velocity per position");
     assert_eq!(neighbours.len(), positions.len(), "neighbour list built for these positions");
-    // Dispatch once to a concrete kernel so the per-pair kernel calls inline.
-    let h = params.h;
-    match params.kernel {
-        KernelKind::Muller => Evaluator::new(params, Muller::new(h)).run(neighbours, positions, velocities),
-        KernelKind::CubicSpline => Evaluator::new(params, CubicSpline::new(h)).run(neighbours, positions, velocities),
-        KernelKind::WendlandC2 => Evaluator::new(params, WendlandC2::new(h)).run(neighbours, positions, velocities),
-    }
+    with_kernel!(params, |evaluator| evaluator.run(neighbours, positions, velocities))
 }
 
 /// The equations specialised to one kernel.

@@ -23,7 +23,7 @@
 //! flow speed, and integration, whose x + dt (v + dt a) is the next step's prediction.
 
 use super::{Evaluator, NeighbourList, ReferenceParams, ReferenceState, StepReport, MIN_PAIR_DISTANCE};
-use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};
+use crate::kernel::SmoothingKernel;
 use crate::scene::PositionBased;
 use glam::DVec3;
 
@@ -256,10 +256,5 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
 /// One PBF step of `state`: its projection, time step and corrections, and how the projection
 /// ended. `state.last_dt` is the dt the projection turns into velocity.
 pub fn step(params: &ReferenceParams, solve: &PositionBased, state: &mut ReferenceState) -> (StepReport, PbfReport) {
-    let h = params.h;
-    match params.kernel {
-        KernelKind::Muller => Evaluator::new(params, Muller::new(h)).pbf_step(solve, state),
-        KernelKind::CubicSpline => Evaluator::new(params, CubicSpline::new(h)).pbf_step(solve, state),
-        KernelKind::WendlandC2 => Evaluator::new(params, WendlandC2::new(h)).pbf_step(solve, state),
-    }
+    with_kernel!(params, |evaluator| evaluator.pbf_step(solve, state))
 }

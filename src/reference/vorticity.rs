@@ -8,7 +8,7 @@
 //! over the pairs within h, those closer than 1e-6 h skipped.
 
 use super::{Evaluator, NeighbourList, ReferenceParams, MIN_PAIR_DISTANCE};
-use crate::kernel::{CubicSpline, KernelKind, Muller, SmoothingKernel, WendlandC2};
+use crate::kernel::SmoothingKernel;
 use glam::DVec3;
 
 impl<K: SmoothingKernel> Evaluator<'_, K> {
@@ -43,14 +43,5 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
 pub fn vorticity(params: &ReferenceParams, positions: &[DVec3], velocities: &[DVec3]) -> Vec<DVec3> {
     assert_eq!(positions.len(), velocities.len(), "one velocity per position");
     let neighbours = NeighbourList::build_periodic(positions, params.h, &params.periodic_box());
-    let h = params.h;
-    match params.kernel {
-        KernelKind::Muller => Evaluator::new(params, Muller::new(h)).vorticity(&neighbours, positions, velocities),
-        KernelKind::CubicSpline => {
-            Evaluator::new(params, CubicSpline::new(h)).vorticity(&neighbours, positions, velocities)
-        }
-        KernelKind::WendlandC2 => {
-            Evaluator::new(params, WendlandC2::new(h)).vorticity(&neighbours, positions, velocities)
-        }
-    }
+    with_kernel!(params, |evaluator| evaluator.vorticity(&neighbours, positions, velocities))
 }
