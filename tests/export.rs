@@ -8,6 +8,7 @@ mod common;
 
 use common::{assert_clean_failure, column, gpu, stderr, tamshy};
 use ply_rs::ply::{Property, PropertyAccess};
+use std::path::{Path, PathBuf};
 use tamshy::export::{ExportFormat, ExportFrame, ExportOptions, Exporter};
 use tamshy::scene::Scene;
 use tamshy::sim::World;
@@ -225,6 +226,25 @@ fn exported(dir: &std::path::Path) -> Vec<String> {
     names
 }
 
+/// Runs `run` (an `--export vtk --with-state` run) into `dir/whole`, then resumed from its frame
+/// 2 into `dir/resumed`, each writing the CSV of `table` (`--stats`, `--probes`) to a file of its
+/// own: returns the two files.
+fn run_whole_and_resumed(dir: &Path, run: &[&str], table: &str) -> (PathBuf, PathBuf) {
+    let (whole, resumed) = (dir.join("whole"), dir.join("resumed"));
+    let (whole_rows, resumed_rows) = (dir.join("whole.csv"), dir.join("resumed.csv"));
+    let mut args = run.to_vec();
+    args.extend(["--out", whole.to_str().unwrap(), table, whole_rows.to_str().unwrap()]);
+    let output = tamshy(&args);
+    assert!(output.status.success(), "{}: {}", run[1], stderr(&output));
+    let from = whole.join("frame_000002.vtu");
+    let mut args = run.to_vec();
+    args.extend(["--out", resumed.to_str().unwrap(), "--resume", from.to_str().unwrap()]);
+    args.extend([table, resumed_rows.to_str().unwrap()]);
+    let output = tamshy(&args);
+    assert!(output.status.success(), "{}: {}", run[1], stderr(&output));
+    (whole_rows, resumed_rows)
+}
+
 #[test]
 fn a_run_resumed_from_an_exported_frame_continues_bit_for_bit() {
     // One scene per solver family: WCSPH, DFSPH (warm starts carried between steps) and PBF
@@ -233,17 +253,7 @@ fn a_run_resumed_from_an_exported_frame_continues_bit_for_bit() {
         let dir = common::temp_dir(&format!("resume-{scene}"));
         let (whole, resumed) = (dir.join("whole"), dir.join("resumed"));
         let run = ["run", scene, "--particles", particles, "--time", "0.1", "--export", "vtk", "--with-state"];
-        let (whole_stats, resumed_stats) = (dir.join("whole.csv"), dir.join("resumed.csv"));
-        let mut args = run.to_vec();
-        args.extend(["--out", whole.to_str().unwrap(), "--stats", whole_stats.to_str().unwrap()]);
-        let output = tamshy(&args);
-        assert!(output.status.success(), "{scene}: {}", stderr(&output));
-        let from = whole.join("frame_000002.vtu");
-        let mut args = run.to_vec();
-        args.extend(["--out", resumed.to_str().unwrap(), "--resume", from.to_str().unwrap()]);
-        args.extend(["--stats", resumed_stats.to_str().unwrap()]);
-        let output = tamshy(&args);
-        assert!(output.status.success(), "{scene}: {}", stderr(&output));
+        let (whole_stats, resumed_stats) = run_whole_and_resumed(&dir, &run, "--stats");
         // The statistics rows after the resumed frame's are the uninterrupted run's; that frame's
         // own row repeats it with no steps since (the steps before belong to the first run).
         let rows = |path: &std::path::Path| {
@@ -353,18 +363,7 @@ fn a_resumed_run_measures_its_first_frame_as_the_uninterrupted_run_did() {
     // the state the first run measured it on.
     let dir = common::temp_dir("resume-probes");
     let run = ["run", "submerged_box", "--particles", "1500", "--time", "0.1", "--export", "vtk", "--with-state"];
-    let (whole, resumed) = (dir.join("whole"), dir.join("resumed"));
-    let (whole_probes, resumed_probes) = (dir.join("whole.csv"), dir.join("resumed.csv"));
-    let mut args = run.to_vec();
-    args.extend(["--out", whole.to_str().unwrap(), "--probes", whole_probes.to_str().unwrap()]);
-    let output = tamshy(&args);
-    assert!(output.status.success(), "{}", stderr(&output));
-    let from = whole.join("frame_000002.vtu");
-    let mut args = run.to_vec();
-    args.extend(["--out", resumed.to_str().unwrap(), "--resume", from.to_str().unwrap()]);
-    args.extend(["--probes", resumed_probes.to_str().unwrap()]);
-    let output = tamshy(&args);
-    assert!(output.status.success(), "{}", stderr(&output));
+    let (whole_probes, resumed_probes) = run_whole_and_resumed(&dir, &run, "--probes");
     let rows =
         |path: &std::path::Path| std::fs::read_to_string(path).unwrap().lines().map(str::to_owned).collect::<Vec<_>>();
     let (all, after) = (rows(&whole_probes), rows(&resumed_probes));
