@@ -535,3 +535,56 @@ fn a_respacing_that_breaks_a_check_names_a_count_that_holds() {
     assert!(named > 1000 && named < scene.particle_count(), "{named}");
     assert!(scene.with_particle_count(named).is_ok(), "{named} particles do not hold: {error}");
 }
+
+/// BASE with a box solid inside its fluid whose `[solids.motion]` table holds `motion`.
+fn with_motion(motion: &str) -> String {
+    format!(
+        "{BASE}[[solids]]\nshape = \"box\"\nposition = [0.1, 0.1, 0.1]\nsize = [0.05, 0.05, 0.05]\n[solids.motion]\n{motion}\n"
+    )
+}
+
+#[test]
+fn a_scripted_solid_is_read_with_its_script() {
+    let scene = Scene::from_toml_str(
+        &with_motion(
+            "amplitude = [0.02, 0.0, 0.0]\nperiod = 0.5\nphase = 90.0\nangle_amplitude = 10.0\naxis = [0.0, 2.0, 0.0]\n\
+             pivot = [0.0, -0.025, 0.0]\nkeyframes = [{ time = 0.0 }, { time = 1.0, offset = [0.1, 0.0, 0.0], angle = 45.0 }]",
+        ),
+        FILE,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let motion = &scene.solids[0].motion;
+    assert_eq!(motion.axis, DVec3::Y, "the axis is normalised");
+    assert!((motion.frequency - 4.0 * std::f64::consts::PI).abs() < 1e-12);
+    assert!((motion.phase - 0.5 * std::f64::consts::PI).abs() < 1e-12, "degrees");
+    assert!((motion.keyframes[1].angle - 0.25 * std::f64::consts::PI).abs() < 1e-12);
+    // The spawn keeps clear of the solid where its script has it at t = 0: 2 cm further along x.
+    let posed = scene.solids[0].at(0.0);
+    assert!((posed.position.x - 0.12).abs() < 1e-3, "{}", posed.position);
+    let spawned = scene.spawn();
+    assert!(spawned.positions.iter().all(|x| posed.surface(*x).distance > 0.0));
+}
+
+#[test]
+fn a_bad_script_names_its_key() {
+    let cases: [(&str, &str, &[&str]); 9] = [
+        ("amplitude = [0.1, 0.0, 0.0]", "solids[0].motion.period", &["required for a sinusoid"]),
+        ("velocity = [0.1, 0.0, 0.0]\nperiod = 1.0", "solids[0].motion.period", &["needs a sinusoid"]),
+        ("amplitude = [0.1, 0.0, 0.0]\nperiod = -1.0", "solids[0].motion.period", &["must be in (0, 1e6] (s)"]),
+        ("angle_amplitude = 5.0\nperiod = 1.0", "solids[0].motion.axis", &["required to turn"]),
+        ("angular_velocity = [0.0, 90.0, 0.0]\naxis = [0.0, 1.0, 0.0]", "solids[0].motion.axis", &["not allowed"]),
+        ("velocity = [0.1, 0.0, 0.0]\npivot = [0.0, 0.1, 0.0]", "solids[0].motion.pivot", &["needs a rotation"]),
+        ("keyframes = [{ time = 0.0 }]", "solids[0].motion.keyframes", &["one keyframe", "two or more"]),
+        (
+            "keyframes = [{ time = 1.0 }, { time = 0.5 }]",
+            "solids[0].motion.keyframes[1].time",
+            &["later than the keyframe before it"],
+        ),
+        ("velocity = [0.0, 0.0, 0.0]", "solids[0].motion.velocity", &["moves nothing"]),
+    ];
+    for (motion, key, needles) in cases {
+        assert_error(&error_of(&with_motion(motion)), key, needles);
+    }
+    let unknown = error_of(&with_motion("speed = 1.0"));
+    assert!(unknown.to_string().contains("speed"), "{unknown}");
+}

@@ -14,7 +14,7 @@ struct BoxWallParams {
 
 @group(0) @binding(auto) var<uniform> box_walls: BoxWallParams;
 
-fn box_walls_correct(moved: vec3<f32>, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
+fn box_walls_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
     var corrected = false;
     for (var k = 0; k < 3; k++) {
         if (params.inv_period[k] > 0.0) {

@@ -8,7 +8,7 @@
 
 // A particle that left through a periodic face comes back in through the opposite one. Wrapping
 // is not a correction: it returns false.
-fn periodic_correct(moved: vec3<f32>, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
+fn periodic_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
     *x = *x - (params.domain_max - params.domain_min) * floor((*x - params.domain_min) * params.inv_period);
     return false;
 }

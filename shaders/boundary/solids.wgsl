@@ -9,7 +9,12 @@
 // their axes. Exact for plane faces; at an obstacle's convex edge or corner, where the solid
 // fills less of the kernel than the tangent plane, it overstates the coverage (src/boundary/
 // solids/mod.rs says by how much).
-// Hooks here: coverage (the density pass), pressure acceleration and push (the forces site).
+// A moving solid (MOVING_SOLIDS) is all this at its pose at the step's time, its mirrored fluid
+// moving with the wall's velocity u and accelerating with it: the extrapolation takes g - a_wall
+// (the pressure that accelerates the fluid with the wall), the drag v - u, and the density rate
+// of a solved pressure the wall's flux P . u (boundary/solid_motion.wgsl).
+// Hooks here: coverage (the density pass), pressure acceleration, push and (moving) flux (the
+// forces site).
 // in:  params, solids (boundary/solids_params.wgsl), wall_table
 
 struct SolidTerms {
@@ -17,34 +22,61 @@ struct SolidTerms {
     push: vec3<f32>,
     drag: f32,
     hydrostatic: vec3<f32>,
+#if MOVING_SOLIDS
+    // Lambda u: the drag weight times the wall's velocity
+    dragged: vec3<f32>,
+    // P . u: the push times the wall's velocity
+    flux: f32,
+#endif
 }
 
-// One solid's terms at x, alone.
-fn solid_terms(s: Solid, x: vec3<f32>) -> SolidTerms {
+// Solid k's terms at x, alone.
+fn solid_terms(k: u32, x: vec3<f32>) -> SolidTerms {
+    let s = solid_at(k);
     let surface = solid_surface(s, x);
     let sample = wall_sample(surface.x);
     let n = surface.yzw;
-    let g = params.gravity;
+    var g = params.gravity;
+#if MOVING_SOLIDS
+    let motion = solid_kinematics(solids.solids[k], k, solids_time());
+    let wall = x - surface.x * n;
+    g -= point_acceleration(motion, wall);
+    let u = point_velocity(motion, wall);
+#endif
     let g_normal = dot(g, n);
     let inv_h = params.inv_h;
+    let push = sample.terms.y * inv_h * n;
+    let drag = sample.terms.z * inv_h * inv_h;
     return SolidTerms(
         sample.terms.x,
-        sample.terms.y * inv_h * n,
-        sample.terms.z * inv_h * inv_h,
+        push,
+        drag,
         -g_normal * sample.terms.w * n - sample.hydrostatic.x * (g - g_normal * n),
+#if MOVING_SOLIDS
+        drag * u,
+        dot(push, u),
+#endif
     );
 }
 
 // Every solid's terms at x, combined by the product rule.
 fn solids_terms(x: vec3<f32>) -> SolidTerms {
+#if MOVING_SOLIDS
+    var total = SolidTerms(0.0, vec3<f32>(0.0), 0.0, vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
+#else
     var total = SolidTerms(0.0, vec3<f32>(0.0), 0.0, vec3<f32>(0.0));
+#endif
     var left = 1.0;
     for (var k = 0u; k < solids.count; k++) {
-        let terms = solid_terms(solids.solids[k], x);
+        let terms = solid_terms(k, x);
         let others = 1.0 - terms.missing;
         total.push = total.push * others + terms.push * left;
         total.drag = total.drag * others + terms.drag * left;
         total.hydrostatic = total.hydrostatic * others + terms.hydrostatic * left;
+#if MOVING_SOLIDS
+        total.dragged = total.dragged * others + terms.dragged * left;
+        total.flux = total.flux * others + terms.flux * left;
+#endif
         left *= others;
     }
     total.missing = 1.0 - left;
@@ -70,3 +102,11 @@ fn solids_push(x: vec3<f32>) -> vec3<f32> {
 fn solids_pressure_acceleration(x: vec3<f32>, p: f32, p_wall: f32, rho: f32) -> vec3<f32> {
     return solid_push(solids_terms(x), p, p_wall, rho);
 }
+
+#if MOVING_SOLIDS
+// The moving walls' flux at x, sum_s P_s . u_s: a solved pressure's density rate at a particle
+// moving with v is -rho_hat (v . P - flux).
+fn solids_flux(x: vec3<f32>) -> f32 {
+    return solids_terms(x).flux;
+}
+#endif

@@ -1,6 +1,8 @@
 // The solids' parameter block (src/boundary/solids/mod.rs `SolidsParams`, the `solids` uniform):
-// the scene's solids (boundary/solid_shapes.wgsl) and what their hooks share. Composed after
-// solid_shapes.wgsl.
+// the scene's solids (boundary/solid_shapes.wgsl) and what their hooks share, and each solid
+// where the passes see it (moved by its script under MOVING_SOLIDS, boundary/solid_motion.wgsl).
+// Composed after solid_shapes.wgsl.
+// in: solids, state.time (and state.dt in a readout after the step)
 
 const MAX_SOLIDS: u32 = 8u;
 
@@ -16,3 +18,24 @@ struct SolidsParams {
 }
 
 @group(0) @binding(auto) var<uniform> solids: SolidsParams;
+
+#if MOVING_SOLIDS
+// The time the step's forces see the solids at, its start: state.time in the passes before the
+// time step advances it, state.time - state.dt in a readout after the step (READOUT_AFTER_STEP).
+fn solids_time() -> f32 {
+#if READOUT_AFTER_STEP
+    return state.time - state.dt;
+#else
+    return state.time;
+#endif
+}
+#endif
+
+// Solid k where the step's forces see it.
+fn solid_at(k: u32) -> Solid {
+#if MOVING_SOLIDS
+    return posed_solid(solids.solids[k], k, solids_time());
+#else
+    return solids.solids[k];
+#endif
+}

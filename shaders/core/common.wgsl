@@ -45,6 +45,9 @@ struct SimParams {
     inv_period: vec3<f32>,
     // > 0: speeds are clamped to this (integrate.wgsl)
     velocity_cap: f32,
+    // the fastest a scripted solid's point can move (src/scene/spawn.rs `Scene::solid_speed_bound`,
+    // 0 without one): the time step's CFL condition takes no lower flow speed (timestep.wgsl)
+    solid_speed: f32,
 }
 
 @group(0) @binding(auto) var<uniform> params: SimParams;

@@ -1,6 +1,6 @@
 // Symplectic Euler (seed eqs. 12-13): v += dt a, then x += dt v with the new v; with a velocity
 // cap (params.velocity_cap > 0) speeds are clamped to it. Then the boundary models correct the
-// new state, given the step's displacement (boundary_correct: the periodic model wraps a particle
+// new state, given the step's displacement and its dt (boundary_correct: the periodic model wraps a particle
 // that left through a periodic face back in through the opposite one, the box walls put one past
 // a wall back on it, the solids one inside a solid back where it entered), so no particle can
 // leave the box or end inside a solid.
@@ -45,7 +45,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         v = capped(v_old + dt * acceleration[i].xyz);
         let moved = dt * v;
         x = x_old + moved;
-        if (boundary_correct(moved, &x, &v)) {
+        if (boundary_correct(moved, dt, &x, &v)) {
             atomicAdd(&state.wall_corrections, 1u);
         }
         if (!is_finite3(x) || !is_finite3(v)) {

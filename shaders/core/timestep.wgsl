@@ -1,5 +1,6 @@
 // The adaptive time step, on one thread, from this step's maxima:
 //   bound = min(cfl h / (c0 + v_max) (c0 = 0 for DFSPH), 0.125 (h/2)^2 / nu, 0.25 sqrt(h / a_max)) * dt_scale
+// with v_max no lower than the fastest scripted solid's point (params.solid_speed).
 // The viscous bound is the explicit diffusion limit on the smoothing length h/2 (h is the
 // support radius): on h itself, a Poiseuille channel grows a checkerboard velocity mode.
 //   dt = clamp(bound, dt_min, dt_max)   (or the scene's fixed dt times dt_scale)
@@ -58,7 +59,8 @@ fn main() {
     } else if (!density_over && !speed_over) {
         state.dt_scale = min(1.0, state.dt_scale * 1.1);
     }
-    let stability = stability_bound(v_max, a_max);
+    // A scripted solid moves the fluid it meets at its own speed within the step.
+    let stability = stability_bound(max(v_max, params.solid_speed), a_max);
     // The cuts are what limits dt only while the uncut bound would still be acceptable.
     var limit = u32(stability.y);
     if (state.dt_scale < 1.0 && stability.x >= params.dt_min) {

@@ -8,10 +8,12 @@
 //                   gradient along the face, which holds up the fluid beside a wall in the SPH sum;
 //                   as a load it would make a frictionless vertical face carry weight (it took
 //                   3.4 % off the submerged box's buoyancy)
-//   viscous force   F_v += m (mu / rho_i) Lambda_s v_i c / (1 - Phi_s)     (BOUNDARY_DRAG: no-slip)
+//   viscous force   F_v += m (mu / rho_i) Lambda_s (v_i - u_s) c / (1 - Phi_s)  (BOUNDARY_DRAG: no-slip;
+//                   u_s a moving solid's wall velocity)
 //   torque          T   += (x_i - d n - centre_s) x (F_p + F_v)  (at the particle's foot on the surface)
 // from the state the last step's forces were computed on (the sorted order, its density and
-// pressure), so they are the loads that step applied. Partial sums per workgroup and solid, in
+// pressure; a moving solid where that step saw it, READOUT_AFTER_STEP), so they are the loads
+// that step applied. Partial sums per workgroup and solid, in
 // the fixed tree order of core/statistics.wgsl; the host sums the workgroups in f64.
 // in:  params, forces, solids, wall_table, sorted_position, sorted_velocity, cell_start,
 //      density, pressure, the boundary models' tables
@@ -34,8 +36,8 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
 
 // Solid k's load from particle i at x, given what the boundaries leave of its kernel.
 fn particle_load(k: u32, i: u32, x: vec3<f32>, left: f32, p_wall: f32) -> array<vec3<f32>, 3> {
-    let s = solids.solids[k];
-    let terms = solid_terms(s, x);
+    let s = solid_at(k);
+    let terms = solid_terms(k, x);
     let share = left / (1.0 - terms.missing);
     let rho = density[i];
     let surface = solid_surface(s, x);

@@ -4,9 +4,11 @@
 // obstacle shows its outside; a container (the fluid inside it) shows the far side of its inside,
 // a cutaway, so the fluid in it stays visible. Each ray is clipped to the solid's bounding sphere
 // (a plane is intersected exactly), so pixels away from every solid cost a few operations.
+// A moving solid (MOVING_SOLIDS) is drawn where its script has it at the simulation's time, read
+// from the step's own state, so the picture never lags the fluid.
 // in:  frame (frame.wgsl), solids_view (src/render/overlays/solids.rs): the inverse view-
 //      projection, the eye, the world-space light and the solids
-//      (and solid_mesh_sdf under SOLID_MESHES)
+//      (and solid_mesh_sdf under SOLID_MESHES; solid_motion and state under MOVING_SOLIDS)
 // out: colour and frag_depth of the nearest hit; other fragments are discarded
 
 struct SolidsView {
@@ -24,6 +26,26 @@ struct SolidsView {
 }
 
 @group(0) @binding(auto) var<uniform> solids_view: SolidsView;
+
+#if MOVING_SOLIDS
+// The step's state (StepState, core/common.wgsl) read as plain words: its clock only.
+struct StepClock {
+    dt: f32,
+    time: f32,
+    rest: array<u32, 18>,
+}
+
+@group(0) @binding(auto) var<storage, read> state: StepClock;
+#endif
+
+// Solid k where the fluid drawn meets it.
+fn solid_shown(k: u32) -> Solid {
+#if MOVING_SOLIDS
+    return posed_solid(solids_view.solids[k], k, state.time);
+#else
+    return solids_view.solids[k];
+#endif
+}
 
 // A warm grey in sRGB, apart from the fluid's colour maps.
 const SOLID_COLOUR_SRGB = vec3<f32>(0.66, 0.6, 0.52);
@@ -50,7 +72,7 @@ struct Hit {
 
 // The ray o + t d against solid k, within [t_min, t_max]: the nearest visible surface.
 fn hit_solid(k: u32, o: vec3<f32>, d: vec3<f32>) -> Hit {
-    let s = solids_view.solids[k];
+    let s = solid_shown(k);
     let miss = Hit(-1.0, vec3<f32>(0.0));
     if (s.shape == SOLID_PLANE) {
         let n = rotate(s.rotation, vec3<f32>(0.0, 1.0, 0.0));

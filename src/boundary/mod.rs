@@ -9,7 +9,8 @@
 //! | `PressureAcceleration` | `fn {name}_pressure_acceleration(x: vec3<f32>, p: f32, p_wall: f32, rho: f32) -> vec3<f32>`, p_wall the fluid's pressure interpolated at x | the forces pass under `BOUNDARY_PRESSURE`: `boundary_pressure_acceleration` |
 //! | `Push` | `fn {name}_push(x: vec3<f32>) -> vec3<f32>`: the kernel gradient its mirrored fluid stands for, Γ n̂ = −Σ_virtual V ∇W (1/m, into the fluid), the factor of (p + p_wall)/ρ in its pressure acceleration | a solved pressure's passes (DFSPH) under `BOUNDARY_PRESSURE`: `boundary_push` |
 //! | `Drag` | `fn {name}_drag(x: vec3<f32>, v: vec3<f32>, rho: f32) -> vec3<f32>`, subtracted | the forces pass under `BOUNDARY_DRAG`: `boundary_drag` |
-//! | `Correct` | `fn {name}_correct(moved: vec3<f32>, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool`, moved the step's displacement: true when it had to move the particle | integration: `boundary_correct` |
+//! | `Flux` | `fn {name}_flux(x: vec3<f32>) -> f32`: Σ P_s · u_s, its push times its walls' velocity (moving solids only) | a solved pressure's density rate (DFSPH) under `MOVING_SOLIDS`: `boundary_flux` |
+//! | `Correct` | `fn {name}_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool`, moved the displacement, made over `span` seconds up to `state.time` (the step's dt; 0 within a projection): true when it had to move the particle | integration: `boundary_correct` |
 //!
 //! Several models combine by the product rule, as independent solids: the coverage is
 //! 1 − Π (1 − c_model), and each model's acceleration and drag is scaled by the other models'
@@ -58,16 +59,18 @@ pub enum Hook {
     PressureAcceleration,
     Push,
     Drag,
+    Flux,
     Correct,
 }
 
 impl Hook {
-    pub const ALL: [Hook; 5] = [Hook::Density, Hook::PressureAcceleration, Hook::Push, Hook::Drag, Hook::Correct];
+    pub const ALL: [Hook; 6] =
+        [Hook::Density, Hook::PressureAcceleration, Hook::Push, Hook::Drag, Hook::Flux, Hook::Correct];
 
     pub fn site(self) -> HookSite {
         match self {
             Hook::Density => HookSite::Density,
-            Hook::PressureAcceleration | Hook::Push | Hook::Drag => HookSite::Forces,
+            Hook::PressureAcceleration | Hook::Push | Hook::Drag | Hook::Flux => HookSite::Forces,
             Hook::Correct => HookSite::Integrate,
         }
     }
@@ -79,6 +82,7 @@ impl Hook {
             Hook::PressureAcceleration => "pressure_acceleration",
             Hook::Push => "push",
             Hook::Drag => "drag",
+            Hook::Flux => "flux",
             Hook::Correct => "correct",
         }
     }
@@ -90,7 +94,10 @@ impl Hook {
             Hook::PressureAcceleration => ("x: vec3<f32>, p: f32, p_wall: f32, rho: f32", "vec3<f32>"),
             Hook::Push => ("x: vec3<f32>", "vec3<f32>"),
             Hook::Drag => ("x: vec3<f32>, v: vec3<f32>, rho: f32", "vec3<f32>"),
-            Hook::Correct => ("moved: vec3<f32>, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>", "bool"),
+            Hook::Flux => ("x: vec3<f32>", "f32"),
+            Hook::Correct => {
+                ("moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>", "bool")
+            }
         }
     }
 
@@ -98,9 +105,9 @@ impl Hook {
         match self {
             Hook::Density => "x",
             Hook::PressureAcceleration => "x, p, p_wall, rho",
-            Hook::Push => "x",
+            Hook::Push | Hook::Flux => "x",
             Hook::Drag => "x, v, rho",
-            Hook::Correct => "moved, x, v",
+            Hook::Correct => "moved, span, x, v",
         }
     }
 
@@ -108,7 +115,7 @@ impl Hook {
     fn identity(self) -> &'static str {
         match self {
             Hook::Density => "0.0",
-            Hook::PressureAcceleration | Hook::Push | Hook::Drag => {
+            Hook::PressureAcceleration | Hook::Push | Hook::Drag | Hook::Flux => {
                 unreachable!("the forces hooks are generated only when provided")
             }
             Hook::Correct => "false",
@@ -171,7 +178,7 @@ pub struct DomainBoundary {
 }
 
 /// Every flag a model can declare (`BoundaryModel::flags`): declared off in a scene without it.
-const MODEL_FLAGS: [&str; 2] = ["PERIODIC", "SOLID_MESHES"];
+const MODEL_FLAGS: [&str; 3] = ["PERIODIC", "SOLID_MESHES", "MOVING_SOLIDS"];
 
 /// The registry: the models a domain has, in the order their corrections run.
 pub fn models(domain: &DomainBoundary) -> Vec<Box<dyn BoundaryModel>> {
@@ -227,6 +234,8 @@ impl BoundarySet {
         for model in &self.models {
             model.flags(flags);
         }
+        // On only in a readout after the step (the solids' loads): the time the solids are seen at.
+        flags.set("READOUT_AFTER_STEP", false);
         flags.set("BOUNDARY_PRESSURE", self.provides(Hook::PressureAcceleration));
         flags.set("BOUNDARY_DRAG", self.provides(Hook::Drag));
     }
@@ -251,6 +260,11 @@ impl BoundarySet {
     /// Whether any model pushes with the fluid's pressure (the box walls, the solids).
     pub fn pushes(&self) -> bool {
         self.provides(Hook::PressureAcceleration)
+    }
+
+    /// Whether a model's walls move (scripted solids): they provide the flux.
+    pub fn moves(&self) -> bool {
+        self.provides(Hook::Flux)
     }
 
     /// Whether the solids model is here.
@@ -350,8 +364,8 @@ mod tests {
         assert!(forces.contains("return box_walls_pressure_acceleration(x, p, p_wall, rho);"), "{forces}");
         assert!(forces.contains("return box_walls_drag(x, v, rho);"), "{forces}");
         let integrate = set.hooks(HookSite::Integrate);
-        let periodic = integrate.find("periodic_correct(moved, x, v)").unwrap();
-        let walls = integrate.find("box_walls_correct(moved, x, v)").unwrap();
+        let periodic = integrate.find("periodic_correct(moved, span, x, v)").unwrap();
+        let walls = integrate.find("box_walls_correct(moved, span, x, v)").unwrap();
         assert!(periodic < walls, "{integrate}");
         let mut flags = Flags::new();
         set.flags(&mut flags);
@@ -367,6 +381,8 @@ mod tests {
             position: glam::DVec3::splat(0.5),
             rotation: glam::DQuat::IDENTITY,
             contains_fluid: false,
+            motion: Default::default(),
+            kinematics: Default::default(),
         });
         let set = BoundarySet::new(&with_solids);
         assert_eq!(set.names(), ["box_walls", "solids"]);
@@ -401,7 +417,7 @@ mod tests {
         BoundarySet::new(&domain([false; 3], false)).flags(&mut walled);
         assert_eq!(
             walled.declared().collect::<Vec<_>>(),
-            ["BOUNDARY_DRAG", "BOUNDARY_PRESSURE", "PERIODIC", "SOLID_MESHES"],
+            ["BOUNDARY_DRAG", "BOUNDARY_PRESSURE", "MOVING_SOLIDS", "PERIODIC", "READOUT_AFTER_STEP", "SOLID_MESHES"],
             "declared off, not left out"
         );
     }

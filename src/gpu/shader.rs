@@ -58,6 +58,7 @@ const MODULES: &[(&str, &str)] = &[
     ("boundary/box_walls_drag", include_str!("../../shaders/boundary/box_walls_drag.wgsl")),
     ("boundary/shepard_pressure", include_str!("../../shaders/boundary/shepard_pressure.wgsl")),
     ("boundary/solid_mesh", include_str!("../../shaders/boundary/solid_mesh.wgsl")),
+    ("boundary/solid_motion", include_str!("../../shaders/boundary/solid_motion.wgsl")),
     ("boundary/solid_shapes", include_str!("../../shaders/boundary/solid_shapes.wgsl")),
     ("boundary/solids", include_str!("../../shaders/boundary/solids.wgsl")),
     ("boundary/solids_params", include_str!("../../shaders/boundary/solids_params.wgsl")),

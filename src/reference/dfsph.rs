@@ -4,7 +4,8 @@
 //! boundary models' coverage Φ_i and push P_i = −Σ_virtual V ∇W (1/m, into the fluid) and γ the
 //! gradient calibration:
 //!
-//! - density rate  D_i = [Σ_j V (v_i − v_j)·∇W_ij − ρ̂_i v_i·P_i] / (1 − Φ_i), the time derivative
+//! - density rate  D_i = [Σ_j V (v_i − v_j)·∇W_ij − ρ̂_i (v_i·P_i − F_i)] / (1 − Φ_i) (F_i = Σ_s P_s·u_s
+//!   the flux of moving solids' walls, 0 at rest), the time derivative
 //!   of ρ̂_i = Σ_j V W_ij / (1 − Φ_i) with the walls at rest;
 //! - stiffness κ (m²/s², κ = p ρ0/ρ²) accelerates a_i = −γ [Σ_j V (κ_i + κ_j) ∇W_ij − (κ_i + κ̄_i) P_i],
 //!   the walls being mirrored fluid at κ_i + κ̄_i (κ̄_i the Shepard mean of κ_j, as the
@@ -100,6 +101,8 @@ struct System<'p> {
     /// W(0) / ρ_i, i's own Shepard weight.
     self_weight: Vec<f64>,
     push: Vec<DVec3>,
+    /// F_i = Σ_s P_s · u_s, the moving solids' walls' flux (0 at rest).
+    flux: Vec<f64>,
     /// 1 − Φ_i.
     free: Vec<f64>,
     /// 1 / S_i (0 for a particle with nothing to push against).
@@ -130,7 +133,7 @@ impl System<'_> {
     fn rate(&self, i: usize, v: &[DVec3]) -> f64 {
         let v_i = v[i];
         let fluid: f64 = self.pairs[i].iter().map(|p| (v_i - v[p.j]).dot(p.grad)).sum();
-        (self.volume * fluid - self.density[i] * v_i.dot(self.push[i])) / self.free[i]
+        (self.volume * fluid - self.density[i] * (v_i.dot(self.push[i]) - self.flux[i])) / self.free[i]
     }
 
     /// v −= s γ [Σ_j V (κ_i + κ_j) ∇W_ij − (κ_i + κ̄_i) P_i] for every particle (s the
@@ -223,6 +226,7 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
             density: density.iter().map(|rho| rho / p.rest_density).collect(),
             self_weight: density.iter().map(|rho| self.kernel.w(0.0) / rho).collect(),
             push: Vec::with_capacity(n),
+            flux: Vec::with_capacity(n),
             free: Vec::with_capacity(n),
             factor: Vec::with_capacity(n),
             relaxation,
@@ -256,10 +260,11 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
             let viscous = self
                 .internal_acceleration(i, neighbours.of(i), positions, velocities, &density, &zero_pressure)
                 .viscous;
-            let drag = self.drag(v, density[i], super::drag_weight(&walls, &solids));
+            let drag = self.boundary_drag(v, density[i], &walls, &solids);
             accelerations.push(p.gradient_calibration * hydrostatic + viscous + drag + p.external_acceleration(x, v));
             system.pairs.push(pairs);
             system.push.push(push);
+            system.flux.push(solids.flux * walls_left);
             system.free.push(free);
         }
         (system, accelerations)
@@ -291,5 +296,6 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
 /// One DFSPH step of `state`: its time step and corrections, and how the two solves ended.
 /// `state.stiffness` carries each particle's stiffness to the next step.
 pub fn step(params: &ReferenceParams, solve: &IterativeSolve, state: &mut ReferenceState) -> (StepReport, DfsphReport) {
-    with_kernel!(params, |evaluator| evaluator.dfsph_step(solve, state))
+    let posed = params.at_time(state.time);
+    with_kernel!(posed.as_ref(), |evaluator| evaluator.dfsph_step(solve, state))
 }

@@ -74,6 +74,7 @@ use crate::boundary::{Solid, WallTable, WallTerms};
 use crate::kernel::{KernelKind, SmoothingKernel};
 use crate::scene::{ForceField, Scene, SolverMethod, StepMode, TimeControl, Viscosity};
 use glam::DVec3;
+use std::borrow::Cow;
 
 /// Pairs closer than this fraction of h are skipped in the force terms.
 const MIN_PAIR_DISTANCE: f64 = 1e-6;
@@ -112,8 +113,14 @@ pub struct ReferenceParams {
     pub periodic: [bool; 3],
     /// Walls and solids hold the fluid at rest through the Laplacian viscosity.
     pub no_slip: bool,
-    /// The scene's solids (relative to the domain's lower corner, as the scene stores them).
+    /// The solids where the step sees them (`at_time`; a solid at rest as the scene has it).
     pub solids: Vec<Solid>,
+    /// The scene's solids with their scripts (relative to the domain's lower corner, as the scene
+    /// stores them): the correction meets a moving one where it is along a step.
+    pub scripts: Vec<Solid>,
+    /// The fastest a scripted solid's point moves (`Scene::solid_speed_bound`): the CFL condition's
+    /// floor on v_max.
+    pub solid_speed: f64,
     /// S0, a rest particle's Σ_k |∇_k C|² (`Scene::rest_constraint_diagonal`), PBF's scale.
     pub rest_constraint_diagonal: f64,
 }
@@ -142,9 +149,20 @@ impl ReferenceParams {
             gradient_calibration: scene.gradient_calibration(),
             periodic: scene.domain.periodic,
             no_slip: scene.domain.no_slip,
-            solids: scene.solids.clone(),
+            solids: scene.solids.iter().map(|s| s.at(0.0)).collect(),
+            scripts: scene.solids.clone(),
+            solid_speed: scene.solid_speed_bound(),
             rest_constraint_diagonal: scene.rest_constraint_diagonal(),
         }
+    }
+
+    /// These parameters with the solids where their scripts have them at time `t` (these
+    /// themselves when no solid moves).
+    pub fn at_time(&self, t: f64) -> Cow<'_, ReferenceParams> {
+        if self.scripts.iter().all(|s| s.motion.is_static()) {
+            return Cow::Borrowed(self);
+        }
+        Cow::Owned(ReferenceParams { solids: self.scripts.iter().map(|s| s.at(t)).collect(), ..self.clone() })
     }
 
     /// The domain box and its periodic axes.
@@ -302,7 +320,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                     let n = surface.normal;
                     let force =
                         -m * calibration * share.push_acceleration(pressure[i], shepard_pressure, rho).dot(n) * n;
-                    let viscous = -m * self.drag(v, rho, share.drag);
+                    let viscous = -m * self.drag(v, rho, share.drag, share.dragged);
                     let contact = x - surface.normal * surface.distance;
                     load.pressure_force += force;
                     load.viscous_force += viscous;
@@ -312,7 +330,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
                     wall_push * solids_left + solids.push_acceleration(pressure[i], shepard_pressure, rho) * walls_left;
                 calibration * (fluid_pressure + push)
                     + viscous
-                    + self.drag(v, rho, drag_weight(&walls, &solids))
+                    + self.boundary_drag(v, rho, &walls, &solids)
                     + self.params.external_acceleration(x, v)
             })
             .collect();
@@ -339,14 +357,22 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
             .collect()
     }
 
-    /// The no-slip drag −μ w v / ρ on a particle of velocity v and density ρ whose kernel meets
-    /// walls and solids of drag weight w (`drag_weight`); none without no-slip or viscosity.
-    fn drag(&self, v: DVec3, rho: f64, weight: f64) -> DVec3 {
+    /// The no-slip drag −μ (w v − Σ w_s u_s) / ρ on a particle of velocity v and density ρ whose
+    /// kernel meets walls and solids of drag weight w, `dragged` their weights times their walls'
+    /// velocities (zero at rest); none without no-slip or viscosity.
+    fn drag(&self, v: DVec3, rho: f64, weight: f64, dragged: DVec3) -> DVec3 {
         if self.params.no_slip && self.mu > 0.0 {
-            v * (-self.mu * weight / rho)
+            v * (-self.mu * weight / rho) + dragged * (self.mu / rho)
         } else {
             DVec3::ZERO
         }
+    }
+
+    /// The drag of the box walls and the solids together, each scaled by the kernel the other
+    /// leaves.
+    fn boundary_drag(&self, v: DVec3, rho: f64, walls: &WallTerms, solids: &SolidTerms) -> DVec3 {
+        let weight = walls.drag * (1.0 - solids.missing) + solids.drag * (1.0 - walls.missing);
+        self.drag(v, rho, weight, solids.dragged * (1.0 - walls.missing))
     }
 
     /// The box walls' terms at x, the solids' together, and each solid's share.
@@ -420,12 +446,6 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
     }
 }
 
-/// The drag weight of the walls and the solids together, each scaled by the kernel the other
-/// leaves.
-fn drag_weight(walls: &WallTerms, solids: &SolidTerms) -> f64 {
-    walls.drag * (1.0 - solids.missing) + solids.drag * (1.0 - walls.missing)
-}
-
 /// One particle's share of the fluid's own forces (before the gradient calibration).
 #[derive(Clone, Copy)]
 struct Internal {
@@ -448,7 +468,7 @@ pub fn stable_dt(params: &ReferenceParams, velocities: &[DVec3], accelerations: 
     let h = params.h;
     let max_length = |vs: &[DVec3]| vs.iter().map(|v| v.length()).fold(0.0, f64::max);
     let (v_max, a_max) = (max_length(velocities), max_length(accelerations));
-    let mut dt = time.cfl * h / (params.sound_speed() + v_max);
+    let mut dt = time.cfl * h / (params.sound_speed() + v_max.max(params.solid_speed));
     let nu = params.viscosity.kinematic;
     if nu > 0.0 {
         dt = dt.min(0.125 * (0.5 * h).powi(2) / nu);
@@ -497,6 +517,8 @@ impl ReferenceState {
             SolverMethod::Pbf(solve) => return pbf::step(params, &solve, self).0,
             SolverMethod::Sesph { .. } | SolverMethod::Wcsph { .. } => {}
         }
+        let posed = params.at_time(self.time);
+        let params = posed.as_ref();
         let evaluation = evaluate(params, &self.positions, &self.velocities);
         let dt = stable_dt(params, &self.velocities, &evaluation.acceleration);
         self.advance(params, &evaluation.acceleration, dt)
@@ -508,12 +530,13 @@ impl ReferenceState {
         assert_eq!(accelerations.len(), self.positions.len(), "one acceleration per particle");
         let mut corrected = 0;
         let periodic = params.periodic_box();
+        let end = self.time + dt;
         for ((x, v), &a) in self.positions.iter_mut().zip(&mut self.velocities).zip(accelerations) {
             *v += dt * a;
             let moved = dt * *v;
             *x = periodic.wrap(*x + moved);
             let walls = resolve_walls(params, x, v);
-            if resolve_solids(params, moved, x, v) || walls {
+            if resolve_solids(params, moved, (end, dt), x, v) || walls {
                 corrected += 1;
             }
         }
@@ -528,38 +551,63 @@ const SOLID_ENTRY_BISECTIONS: usize = 12;
 /// A particle moved out of a solid along its normal ends this fraction of h outside.
 const SOLID_CLEARANCE: f64 = 1e-4;
 
-/// Puts a particle that ended its step (displacement `moved`) inside a solid back where the step
-/// entered it, or out along the normal if it started inside; its velocity into the solid is
-/// reversed and scaled by the restitution, its tangential velocity loses the friction fraction.
-pub fn resolve_solids(params: &ReferenceParams, moved: DVec3, x: &mut DVec3, v: &mut DVec3) -> bool {
+/// Puts a particle that ended its displacement `moved` inside a solid back where it entered the
+/// solid, or out along the normal if it started inside; its velocity into the solid is reversed
+/// and scaled by the restitution, its tangential velocity loses the friction fraction. The
+/// displacement spans `(end, span)`: the `span` seconds up to the time `end` (the step's dt, or
+/// 0 within a projection); a moving solid is met at each point's time, a particle put back is
+/// carried with it to `end`, and the velocity is reflected relative to the wall's
+/// (solids_correct.wgsl).
+pub fn resolve_solids(
+    params: &ReferenceParams,
+    moved: DVec3,
+    (end, span): (f64, f64),
+    x: &mut DVec3,
+    v: &mut DVec3,
+) -> bool {
     let mut corrected = false;
-    for solid in &params.solids {
+    for script in &params.scripts {
+        let during = |f: f64| -> Cow<'_, Solid> {
+            if script.motion.is_static() {
+                Cow::Borrowed(script)
+            } else {
+                Cow::Owned(script.at(end - (1.0 - f) * span))
+            }
+        };
+        let solid = during(1.0);
         let surface = solid.surface(*x);
         if surface.distance >= 0.0 {
             continue;
         }
         corrected = true;
         let start = *x - moved;
-        let normal = if solid.surface(start).distance >= 0.0 {
+        let normal = if during(0.0).surface(start).distance >= 0.0 {
             let (mut outside, mut inside) = (0.0, 1.0);
             for _ in 0..SOLID_ENTRY_BISECTIONS {
                 let middle = 0.5 * (outside + inside);
-                if solid.surface(start + moved * middle).distance >= 0.0 {
+                if during(middle).surface(start + moved * middle).distance >= 0.0 {
                     outside = middle;
                 } else {
                     inside = middle;
                 }
             }
             *x = start + moved * outside;
+            if span > 0.0 {
+                let entered = during(outside);
+                let local = entered.rotation.inverse() * (*x - entered.position);
+                *x = solid.position + solid.rotation * local;
+            }
             solid.surface(*x).normal
         } else {
             *x += surface.normal * (SOLID_CLEARANCE * params.h - surface.distance);
             surface.normal
         };
-        let normal_speed = v.dot(normal);
-        let tangential = (*v - normal * normal_speed) * (1.0 - params.friction);
+        let wall = solid.velocity_at(*x);
+        let relative = *v - wall;
+        let normal_speed = relative.dot(normal);
+        let tangential = (relative - normal * normal_speed) * (1.0 - params.friction);
         let kept = if normal_speed < 0.0 { -params.restitution * normal_speed } else { normal_speed };
-        *v = tangential + normal * kept;
+        *v = wall + tangential + normal * kept;
     }
     corrected
 }

@@ -158,7 +158,7 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
                 let mut unused = DVec3::ZERO;
                 *y = periodic.wrap(*y + delta);
                 super::resolve_walls(p, y, &mut unused);
-                super::resolve_solids(p, delta, y, &mut unused);
+                super::resolve_solids(p, delta, (state.time, 0.0), y, &mut unused);
             }
             constraint = projection.constraint(&y);
             report.error = constraint.error;
@@ -246,7 +246,7 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
             .map(|i| {
                 let viscous = self.internal_acceleration(i, neighbours.of(i), x, v, density, &zero_pressure).viscous;
                 let (walls, solids, _) = self.boundary_terms(x[i]);
-                let drag = self.drag(v[i], density[i], super::drag_weight(&walls, &solids));
+                let drag = self.boundary_drag(v[i], density[i], &walls, &solids);
                 viscous + drag + p.external_acceleration(x[i], v[i])
             })
             .collect()
@@ -256,5 +256,6 @@ impl<K: SmoothingKernel> Evaluator<'_, K> {
 /// One PBF step of `state`: its projection, time step and corrections, and how the projection
 /// ended. `state.last_dt` is the dt the projection turns into velocity.
 pub fn step(params: &ReferenceParams, solve: &PositionBased, state: &mut ReferenceState) -> (StepReport, PbfReport) {
-    with_kernel!(params, |evaluator| evaluator.pbf_step(solve, state))
+    let posed = params.at_time(state.time);
+    with_kernel!(posed.as_ref(), |evaluator| evaluator.pbf_step(solve, state))
 }

@@ -29,6 +29,8 @@ fn params(kernel: KernelKind) -> ReferenceParams {
         periodic: [false; 3],
         no_slip: false,
         solids: vec![],
+        scripts: vec![],
+        solid_speed: 0.0,
         rest_constraint_diagonal: 1.0,
     }
 }

@@ -38,7 +38,7 @@ fn scene_layers(
 ) -> Result<Vec<Box<dyn Layer>>, BindingError> {
     let mut layers: Vec<Box<dyn Layer>> = vec![Box::new(DomainBox::new(device, format, frame, world.scene())?)];
     if !world.scene().solids.is_empty() {
-        layers.push(Box::new(Solids::new(device, format, frame, world.scene())?));
+        layers.push(Box::new(Solids::new(device, format, frame, world)?));
     }
     Ok(layers)
 }

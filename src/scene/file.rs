@@ -7,6 +7,7 @@
 //! Every number is range-checked with a message that names its key and the allowed range.
 
 use super::model::*;
+use crate::boundary::solids::{Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
 use crate::kernel::KernelKind;
 use crate::show::{number, rounded};
 use glam::DVec3;
@@ -144,6 +145,31 @@ struct RawSolid {
     file: Option<String>,
     scale: Option<f64>,
     resolution: Option<u32>,
+    motion: Option<RawMotion>,
+}
+
+/// `[solids.motion]`: angles in degrees, as a solid's `rotation`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotion {
+    velocity: Option<Vec3>,
+    angular_velocity: Option<Vec3>,
+    amplitude: Option<Vec3>,
+    angle_amplitude: Option<f64>,
+    period: Option<f64>,
+    phase: Option<f64>,
+    axis: Option<Vec3>,
+    pivot: Option<Vec3>,
+    #[serde(default)]
+    keyframes: Vec<RawKeyframe>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawKeyframe {
+    time: f64,
+    offset: Option<Vec3>,
+    angle: Option<f64>,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq)]
@@ -1112,6 +1138,13 @@ impl Checker<'_> {
             let solid = self.solid(i, r, &names, reach)?;
             solids.push(solid);
         }
+        let keyframes: usize = solids.iter().map(|s| s.motion.keyframes.len()).sum();
+        if keyframes > MAX_KEYFRAMES {
+            return Err(self.error(
+                "solids",
+                format!("the solids' scripts have {keyframes} keyframes together: at most {MAX_KEYFRAMES} are allowed"),
+            ));
+        }
         Ok(solids)
     }
 
@@ -1216,7 +1249,175 @@ impl Checker<'_> {
                     * glam::DQuat::from_rotation_x(radians.x)
             }
         };
-        Ok(Solid { name, shape, position, rotation, contains_fluid: raw.fluid == Some(RawFluidSide::Inside) })
+        let motion = match &raw.motion {
+            Some(motion) => self.motion(&key, motion)?,
+            None => Motion::default(),
+        };
+        Ok(Solid {
+            name,
+            shape,
+            position,
+            rotation,
+            contains_fluid: raw.fluid == Some(RawFluidSide::Inside),
+            motion,
+            kinematics: Kinematics::default(),
+        })
+    }
+
+    /// A solid's script (src/boundary/solids/motion.rs), its angles given in degrees.
+    fn motion(&self, key: &dyn Fn(&str) -> String, raw: &RawMotion) -> Result<Motion, SceneError> {
+        let key = |field: &str| key(&format!("motion.{field}"));
+        let radians = std::f64::consts::PI / 180.0;
+        let speed = |field: &str, v: Option<Vec3>, unit: &str| -> Result<DVec3, SceneError> {
+            v.map_or(Ok(DVec3::ZERO), |v| self.vec3(&key(field), v, Range::Magnitude(1e4), unit))
+        };
+        let velocity = speed("velocity", raw.velocity, "m/s")?;
+        let angular_velocity = speed("angular_velocity", raw.angular_velocity, "degrees/s")? * radians;
+        let amplitude = speed("amplitude", raw.amplitude, "m")?;
+        let angle_amplitude =
+            self.optional(&key("angle_amplitude"), raw.angle_amplitude, 0.0, Range::Magnitude(360.0), "degrees")?
+                * radians;
+        let sinusoid = raw.amplitude.is_some() || raw.angle_amplitude.is_some();
+        let frequency = match raw.period {
+            Some(period) if sinusoid => {
+                2.0 * std::f64::consts::PI / self.number(&key("period"), period, Range::AboveUpTo(0.0, 1e6), "s")?
+            }
+            Some(_) => {
+                return Err(self.error(
+                    &key("period"),
+                    format!(
+                        "{} needs a sinusoid to time: give {} or {}",
+                        key("period"),
+                        key("amplitude"),
+                        key("angle_amplitude")
+                    ),
+                ))
+            }
+            None if sinusoid => {
+                return Err(self.error(
+                    &key("period"),
+                    format!(
+                        "{} is required for a sinusoid ({} or {})",
+                        key("period"),
+                        key("amplitude"),
+                        key("angle_amplitude")
+                    ),
+                ))
+            }
+            None => 0.0,
+        };
+        if raw.phase.is_some() && !sinusoid {
+            return Err(self.error(
+                &key("phase"),
+                format!("{} needs a sinusoid: give {} or {}", key("phase"), key("amplitude"), key("angle_amplitude")),
+            ));
+        }
+        let phase = self.optional(&key("phase"), raw.phase, 0.0, Range::Magnitude(360.0), "degrees")? * radians;
+        let keyframes = self.keyframes(&key, &raw.keyframes)?;
+        let turns_by_angle = raw.angle_amplitude.is_some() || raw.keyframes.iter().any(|k| k.angle.is_some());
+        let axis = match (raw.angular_velocity, raw.axis) {
+            (Some(_), Some(_)) => {
+                return Err(self.error(
+                    &key("axis"),
+                    format!(
+                        "{} is not allowed with {}: the angular velocity's direction is the axis",
+                        key("axis"),
+                        key("angular_velocity")
+                    ),
+                ))
+            }
+            (Some(_), None) if angular_velocity == DVec3::ZERO && turns_by_angle => {
+                return Err(self.error(
+                    &key("angular_velocity"),
+                    format!("{} is zero, so it gives no axis to turn the angles about", key("angular_velocity")),
+                ))
+            }
+            (Some(_), None) => angular_velocity.normalize_or_zero(),
+            (None, Some(axis)) => {
+                let axis = self.vec3(&key("axis"), axis, Range::Finite, "")?;
+                if axis.length() < 1e-9 || !axis.length().is_finite() {
+                    return Err(self.error(&key("axis"), format!("{} must be a non-zero vector", key("axis"))));
+                }
+                if !turns_by_angle {
+                    return Err(self.error(
+                        &key("axis"),
+                        format!("{} turns nothing: give {} or keyframes' `angle`", key("axis"), key("angle_amplitude")),
+                    ));
+                }
+                axis.normalize()
+            }
+            (None, None) if turns_by_angle => {
+                return Err(self.error(
+                    &key("axis"),
+                    format!("{} is required to turn by an angle (the axis it turns about)", key("axis")),
+                ))
+            }
+            (None, None) => DVec3::ZERO,
+        };
+        if raw.pivot.is_some() && axis == DVec3::ZERO {
+            return Err(self.error(&key("pivot"), format!("{} needs a rotation to turn about", key("pivot"))));
+        }
+        let pivot = speed("pivot", raw.pivot, "m")?;
+        let motion = Motion {
+            velocity,
+            axis,
+            angular_speed: angular_velocity.length(),
+            amplitude,
+            angle_amplitude,
+            frequency,
+            phase,
+            keyframes,
+            pivot,
+        };
+        if motion.is_static() {
+            return Err(self.error(
+                &key("velocity"),
+                format!(
+                    "{} moves nothing: give a velocity, an angular_velocity, a sinusoid (amplitude or \
+                     angle_amplitude with a period) or keyframes",
+                    key("").trim_end_matches('.')
+                ),
+            ));
+        }
+        Ok(motion)
+    }
+
+    /// A script's keyframes: none, or two or more in increasing time.
+    fn keyframes(&self, key: &dyn Fn(&str) -> String, raw: &[RawKeyframe]) -> Result<Vec<Keyframe>, SceneError> {
+        if raw.len() == 1 {
+            return Err(self.error(
+                &key("keyframes"),
+                format!("{} has one keyframe: give two or more (or none)", key("keyframes")),
+            ));
+        }
+        if raw.len() > MAX_KEYFRAMES {
+            return Err(self.error(
+                &key("keyframes"),
+                format!("{} has {} keyframes: at most {MAX_KEYFRAMES} are allowed", key("keyframes"), raw.len()),
+            ));
+        }
+        let mut keyframes: Vec<Keyframe> = Vec::new();
+        for (k, frame) in raw.iter().enumerate() {
+            let field = |name: &str| key(&format!("keyframes[{k}].{name}"));
+            let time = self.number(&field("time"), frame.time, Range::Closed(0.0, 1e6), "s")?;
+            if let Some(last) = keyframes.last() {
+                if time <= last.time {
+                    return Err(self.error(
+                        &field("time"),
+                        format!(
+                            "{} = {time} must be later than the keyframe before it ({} s)",
+                            field("time"),
+                            last.time
+                        ),
+                    ));
+                }
+            }
+            let offset =
+                frame.offset.map_or(Ok(DVec3::ZERO), |o| self.vec3(&field("offset"), o, Range::Magnitude(1e6), "m"))?;
+            let angle = self.optional(&field("angle"), frame.angle, 0.0, Range::Magnitude(1e6), "degrees")?;
+            keyframes.push(Keyframe { time, offset, angle: angle * std::f64::consts::PI / 180.0 });
+        }
+        Ok(keyframes)
     }
 
     /// A mesh solid's grid from its OBJ file, resolved against the scene file's directory.
@@ -1259,23 +1460,41 @@ impl Checker<'_> {
     /// must hold the domain's fluid (the solid is everything outside it).
     fn solids_reach_the_domain(&self, scene: &Scene) -> Result<(), SceneError> {
         let (dmin, dmax) = (scene.domain.min, scene.domain.max);
-        for (i, solid) in scene.solids.iter().enumerate() {
-            let gap = solid.position.clamp(dmin, dmax).distance(solid.position);
+        for (i, scripted) in scene.solids.iter().enumerate() {
+            let poses = scripted.poses_until(scene.end_time);
+            let gap_of = |s: &Solid| s.position.clamp(dmin, dmax).distance(s.position);
+            // A moving obstacle need meet the fluid at one time only; a container holds it always.
+            let solid = poses.iter().min_by(|a, b| gap_of(a).total_cmp(&gap_of(b))).expect("one pose at least");
+            let solid = if scripted.contains_fluid {
+                poses.iter().max_by(|a, b| gap_of(a).total_cmp(&gap_of(b))).expect("one pose at least")
+            } else {
+                solid
+            };
+            let gap = gap_of(solid);
             if !solid.contains_fluid && gap >= solid.shape.bounding_radius() {
                 return Err(self.error(
                     &format!("solids[{i}].position"),
                     format!(
-                        "the {} `{}` lies entirely outside the domain ({} m from it), so no fluid would meet it",
+                        "the {} `{}` lies entirely outside the domain ({} m from it{}), so no fluid would meet it",
                         solid.shape.name(),
                         solid.name,
-                        rounded(gap, 4)
+                        rounded(gap, 4),
+                        if scripted.motion.is_static() {
+                            ""
+                        } else {
+                            " at its nearest, over its motion up to end_time"
+                        }
                     ),
                 ));
             }
             if solid.contains_fluid && gap > 0.0 {
                 return Err(self.error(
                     &format!("solids[{i}].position"),
-                    format!("the container `{}` must have its centre inside the domain", solid.name),
+                    format!(
+                        "the container `{}` must have its centre inside the domain{}",
+                        solid.name,
+                        if scripted.motion.is_static() { "" } else { " at every time up to end_time" }
+                    ),
                 ));
             }
         }
@@ -1674,7 +1893,12 @@ impl Scene {
         let (min, max, size) = (self.domain.min, self.domain.max, self.domain.size());
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
         let fraction = |k: usize, of: usize| k as f64 / of as f64;
-        for (i, solid) in self.solids.iter().enumerate() {
+        let poses = self
+            .solids
+            .iter()
+            .enumerate()
+            .flat_map(|(i, s)| s.poses_until(self.end_time).into_iter().map(move |p| (i, p)));
+        for (i, solid) in poses {
             let seen = |x: DVec3| solid.surface(x).distance.clamp(-h, h);
             // (a, b) across the face, c into the domain from the face; each face with its image.
             let slab = (0..=SAMPLES).flat_map(|a| (0..=SAMPLES).flat_map(move |b| (0..=4).map(move |c| (a, b, c))));

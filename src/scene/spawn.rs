@@ -60,6 +60,24 @@ impl Scene {
         (10.0 * (2.0 * g.length() * fall).sqrt()).max(1.0)
     }
 
+    /// The fastest any scripted solid's point within the domain can move, over all time (0
+    /// without one): the time step's CFL condition takes no lower flow speed, so a solid never
+    /// crosses much of a kernel in one step. A solid's points are within its bounding radius
+    /// of its centre (a container's fluid too), a plane's within the domain's.
+    pub fn solid_speed_bound(&self) -> f64 {
+        let centre = 0.5 * (self.domain.min + self.domain.max);
+        let half_diagonal = 0.5 * (self.domain.max - self.domain.min).length();
+        let bound = |solid: &Solid| {
+            let pivot = solid.position + solid.motion.pivot;
+            let reach = match solid.shape {
+                SolidShape::Plane => pivot.distance(centre) + half_diagonal,
+                _ => solid.shape.bounding_radius() + solid.motion.pivot.length(),
+            };
+            solid.motion.speed_bound(reach)
+        };
+        self.solids.iter().map(bound).fold(0.0, f64::max)
+    }
+
     /// Edge of a neighbour-grid cell. The dense grid's neighbour loop walks contiguous runs of
     /// cells, so smaller cells mean fewer candidates beyond h at little cost: h/2, unless that
     /// grid would have more than `MAX_DENSE_CELLS` cells, then h. The hash grid uses h, since
@@ -386,6 +404,8 @@ impl Scene {
     fn visit_runs(&self, mut visit: impl FnMut(&Run<'_>) -> ControlFlow<()>) -> ControlFlow<()> {
         let blocks = &self.fluid.blocks;
         let (mut covered, mut runs) = (Vec::new(), Vec::new());
+        // The fluid starts clear of the solids where their scripts have them at t = 0.
+        let solids: Vec<Solid> = self.solids.iter().map(|s| s.at(0.0)).collect();
         for (b, lattice) in self.lattices().iter().enumerate() {
             for (j, k) in lattice.rows() {
                 let own = lattice.row(j, k);
@@ -398,7 +418,7 @@ impl Scene {
                 }
                 subtract(own, &mut covered, &mut runs);
                 if !self.solids.is_empty() {
-                    runs = runs.drain(..).flat_map(|xs| self.clear_of_solids(lattice, xs, y, z)).collect();
+                    runs = runs.drain(..).flat_map(|xs| self.clear_of_solids(&solids, lattice, xs, y, z)).collect();
                 }
                 for xs in runs.drain(..) {
                     visit(&Run { block: b, lattice, y, z, xs })?;
@@ -411,15 +431,15 @@ impl Scene {
 
 impl Scene {
     /// The parts of the row run `xs` (at height `y`, depth `z`) whose points keep
-    /// [`Scene::spawn_clearance`] from every solid.
-    fn clear_of_solids(&self, lattice: &Lattice, xs: Range<i64>, y: f64, z: f64) -> Vec<Range<i64>> {
+    /// [`Scene::spawn_clearance`] from every one of `solids`.
+    fn clear_of_solids(&self, solids: &[Solid], lattice: &Lattice, xs: Range<i64>, y: f64, z: f64) -> Vec<Range<i64>> {
         let point = |i: i64| DVec3::new(lattice.coord(0, i), y, z);
         let (first, last) = (point(xs.start), point(xs.end - 1));
         // Solids whose bounding sphere is far from the whole run (by more than the largest
         // clearance) need no test per point.
         let middle = 0.5 * (first + last);
         let reach = 0.5 * first.distance(last) + 0.5 * self.fluid.spacing;
-        let near: Vec<&Solid> = self.solids.iter().filter(|s| !s.is_far_from(middle, reach)).collect();
+        let near: Vec<&Solid> = solids.iter().filter(|s| !s.is_far_from(middle, reach)).collect();
         if near.is_empty() {
             return vec![xs];
         }

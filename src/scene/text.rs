@@ -64,8 +64,19 @@ impl<const N: usize> SceneValue for [&str; N] {
     }
 }
 
+impl SceneValue for toml::Value {
+    fn into_toml(self) -> toml::Value {
+        self
+    }
+}
+
 /// A table given as (key, value) pairs, for blocks and force fields.
 pub type Entries = Vec<(&'static str, toml::Value)>;
+
+/// `entries` as a table value: a nested table (`[solids.motion]`) or an item of an array of tables.
+pub fn table(entries: Entries) -> toml::Value {
+    toml::Value::Table(entries.into_iter().map(|(key, value)| (key.to_owned(), value)).collect())
+}
 
 /// `(key, value)` for an `Entries` list.
 pub fn entry(key: &'static str, value: impl SceneValue) -> (&'static str, toml::Value) {

@@ -73,7 +73,9 @@ pub fn add_to(
             shared.push("boundary/solids_drag");
         }
         shared.push("boundary/shepard_pressure");
-        let source = composer.compose_pass(&shared, &[HookSite::Density], "measure/solid_loads")?;
+        // After the step: a moving solid is seen where that step's forces saw it.
+        let after_step = composer.with_flag("READOUT_AFTER_STEP", true);
+        let source = after_step.compose_pass(&shared, &[HookSite::Density], "measure/solid_loads")?;
         let stage = Stage::new("solid loads", source, "main", Dispatch::Items(particles));
         program.add_readout(ProgramEntry::once(SOLID_LOADS, Part::Readout, vec![stage]));
     }

@@ -50,6 +50,8 @@ pub struct SimParams {
     pub speed_bound: f32,
     pub inv_period: [f32; 3],
     pub velocity_cap: f32,
+    pub solid_speed: f32,
+    pub _pad_end: [u32; 3],
 }
 
 /// The non-pressure forces' constants (`ForceParams` in shaders/forces/params.wgsl, the `forces`
@@ -222,6 +224,8 @@ impl SimParams {
                 glam::DVec3::ZERO,
             )),
             velocity_cap: scene.limits.velocity_cap.unwrap_or(0.0) as f32,
+            solid_speed: scene.solid_speed_bound() as f32,
+            _pad_end: [0; 3],
         }
     }
 }
@@ -275,7 +279,8 @@ mod tests {
             inv_cell_size,
             speed_bound,
             inv_period,
-            velocity_cap
+            velocity_cap,
+            solid_speed
         });
         assert_layout(&["core/common"], "SimParams", sim);
         let state = host_layout!(StepState {

@@ -214,10 +214,11 @@ fn failure(case: &Case, stats: &FrameStats) -> Option<String> {
 /// A particle inside one of the scene's solids (by more than f32 rounding of its surface) is a
 /// leak: the solids' correction must have put it back.
 fn inside_solids(world: &World, time: f64) -> Option<String> {
-    let solids = &world.scene().solids;
-    if solids.is_empty() {
+    if world.scene().solids.is_empty() {
         return None;
     }
+    // Where the solids' scripts have them now (the f32 clock's time, the pose the GPU met).
+    let solids: Vec<_> = world.scene().solids.iter().map(|s| s.at(time)).collect();
     let snapshot = world.read_particles();
     let tolerance = 1e-6 * world.scene().smoothing_length();
     snapshot.position.iter().find_map(|p| {

@@ -4,13 +4,17 @@
 //   1 / S_i,  S_i = gamma [|V sum_j grad W_ij - P_i|^2 + V^2 sum_j |grad W_ij|^2] / (1 - Phi_i)
 // (src/sim/solver/dfsph.rs). Pairs closer than 1e-6 h count in the density only.
 // in:  params, solver, sorted_position, cell_start, the boundary models' tables
-// out: density, dfsph_factor, dfsph_boundary (with boundaries); state.max_density_error_bits,
+// out: density, dfsph_factor, dfsph_boundary (with boundaries), dfsph_wall_flux (moving solids:
+//      their walls' flux F_i = sum_s P_s . u_s); state.max_density_error_bits,
 //      state.fault
 
 @group(0) @binding(auto) var<storage, read_write> density: array<f32>;
 @group(0) @binding(auto) var<storage, read_write> dfsph_factor: array<f32>;
 #if BOUNDARY_PRESSURE
 @group(0) @binding(auto) var<storage, read_write> dfsph_boundary: array<vec4<f32>>;
+#endif
+#if MOVING_SOLIDS
+@group(0) @binding(auto) var<storage, read_write> dfsph_wall_flux: array<f32>;
 #endif
 
 var<private> kernel_sum: f32;
@@ -43,6 +47,9 @@ fn particle_density(i: u32) -> f32 {
 #if BOUNDARY_PRESSURE
     push = boundary_push(x_i);
     dfsph_boundary[i] = vec4<f32>(push, free);
+#endif
+#if MOVING_SOLIDS
+    dfsph_wall_flux[i] = boundary_flux(x_i);
 #endif
     let rho = summed_density(i, kernel_sum, free);
     let volume = solver.volume;

@@ -1,6 +1,7 @@
 // The residual of a DFSPH solve at the current velocities, and each particle's next stiffness
 // increment from it:
-//   D_i = [V sum_j (v_i - v_j) . grad W_ij - rho_hat_i v_i . P_i] / (1 - Phi_i)   (d rho_hat / dt)
+//   D_i = [V sum_j (v_i - v_j) . grad W_ij - rho_hat_i (v_i . P_i - F_i)] / (1 - Phi_i)   (d rho_hat / dt;
+//         F_i the moving solids' wall flux, density.wgsl)
 //   divergence solve:  r_i = dt D_i, kappa_i = max(omega r_i / (dt S_i), -total_i); a particle with
 //                      rho_hat_i < DIVERGENCE_MIN_DENSITY = 1 (splashes, the free surface) is left out:
 //                      kappa_i = -total_i, error 0 (src/reference/dfsph.rs)
@@ -12,7 +13,7 @@
 // partials). A step with dt = 0 (a reached target, a fault) has nothing to solve: kappa = 0,
 // error 0. Entry points: predict_divergence, predict_density.
 // in:  params, state.dt, solver, sorted_position, cell_start, density, dfsph_velocity,
-//      dfsph_factor, dfsph_stiffness, dfsph_boundary (with boundaries)
+//      dfsph_factor, dfsph_stiffness, dfsph_boundary (with boundaries), dfsph_wall_flux (moving solids)
 // out: dfsph_kappa, loop_error
 
 @group(0) @binding(auto) var<storage, read> density: array<f32>;
@@ -22,6 +23,9 @@
 @group(0) @binding(auto) var<storage, read_write> dfsph_kappa: array<f32>;
 #if BOUNDARY_PRESSURE
 @group(0) @binding(auto) var<storage, read> dfsph_boundary: array<vec4<f32>>;
+#endif
+#if MOVING_SOLIDS
+@group(0) @binding(auto) var<storage, read> dfsph_wall_flux: array<f32>;
 #endif
 
 const DIVERGENCE_MIN_DENSITY: f32 = 1.0;
@@ -47,7 +51,11 @@ fn density_rate(i: u32, rho_hat: f32) -> f32 {
     var rate = solver.volume * rate_sum;
 #if BOUNDARY_PRESSURE
     let boundary = dfsph_boundary[i];
+#if MOVING_SOLIDS
+    rate = (rate - rho_hat * (dot(v_i, boundary.xyz) - dfsph_wall_flux[i])) / boundary.w;
+#else
     rate = (rate - rho_hat * dot(v_i, boundary.xyz)) / boundary.w;
+#endif
 #endif
     return rate;
 }

@@ -48,9 +48,10 @@ fn displace(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg:
     }
     let delta = pbf_delta[i].xyz;
     var y = pbf_position[i].xyz + delta;
-    // The correction's velocity change is not this step's to make: the velocity follows y.
+    // The correction's velocity change is not this step's to make: the velocity follows y. The
+    // displacement takes no time (a moving solid is where the step starts).
     var unused = vec3<f32>(0.0);
-    boundary_correct(delta, &y, &unused);
+    boundary_correct(delta, 0.0, &y, &unused);
     pbf_position[i] = vec4<f32>(y, 1.0);
 }
 

@@ -27,9 +27,11 @@
 //! frictionless face takes none.
 
 pub mod mesh;
+pub mod motion;
 pub mod shape;
 
 pub use mesh::MeshSdf;
+pub use motion::{Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
 pub use shape::{Solid, SolidShape, Surface};
 
 use super::{BoundaryModel, BoundaryTable, DomainBoundary, Hook, HookSite, WallTable};
@@ -41,9 +43,10 @@ use glam::DVec3;
 /// Most `[[solids]]` a scene may have: the GPU uniform block has room for this many.
 pub const MAX_SOLIDS: usize = 8;
 
-/// The WGSL every solids site needs: the meshes' grids (under SOLID_MESHES), the shapes and the
-/// parameter block.
-pub const SHAPE_MODULES: &[&str] = &["boundary/solid_mesh", "boundary/solid_shapes", "boundary/solids_params"];
+/// The WGSL every solids site needs: the meshes' grids (under SOLID_MESHES), the shapes, the
+/// scripts (under MOVING_SOLIDS) and the parameter block.
+pub const SHAPE_MODULES: &[&str] =
+    &["boundary/solid_mesh", "boundary/solid_shapes", "boundary/solid_motion", "boundary/solids_params"];
 
 /// Host mirror of `Solid` in shaders/boundary/solid_shapes.wgsl.
 #[repr(C)]
@@ -125,6 +128,72 @@ impl SolidsParams {
     }
 }
 
+/// Host mirror of `SolidMotion` in shaders/boundary/solid_motion.wgsl: one solid's script.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SolidMotionGpu {
+    /// xyz: constant velocity; w: constant angular speed.
+    pub velocity: [f32; 4],
+    /// xyz: the sinusoid's amplitude; w: its angle amplitude.
+    pub amplitude: [f32; 4],
+    /// xyz: the rotation axis; w: the sinusoid's angular frequency.
+    pub axis: [f32; 4],
+    /// xyz: the pivot's offset; w: the sinusoid's phase.
+    pub pivot: [f32; 4],
+    pub first_keyframe: u32,
+    pub keyframe_count: u32,
+    pub _pad: [u32; 2],
+}
+
+/// Host mirror of `Keyframe` in shaders/boundary/solid_motion.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct KeyframeGpu {
+    /// xyz: offset; w: time.
+    pub offset_time: [f32; 4],
+    /// x: angle.
+    pub angle: [f32; 4],
+}
+
+/// Host mirror of `SolidMotions` in shaders/boundary/solid_motion.wgsl (the `solid_motion`
+/// uniform, in scenes whose solids move).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct SolidMotions {
+    pub motions: [SolidMotionGpu; MAX_SOLIDS],
+    pub keyframes: [KeyframeGpu; MAX_KEYFRAMES],
+}
+
+impl SolidMotions {
+    /// The scripts of `solids`, their keyframes one after another; `None` when none moves.
+    pub fn new(solids: &[Solid]) -> Option<Self> {
+        if solids.iter().all(|s| s.motion.is_static()) {
+            return None;
+        }
+        let mut block: SolidMotions = Zeroable::zeroed();
+        let mut next_keyframe = 0;
+        for (slot, solid) in block.motions.iter_mut().zip(solids) {
+            let m = &solid.motion;
+            let four = |v: DVec3, w: f64| [v.x as f32, v.y as f32, v.z as f32, w as f32];
+            *slot = SolidMotionGpu {
+                velocity: four(m.velocity, m.angular_speed),
+                amplitude: four(m.amplitude, m.angle_amplitude),
+                axis: four(m.axis, m.frequency),
+                pivot: four(m.pivot, m.phase),
+                first_keyframe: next_keyframe as u32,
+                keyframe_count: m.keyframes.len() as u32,
+                _pad: [0; 2],
+            };
+            for key in &m.keyframes {
+                block.keyframes[next_keyframe] =
+                    KeyframeGpu { offset_time: four(key.offset, key.time), angle: [key.angle as f32, 0.0, 0.0, 0.0] };
+                next_keyframe += 1;
+            }
+        }
+        Some(block)
+    }
+}
+
 /// The model, present when the scene has solids.
 pub struct Solids {
     table: WallTable,
@@ -132,6 +201,8 @@ pub struct Solids {
     no_slip: bool,
     /// The meshes' distance grids, concatenated (empty without meshes).
     mesh_grids: Vec<f32>,
+    /// The scripts, when a solid moves.
+    motions: Option<SolidMotions>,
 }
 
 impl Solids {
@@ -142,6 +213,7 @@ impl Solids {
             params: SolidsParams::new(domain, &gpu),
             no_slip: domain.no_slip,
             mesh_grids,
+            motions: SolidMotions::new(&domain.solids),
         }
     }
 }
@@ -152,7 +224,11 @@ impl BoundaryModel for Solids {
     }
 
     fn hooks(&self) -> Vec<Hook> {
-        super::mirrored_fluid_hooks(self.no_slip)
+        let mut hooks = super::mirrored_fluid_hooks(self.no_slip);
+        if self.motions.is_some() {
+            hooks.push(Hook::Flux);
+        }
+        hooks
     }
 
     fn modules(&self, site: HookSite) -> Vec<&'static str> {
@@ -167,6 +243,7 @@ impl BoundaryModel for Solids {
 
     fn flags(&self, flags: &mut Flags) {
         flags.set("SOLID_MESHES", !self.mesh_grids.is_empty());
+        flags.set("MOVING_SOLIDS", self.motions.is_some());
     }
 
     fn tables(&self) -> Vec<BoundaryTable> {
@@ -187,6 +264,14 @@ impl BoundaryModel for Solids {
                 contents: bytemuck::cast_slice(&self.mesh_grids).to_vec(),
             });
         }
+        if let Some(motions) = &self.motions {
+            tables.push(BoundaryTable {
+                name: "solid_motion",
+                kind: BufferKind::Uniform,
+                layout: DataLayout::Value { size: std::mem::size_of::<SolidMotions>() as u32 },
+                contents: bytemuck::bytes_of(motions).to_vec(),
+            });
+        }
         tables
     }
 }
@@ -200,8 +285,13 @@ pub struct SolidTerms {
     pub push: DVec3,
     /// Λ (1/m²), the no-slip drag weight.
     pub drag: f64,
-    /// The hydrostatic extrapolation's acceleration under the scene's gravity.
+    /// The hydrostatic extrapolation's acceleration under the scene's gravity (less a moving
+    /// wall's acceleration).
     pub hydrostatic: DVec3,
+    /// Λ u, the drag weight times the wall's velocity (zero at rest).
+    pub dragged: DVec3,
+    /// Γ n̂ · u, the push times the wall's velocity (zero at rest).
+    pub flux: f64,
 }
 
 impl SolidTerms {
@@ -218,22 +308,31 @@ impl SolidTerms {
             push: self.push * left,
             drag: self.drag * left,
             hydrostatic: self.hydrostatic * left,
+            dragged: self.dragged * left,
+            flux: self.flux * left,
         }
     }
 }
 
 impl WallTable {
-    /// One solid's terms at `x`, alone, as solids.wgsl computes them.
+    /// One solid's terms at `x`, alone, as solids.wgsl computes them: `solid` posed where the
+    /// step sees it (`Solid::at`), its wall moving with its points' velocity there.
     pub fn solid_terms(&self, solid: &Solid, x: DVec3, h: f64, g: DVec3) -> SolidTerms {
         let surface = solid.surface(x);
         let [phi, gamma, lambda, lift, shear] = self.sample(surface.distance, h);
         let n = surface.normal;
+        let wall = x - n * surface.distance;
+        let g = g - solid.kinematics.acceleration_at(wall);
+        let u = solid.velocity_at(wall);
         let g_normal = g.dot(n);
+        let (push, drag) = (n * (gamma / h), lambda / (h * h));
         SolidTerms {
             missing: phi,
-            push: n * (gamma / h),
-            drag: lambda / (h * h),
+            push,
+            drag,
             hydrostatic: -n * (g_normal * lift) - (g - n * g_normal) * shear,
+            dragged: u * drag,
+            flux: push.dot(u),
         }
     }
 
@@ -256,6 +355,8 @@ impl WallTable {
             total.push += share.push;
             total.drag += share.drag;
             total.hydrostatic += share.hydrostatic;
+            total.dragged += share.dragged;
+            total.flux += share.flux;
         }
         (total, shares)
     }
@@ -291,7 +392,21 @@ mod tests {
             position,
             rotation: DQuat::from_rotation_arc(DVec3::Y, normal),
             contains_fluid: false,
+            motion: Default::default(),
+            kinematics: Default::default(),
         }
+    }
+
+    #[test]
+    fn the_scripts_match_the_wgsl() {
+        use crate::gpu::binding::{assert_layout_with, host_layout};
+        let mut flags = Flags::new();
+        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", true);
+        let modules = ["boundary/solid_shapes", "boundary/solid_motion"];
+        let motion = host_layout!(SolidMotionGpu { velocity, amplitude, axis, pivot, first_keyframe, keyframe_count });
+        assert_layout_with(&modules, &flags, "SolidMotion", motion);
+        assert_layout_with(&modules, &flags, "Keyframe", host_layout!(KeyframeGpu { offset_time, angle }));
+        assert_layout_with(&modules, &flags, "SolidMotions", host_layout!(SolidMotions { motions, keyframes }));
     }
 
     /// A plane solid at the floor is the box walls' floor: the same coverage, push, drag and

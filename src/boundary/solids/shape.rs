@@ -11,6 +11,7 @@
 //! a box's distance is to its nearest face: a container's corners keep their sharp normals.
 
 use super::mesh::MeshSdf;
+use super::motion::{Kinematics, Motion};
 use glam::{DQuat, DVec2, DVec3};
 use std::sync::Arc;
 
@@ -171,6 +172,10 @@ pub struct Solid {
     pub rotation: DQuat,
     /// The fluid is inside the shape (a container): the solid is everything outside it.
     pub contains_fluid: bool,
+    /// Its script (`[solids.motion]`; at rest by default), from the pose above at t = 0.
+    pub motion: Motion,
+    /// How its points move at the pose it holds: zero for the scene's solid, set by `at`.
+    pub kinematics: Kinematics,
 }
 
 /// A solid's surface seen from a point.
@@ -183,6 +188,32 @@ pub struct Surface {
 }
 
 impl Solid {
+    /// This solid where its script has it at time `t`, with its points' motion then: a snapshot,
+    /// whose own script is empty (a solid at rest is returned as it is).
+    pub fn at(&self, t: f64) -> Solid {
+        if self.motion.is_static() {
+            return self.clone();
+        }
+        let (position, rotation, kinematics) = self.motion.pose(self.position, self.rotation, t);
+        Solid { position, rotation, kinematics, motion: Motion::default(), ..self.clone() }
+    }
+
+    /// The poses a scene's checks sample: at rest, the solid itself; moving, the solid at 33
+    /// times evenly over [0, `until`] and at its keyframes' times within it.
+    pub fn poses_until(&self, until: f64) -> Vec<Solid> {
+        if self.motion.is_static() {
+            return vec![self.clone()];
+        }
+        let even = (0..=32).map(|k| until * k as f64 / 32.0);
+        let keys = self.motion.keyframes.iter().map(|k| k.time).filter(|&t| t <= until);
+        even.chain(keys).map(|t| self.at(t)).collect()
+    }
+
+    /// The velocity of the solid's point at `x` (zero unless posed by `at` on a script).
+    pub fn velocity_at(&self, x: DVec3) -> DVec3 {
+        self.kinematics.velocity_at(x)
+    }
+
     /// The surface as seen from `x` (scene coordinates).
     pub fn surface(&self, x: DVec3) -> Surface {
         let local = self.rotation.inverse() * (x - self.position);
@@ -277,6 +308,8 @@ mod tests {
             position: DVec3::new(1.0, 2.0, 3.0),
             rotation,
             contains_fluid: false,
+            motion: Motion::default(),
+            kinematics: Kinematics::default(),
         };
         let outside = solid.surface(DVec3::new(1.0, 4.0, 3.0));
         assert!((outside.distance - 1.0).abs() < 1e-12 && (outside.normal - DVec3::Y).length() < 1e-12);

@@ -1,7 +1,8 @@
 //! The scene's solids, drawn shaded (shaders/render/solids.wgsl): a full-screen pass that marches
 //! each pixel's view ray against the solids' signed distances, the same WGSL functions the
 //! simulation's boundary uses (shaders/boundary/solid_shapes.wgsl), and writes the hit's depth.
-//! Only a scene with solids has this layer.
+//! Only a scene with solids has this layer; where they move, it poses them in the WGSL at the
+//! World's own clock (its `state` and `solid_motion` buffers).
 
 use crate::boundary::solids::{SolidGpu, MAX_SOLIDS};
 use crate::gpu::binding::{BindingError, BufferKind, BufferShape, DataLayout, NamedBuffer};
@@ -9,7 +10,7 @@ use crate::gpu::shader::Flags;
 use crate::render::frame::{uniform, FrameUniforms, LIGHT_FROM};
 use crate::render::layer::{DrawTarget, Layer, ViewState};
 use crate::render::pipeline::{render_pipeline, Output, PipelineSpec};
-use crate::scene::Scene;
+use crate::sim::World;
 
 /// Host mirror of `SolidsView` in shaders/render/solids.wgsl.
 #[repr(C)]
@@ -26,8 +27,17 @@ pub struct SolidsView {
 }
 
 /// The layer's WGSL, in order.
-const MODULES: &[&str] =
-    &["render/colour_maps", "render/frame", "boundary/solid_mesh", "boundary/solid_shapes", "render/solids"];
+const MODULES: &[&str] = &[
+    "render/colour_maps",
+    "render/frame",
+    "boundary/solid_mesh",
+    "boundary/solid_shapes",
+    "boundary/solid_motion",
+    "render/solids",
+];
+
+/// The World's buffers a scene with moving solids binds: the scripts and the step's clock.
+const MOVING_BUFFERS: [&str; 2] = ["solid_motion", "state"];
 
 pub struct Solids {
     pipeline: wgpu::RenderPipeline,
@@ -43,8 +53,9 @@ impl Solids {
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
         frame: &wgpu::Buffer,
-        scene: &Scene,
+        world: &World,
     ) -> Result<Self, BindingError> {
+        let scene = world.scene();
         let mut view: SolidsView = bytemuck::Zeroable::zeroed();
         view.count = scene.solids.len().min(MAX_SOLIDS) as u32;
         view.light = LIGHT_FROM.normalize().extend(0.0).to_array();
@@ -65,6 +76,7 @@ impl Solids {
         );
         let mut flags = Flags::new();
         flags.set("SOLID_MESHES", !grids.is_empty());
+        flags.set("MOVING_SOLIDS", scene.solids.iter().any(|s| !s.motion.is_static()));
         let spec = PipelineSpec {
             label: "solids",
             modules: MODULES,
@@ -79,6 +91,7 @@ impl Solids {
                 buffer: &mesh_grids,
                 shape: BufferShape { kind: BufferKind::Storage, layout: DataLayout::Array { stride: 4 } },
             }),
+            name if MOVING_BUFFERS.contains(&name) => world.named_buffer(name),
             _ => None,
         })?;
         Ok(Self { pipeline, group, uniform: own, view, _mesh_grids: mesh_grids })
@@ -117,7 +130,24 @@ mod tests {
         let layout =
             host_layout!(SolidsView { inverse_view_projection, view_projection, eye, light, count, solids, bounds });
         let mut flags = Flags::new();
-        flags.set("SOLID_MESHES", false);
+        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", false);
         assert_layout_with(MODULES, &flags, "SolidsView", layout);
+    }
+
+    /// The clock reads the World's whole `state` buffer (binding checks its size) at dt and time.
+    #[test]
+    fn the_clock_is_the_step_state() {
+        use crate::sim::params::StepState;
+        let mut flags = Flags::new();
+        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", true);
+        let clock = (
+            vec![
+                ("dt", std::mem::offset_of!(StepState, dt) as u32),
+                ("time", std::mem::offset_of!(StepState, time) as u32),
+                ("rest", std::mem::offset_of!(StepState, time_compensation) as u32),
+            ],
+            std::mem::size_of::<StepState>() as u32,
+        );
+        assert_layout_with(MODULES, &flags, "StepClock", clock);
     }
 }

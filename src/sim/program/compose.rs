@@ -16,6 +16,13 @@ impl<'a> Composer<'a> {
         Self { flags, boundaries }
     }
 
+    /// This composer with `flag` set to `on` (a readout that differs from the step's passes).
+    pub fn with_flag(&self, flag: &'static str, on: bool) -> Composer<'a> {
+        let mut flags = self.flags.clone();
+        flags.set(flag, on);
+        Composer { flags, boundaries: self.boundaries }
+    }
+
     /// `modules` in order (files under shaders/), calling no boundary hook.
     pub fn compose(&self, modules: &[&str]) -> Result<String, ShaderError> {
         self.compose_at(modules, &[])

@@ -7,12 +7,14 @@
 //! calibration, are those of the f64 twin src/reference/dfsph.rs:
 //!
 //! ```text
-//! D_i   = [V Σ_j (v_i − v_j)·∇W_ij − ρ̂_i v_i·P_i] / (1 − Φ_i)                     (dρ̂_i/dt)
+//! D_i   = [V Σ_j (v_i − v_j)·∇W_ij − ρ̂_i (v_i·P_i − F_i)] / (1 − Φ_i)             (dρ̂_i/dt)
 //! a_i   = −γ [V Σ_j (κ_i + κ_j) ∇W_ij − (κ_i + κ̄_i) P_i]                       (stiffness κ = p ρ0/ρ²)
 //! S_i   = γ [|V Σ_j ∇W_ij − P_i|² + V² Σ_j |∇W_ij|²] / (1 − Φ_i)                (the Jacobi diagonal)
 //! Δκ_i  = max(ω r_i / (dt² S_i), −κ_i total),  r_i = dt D_i (divergence) or ρ̂_i − 1 + dt D_i (density)
 //! ```
 //!
+//! F_i = Σ_s P_s·u_s is the flux of moving solids' walls (u_s their velocity; 0 at rest),
+//! computed in the density pass into `dfsph_wall_flux` only in scenes whose solids move.
 //! The walls are mirrored fluid at κ_i + κ̄_i (κ̄ the Shepard mean), as the state-equation walls
 //! mirror p̄; their hydrostatic extrapolation, which needs no κ, is in the accelerations pass.
 //!
@@ -63,6 +65,8 @@ pub struct Dfsph {
     params: DfsphParams,
     /// Whether walls or solids push (their per-particle terms are kept then).
     boundaries: bool,
+    /// Whether moving solids sweep the kernel (their flux is kept then).
+    moving_walls: bool,
     /// The density pass records each particle's neighbours; the passes after it read them.
     neighbours: NeighbourList,
 }
@@ -79,6 +83,7 @@ impl Dfsph {
                 _pad: 0,
             },
             boundaries: boundaries.pushes(),
+            moving_walls: boundaries.moves(),
             neighbours: NeighbourList::new(scene),
         }
     }
@@ -144,6 +149,9 @@ impl PressureSolver for Dfsph {
         ];
         if self.boundaries {
             buffers.push(BufferSpec::per_particle("dfsph_boundary", 16, particles));
+        }
+        if self.moving_walls {
+            buffers.push(BufferSpec::per_particle("dfsph_wall_flux", 4, particles));
         }
         buffers.extend(self.neighbours.buffers(particles));
         buffers
