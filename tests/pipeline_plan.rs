@@ -82,7 +82,7 @@ fn periodic_wrapping_and_no_slip_drag_are_compiled_only_when_asked_for() {
     scene.domain.no_slip = true;
     let channel = program(&scene);
     assert!(source(&channel, "density").contains("round(x_ij * params.inv_period)"));
-    assert!(source(&channel, "integrate").contains("if (periodic_correct(moved, x, v))"));
+    assert!(source(&channel, "integrate").contains("if (periodic_correct(moved, span, x, v))"));
     assert!(source(&channel, "forces").contains("return box_walls_drag(x, v, rho);"));
     assert!(source(&channel, "forces").contains("a -= boundary_drag(x_i, v_i, rho_i);"));
     let mut all_periodic = with_viscosity(0.0, 0.0);
@@ -108,9 +108,17 @@ fn solids_and_probes_are_compiled_only_when_the_scene_has_them() {
     assert!(plain.entry("probes").is_none() && plain.entry("solid_loads").is_none());
     let obstacles = program(&common::load_scene("dam_break_obstacle.toml"));
     assert!(source(&obstacles, "density").contains("solids_coverage(x)"));
-    assert!(source(&obstacles, "integrate").contains("solids_correct(moved, x, v)"));
+    assert!(source(&obstacles, "integrate").contains("solids_correct(moved, span, x, v)"));
     assert!(obstacles.entry("probes").is_some() && obstacles.entry("solid_loads").is_some());
     assert!(obstacles.buffer("wall_table").is_some() && obstacles.buffer("solids").is_some());
+    // Solids at rest carry no script: no motion uniform, no pose evaluation, no wall flux.
+    assert!(obstacles.buffer("solid_motion").is_none());
+    for (entry, stage) in obstacles.stages() {
+        assert!(!stage.source.contains("fn posed_solid"), "{}: motion code for solids at rest", entry.name);
+    }
+    let stirred = program(&common::load_scene("stirred_tank.toml"));
+    assert!(stirred.buffer("solid_motion").is_some() && stirred.buffer("dfsph_wall_flux").is_some());
+    assert!(source(&stirred, "density").contains("dfsph_wall_flux[i] = boundary_flux(x_i);"));
 }
 
 #[test]
