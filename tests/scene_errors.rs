@@ -588,3 +588,36 @@ fn a_bad_script_names_its_key() {
     let unknown = error_of(&with_motion("speed = 1.0"));
     assert!(unknown.to_string().contains("speed"), "{unknown}");
 }
+
+/// BASE with a sphere solid whose `[solids.body]` table holds `body` (and `extra` solid keys).
+fn with_body(extra: &str, body: &str) -> String {
+    format!(
+        "{BASE}[[solids]]\nshape = \"sphere\"\nposition = [0.5, 0.3, 0.25]\nradius = 0.05\n{extra}\n[solids.body]\n{body}\n"
+    )
+}
+
+#[test]
+fn a_body_is_read_with_its_mass_and_inertia() {
+    let scene = Scene::from_toml_str(&with_body("", "density = 500.0\nangular_velocity = [0.0, 90.0, 0.0]"), FILE)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let body = scene.solids[0].body.expect("a body");
+    let mass = 500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.05f64.powi(3);
+    assert!((body.mass - mass).abs() < 1e-12 * mass);
+    assert!((body.inertia - DVec3::splat(0.4 * mass * 0.0025)).length() < 1e-12);
+    assert!((body.angular_velocity.y - 0.5 * std::f64::consts::PI).abs() < 1e-12, "degrees");
+    assert_eq!(body.friction, 0.5);
+}
+
+#[test]
+fn a_bad_body_names_its_key() {
+    let cases: [(&str, &str, &str, &[&str]); 5] = [
+        ("", "velocity = [1.0, 0.0, 0.0]", "solids[0].body.density", &["exactly one of"]),
+        ("", "density = 500.0\nmass = 1.0", "solids[0].body.density", &["exactly one of"]),
+        ("", "mass = -1.0", "solids[0].body.mass", &["must be in (0, 1e9] (kg)"]),
+        ("fluid = \"inside\"", "density = 500.0", "solids[0].body", &["a container cannot be a body"]),
+        ("[solids.motion]\nvelocity = [0.1, 0.0, 0.0]", "density = 500.0", "solids[0].body", &["not both"]),
+    ];
+    for (extra, body, key, needles) in cases {
+        assert_error(&error_of(&with_body(extra, body)), key, needles);
+    }
+}

@@ -16,14 +16,35 @@ const SOLID_ENTRY_BISECTIONS: i32 = 12;
 // A particle moved out along the normal ends this fraction of h outside.
 const SOLID_CLEARANCE: f32 = 1e-4;
 
-// Solid k at the fraction f of a displacement spanning `span` seconds up to state.time.
+// Solid k at the fraction f of a displacement spanning `span` seconds up to state.time (a body:
+// between its pose at the step's start and its new one; within a projection, where it is).
 fn solid_during(k: u32, span: f32, f: f32) -> Solid {
+#if DYNAMIC_BODIES
+    if (is_body(k)) {
+        if (span > 0.0) {
+            return body_solid_between(solids.solids[k], k, f);
+        }
+        return body_solid(solids.solids[k], k, false);
+    }
+#endif
 #if MOVING_SOLIDS
     return posed_solid(solids.solids[k], k, state.time - (1.0 - f) * span);
 #else
     return solids.solids[k];
 #endif
 }
+
+#if MOVING_SOLIDS
+// How solid k's points move at state.time, where the displacement ends.
+fn solid_moving_at_end(k: u32) -> SolidKinematics {
+#if DYNAMIC_BODIES
+    if (is_body(k)) {
+        return body_kinematics(k);
+    }
+#endif
+    return solid_kinematics(solids.solids[k], k, state.time);
+}
+#endif
 
 fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
     var corrected = false;
@@ -62,7 +83,7 @@ fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: p
             *x += (SOLID_CLEARANCE * params.h - surface.x) * normal;
         }
 #if MOVING_SOLIDS
-        let wall = point_velocity(solid_kinematics(solids.solids[k], k, state.time), *x);
+        let wall = point_velocity(solid_moving_at_end(k), *x);
         *v -= wall;
 #endif
         let normal_speed = dot(*v, normal);

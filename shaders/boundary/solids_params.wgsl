@@ -1,8 +1,9 @@
 // The solids' parameter block (src/boundary/solids/mod.rs `SolidsParams`, the `solids` uniform):
 // the scene's solids (boundary/solid_shapes.wgsl) and what their hooks share, and each solid
-// where the passes see it (moved by its script under MOVING_SOLIDS, boundary/solid_motion.wgsl).
+// where the passes see it and how its points move: by its script under MOVING_SOLIDS
+// (boundary/solid_motion.wgsl), as a body under DYNAMIC_BODIES (boundary/bodies_state.wgsl).
 // Composed after solid_shapes.wgsl.
-// in: solids, state.time (and state.dt in a readout after the step)
+// in: solids, state.time (and state.dt in a pass after the time step)
 
 const MAX_SOLIDS: u32 = 8u;
 
@@ -21,18 +22,33 @@ struct SolidsParams {
 
 #if MOVING_SOLIDS
 // The time the step's forces see the solids at, its start: state.time in the passes before the
-// time step advances it, state.time - state.dt in a readout after the step (READOUT_AFTER_STEP).
+// time step advances it, state.time - state.dt in a pass after it (AFTER_TIME_STEP: the loads).
 fn solids_time() -> f32 {
-#if READOUT_AFTER_STEP
+#if AFTER_TIME_STEP
     return state.time - state.dt;
 #else
     return state.time;
 #endif
 }
+
+// How solid k's points move where the step's forces see it.
+fn solid_moving(k: u32) -> SolidKinematics {
+#if DYNAMIC_BODIES
+    if (is_body(k)) {
+        return body_kinematics(k);
+    }
+#endif
+    return solid_kinematics(solids.solids[k], k, solids_time());
+}
 #endif
 
-// Solid k where the step's forces see it.
+// Solid k where the step's forces see it (a body: where the bodies pass last left it).
 fn solid_at(k: u32) -> Solid {
+#if DYNAMIC_BODIES
+    if (is_body(k)) {
+        return body_solid(solids.solids[k], k, false);
+    }
+#endif
 #if MOVING_SOLIDS
     return posed_solid(solids.solids[k], k, solids_time());
 #else

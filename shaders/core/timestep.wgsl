@@ -60,7 +60,11 @@ fn main() {
         state.dt_scale = min(1.0, state.dt_scale * 1.1);
     }
     // A scripted solid moves the fluid it meets at its own speed within the step.
-    let stability = stability_bound(max(v_max, params.solid_speed), a_max);
+    var solid_speed = params.solid_speed;
+#if DYNAMIC_BODIES
+    solid_speed = max(solid_speed, bodies_speed_bound());
+#endif
+    let stability = stability_bound(max(v_max, solid_speed), a_max);
     // The cuts are what limits dt only while the uncut bound would still be acceptable.
     var limit = u32(stability.y);
     if (state.dt_scale < 1.0 && stability.x >= params.dt_min) {

@@ -7,12 +7,14 @@
 //                   tangential part, -Sigma (g - (g . n) n), is the mirrored fluid's own pressure
 //                   gradient along the face, which holds up the fluid beside a wall in the SPH sum;
 //                   as a load it would make a frictionless vertical face carry weight (it took
-//                   3.4 % off the submerged box's buoyancy)
+//                   3.4 % off the submerged box's buoyancy). A dynamic body (DYNAMIC_BODIES) takes
+//                   the whole push, the exact reaction of what its particles feel, so that fluid and
+//                   bodies together conserve momentum
 //   viscous force   F_v += m (mu / rho_i) Lambda_s (v_i - u_s) c / (1 - Phi_s)  (BOUNDARY_DRAG: no-slip;
 //                   u_s a moving solid's wall velocity)
 //   torque          T   += (x_i - d n - centre_s) x (F_p + F_v)  (at the particle's foot on the surface)
 // from the state the last step's forces were computed on (the sorted order, its density and
-// pressure; a moving solid where that step saw it, READOUT_AFTER_STEP), so they are the loads
+// pressure; a moving solid where that step saw it, AFTER_TIME_STEP), so they are the loads
 // that step applied. Partial sums per workgroup and solid, in
 // the fixed tree order of core/statistics.wgsl; the host sums the workgroups in f64.
 // in:  params, forces, solids, wall_table, sorted_position, sorted_velocity, cell_start,
@@ -43,7 +45,14 @@ fn particle_load(k: u32, i: u32, x: vec3<f32>, left: f32, p_wall: f32) -> array<
     let surface = solid_surface(s, x);
     let n = surface.yzw;
     let push = solid_push(terms, pressure[i], p_wall, rho);
-    let force = -params.mass * solids.gradient_calibration * share * dot(push, n) * n;
+    var reaction = dot(push, n) * n;
+#if DYNAMIC_BODIES
+    // A body takes the whole reaction, so fluid and bodies together keep their momentum.
+    if (is_body(k)) {
+        reaction = push;
+    }
+#endif
+    let force = -params.mass * solids.gradient_calibration * share * reaction;
     var viscous = vec3<f32>(0.0);
 #if BOUNDARY_DRAG
     viscous = params.mass * share * solid_drag(terms, sorted_velocity[i].xyz, rho);

@@ -5,10 +5,12 @@
 // a cutaway, so the fluid in it stays visible. Each ray is clipped to the solid's bounding sphere
 // (a plane is intersected exactly), so pixels away from every solid cost a few operations.
 // A moving solid (MOVING_SOLIDS) is drawn where its script has it at the simulation's time, read
-// from the step's own state, so the picture never lags the fluid.
+// from the step's own state, and a body where the step left it, so the picture never lags the
+// fluid.
 // in:  frame (frame.wgsl), solids_view (src/render/overlays/solids.rs): the inverse view-
 //      projection, the eye, the world-space light and the solids
-//      (and solid_mesh_sdf under SOLID_MESHES; solid_motion and state under MOVING_SOLIDS)
+//      (and solid_mesh_sdf under SOLID_MESHES; solid_motion and state under MOVING_SOLIDS;
+//      body_params and body_state under DYNAMIC_BODIES)
 // out: colour and frag_depth of the nearest hit; other fragments are discarded
 
 struct SolidsView {
@@ -40,6 +42,11 @@ struct StepClock {
 
 // Solid k where the fluid drawn meets it.
 fn solid_shown(k: u32) -> Solid {
+#if DYNAMIC_BODIES
+    if (is_body(k)) {
+        return body_solid(solids_view.solids[k], k, false);
+    }
+#endif
 #if MOVING_SOLIDS
     return posed_solid(solids_view.solids[k], k, state.time);
 #else

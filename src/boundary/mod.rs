@@ -178,7 +178,7 @@ pub struct DomainBoundary {
 }
 
 /// Every flag a model can declare (`BoundaryModel::flags`): declared off in a scene without it.
-const MODEL_FLAGS: [&str; 3] = ["PERIODIC", "SOLID_MESHES", "MOVING_SOLIDS"];
+const MODEL_FLAGS: [&str; 4] = ["PERIODIC", "SOLID_MESHES", "MOVING_SOLIDS", "DYNAMIC_BODIES"];
 
 /// The registry: the models a domain has, in the order their corrections run.
 pub fn models(domain: &DomainBoundary) -> Vec<Box<dyn BoundaryModel>> {
@@ -234,8 +234,9 @@ impl BoundarySet {
         for model in &self.models {
             model.flags(flags);
         }
-        // On only in a readout after the step (the solids' loads): the time the solids are seen at.
-        flags.set("READOUT_AFTER_STEP", false);
+        // On only in the passes that need them: the solids' loads after the time step (the time
+        // the solids are seen at), the bodies pass (which writes the bodies' state).
+        flags.set("AFTER_TIME_STEP", false).set("BODIES_PASS", false);
         flags.set("BOUNDARY_PRESSURE", self.provides(Hook::PressureAcceleration));
         flags.set("BOUNDARY_DRAG", self.provides(Hook::Drag));
     }
@@ -383,6 +384,7 @@ mod tests {
             contains_fluid: false,
             motion: Default::default(),
             kinematics: Default::default(),
+            body: None,
         });
         let set = BoundarySet::new(&with_solids);
         assert_eq!(set.names(), ["box_walls", "solids"]);
@@ -417,7 +419,16 @@ mod tests {
         BoundarySet::new(&domain([false; 3], false)).flags(&mut walled);
         assert_eq!(
             walled.declared().collect::<Vec<_>>(),
-            ["BOUNDARY_DRAG", "BOUNDARY_PRESSURE", "MOVING_SOLIDS", "PERIODIC", "READOUT_AFTER_STEP", "SOLID_MESHES"],
+            [
+                "AFTER_TIME_STEP",
+                "BODIES_PASS",
+                "BOUNDARY_DRAG",
+                "BOUNDARY_PRESSURE",
+                "DYNAMIC_BODIES",
+                "MOVING_SOLIDS",
+                "PERIODIC",
+                "SOLID_MESHES"
+            ],
             "declared off, not left out"
         );
     }

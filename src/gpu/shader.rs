@@ -54,6 +54,8 @@ const MODULES: &[(&str, &str)] = &[
     ("solver/pbf/positions", include_str!("../../shaders/solver/pbf/positions.wgsl")),
     ("solver/pbf/xsph", include_str!("../../shaders/solver/pbf/xsph.wgsl")),
     ("solver/pbf/confinement", include_str!("../../shaders/solver/pbf/confinement.wgsl")),
+    ("boundary/bodies", include_str!("../../shaders/boundary/bodies.wgsl")),
+    ("boundary/bodies_state", include_str!("../../shaders/boundary/bodies_state.wgsl")),
     ("boundary/box_walls", include_str!("../../shaders/boundary/box_walls.wgsl")),
     ("boundary/box_walls_drag", include_str!("../../shaders/boundary/box_walls_drag.wgsl")),
     ("boundary/shepard_pressure", include_str!("../../shaders/boundary/shepard_pressure.wgsl")),

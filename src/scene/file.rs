@@ -7,7 +7,7 @@
 //! Every number is range-checked with a message that names its key and the allowed range.
 
 use super::model::*;
-use crate::boundary::solids::{Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
+use crate::boundary::solids::{Body, Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
 use crate::kernel::KernelKind;
 use crate::show::{number, rounded};
 use glam::DVec3;
@@ -146,6 +146,18 @@ struct RawSolid {
     scale: Option<f64>,
     resolution: Option<u32>,
     motion: Option<RawMotion>,
+    body: Option<RawBody>,
+}
+
+/// `[solids.body]`: a dynamic rigid body, moved by the fluid and gravity.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBody {
+    density: Option<f64>,
+    mass: Option<f64>,
+    velocity: Option<Vec3>,
+    angular_velocity: Option<Vec3>,
+    friction: Option<f64>,
 }
 
 /// `[solids.motion]`: angles in degrees, as a solid's `rotation`.
@@ -1253,6 +1265,26 @@ impl Checker<'_> {
             Some(motion) => self.motion(&key, motion)?,
             None => Motion::default(),
         };
+        let body = match &raw.body {
+            Some(body) => {
+                let why = if raw.motion.is_some() {
+                    Some("a solid moves by its script or as a body, not both: remove [solids.motion]")
+                } else if raw.fluid == Some(RawFluidSide::Inside) {
+                    Some("a container cannot be a body (the fluid it holds would be outside it)")
+                } else if raw.shape == RawSolidShape::Plane {
+                    Some("a plane cannot be a body (it has no volume)")
+                } else if raw.shape == RawSolidShape::Mesh {
+                    Some("a mesh cannot be a body yet (its volume and inertia are not computed from its grid): use a box, sphere, cylinder or capsule")
+                } else {
+                    None
+                };
+                if let Some(why) = why {
+                    return Err(self.error(&key("body"), format!("{}: {why}", key("body"))));
+                }
+                Some(self.body(&key, body, &shape)?)
+            }
+            None => None,
+        };
         Ok(Solid {
             name,
             shape,
@@ -1261,6 +1293,36 @@ impl Checker<'_> {
             contains_fluid: raw.fluid == Some(RawFluidSide::Inside),
             motion,
             kinematics: Kinematics::default(),
+            body,
+        })
+    }
+
+    /// A body's mass (from `density` or `mass`, exactly one), its shape's inertia, and its
+    /// initial velocities (the angular one in degrees per second).
+    fn body(&self, key: &dyn Fn(&str) -> String, raw: &RawBody, shape: &SolidShape) -> Result<Body, SceneError> {
+        let key = |field: &str| key(&format!("body.{field}"));
+        let volume = shape.volume().expect("the shapes a body may have have a volume");
+        let mass = match (raw.density, raw.mass) {
+            (Some(density), None) => {
+                volume * self.number(&key("density"), density, Range::AboveUpTo(0.0, 1e6), "kg/m^3")?
+            }
+            (None, Some(mass)) => self.number(&key("mass"), mass, Range::AboveUpTo(0.0, 1e9), "kg")?,
+            _ => {
+                return Err(
+                    self.error(&key("density"), format!("give exactly one of {} and {}", key("density"), key("mass")))
+                )
+            }
+        };
+        let vector = |field: &str, v: Option<Vec3>, unit: &str| -> Result<DVec3, SceneError> {
+            v.map_or(Ok(DVec3::ZERO), |v| self.vec3(&key(field), v, Range::Magnitude(1e4), unit))
+        };
+        Ok(Body {
+            mass,
+            inertia: shape.inertia(mass).expect("as its volume"),
+            velocity: vector("velocity", raw.velocity, "m/s")?,
+            angular_velocity: vector("angular_velocity", raw.angular_velocity, "degrees/s")?
+                * (std::f64::consts::PI / 180.0),
+            friction: self.optional(&key("friction"), raw.friction, 0.5, Range::Closed(0.0, 10.0), "")?,
         })
     }
 

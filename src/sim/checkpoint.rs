@@ -35,7 +35,10 @@ pub struct SavedBuffer {
 /// the step state and the loops' states (`loop_states`).
 pub fn is_saved(spec: &BufferSpec, loop_states: &[String]) -> bool {
     let grows = matches!(spec.extent, Extent::Particles | Extent::Cells);
-    (grows && !spec.working) || spec.name == "state" || loop_states.contains(&spec.name)
+    (grows && !spec.working)
+        || spec.name == "state"
+        || spec.name == crate::boundary::solids::BODY_STATE
+        || loop_states.contains(&spec.name)
 }
 
 /// FNV-1a (64 bit) over what fixes a program's meaning: the particle count, every buffer's name

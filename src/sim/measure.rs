@@ -13,7 +13,7 @@
 use super::buffers::{BufferSpec, Extent};
 use super::neighbours::NEIGHBOUR_LOOP;
 use super::program::{domain_boundary, Composer, Dispatch, Part, ProgramEntry, Stage, StepProgram};
-use crate::boundary::solids::{SolidLoad, MAX_SOLIDS, SHAPE_MODULES};
+use crate::boundary::solids::{any_body, SolidLoad, MAX_SOLIDS, SHAPE_MODULES};
 use crate::boundary::HookSite;
 use crate::gpu::binding::{BufferKind, DataLayout};
 use crate::gpu::shader::ShaderError;
@@ -58,28 +58,38 @@ pub fn add_to(
         let stage = Stage::new("probes", source, "main", Dispatch::Workgroups(points.len().div_ceil(64) as u32));
         program.add_readout(ProgramEntry::once(PROBES, Part::Readout, vec![stage]));
     }
-    if !scene.solids.is_empty() {
-        let workgroups = Workgroups::for_items(particles, program.workgroup_size).total();
-        program.add_buffer(BufferSpec::array(
-            "solid_load_partials",
-            16,
-            workgroups * MAX_SOLIDS as u64 * LOAD_VECTORS,
-            Extent::Workgroups,
-        ));
-        let mut shared =
-            [&NEIGHBOUR_LOOP[..], &["forces/params", "boundary/wall_table"], SHAPE_MODULES, &["boundary/solids"]]
-                .concat();
-        if domain_boundary(scene).no_slip {
-            shared.push("boundary/solids_drag");
-        }
-        shared.push("boundary/shepard_pressure");
-        // After the step: a moving solid is seen where that step's forces saw it.
-        let after_step = composer.with_flag("READOUT_AFTER_STEP", true);
-        let source = after_step.compose_pass(&shared, &[HookSite::Density], "measure/solid_loads")?;
-        let stage = Stage::new("solid loads", source, "main", Dispatch::Items(particles));
+    // With bodies the loads are part of the step (src/sim/bodies.rs), which leaves them there.
+    if !scene.solids.is_empty() && !any_body(&scene.solids) {
+        add_load_partials(program, particles);
+        let stage = loads_stage(composer, scene, particles)?;
         program.add_readout(ProgramEntry::once(SOLID_LOADS, Part::Readout, vec![stage]));
     }
     Ok(())
+}
+
+/// The loads' per-workgroup partial sums, `solid_load_partials`.
+pub fn add_load_partials(program: &mut StepProgram, particles: u32) {
+    let workgroups = Workgroups::for_items(particles, program.workgroup_size).total();
+    program.add_buffer(BufferSpec::array(
+        "solid_load_partials",
+        16,
+        workgroups * MAX_SOLIDS as u64 * LOAD_VECTORS,
+        Extent::Workgroups,
+    ));
+}
+
+/// The loads pass, run after the time step (as a readout after the step, or in the step before
+/// the bodies pass): a moving solid is seen where that step's forces saw it.
+pub fn loads_stage(composer: &Composer<'_>, scene: &Scene, particles: u32) -> Result<Stage, ShaderError> {
+    let mut shared =
+        [&NEIGHBOUR_LOOP[..], &["forces/params", "boundary/wall_table"], SHAPE_MODULES, &["boundary/solids"]].concat();
+    if domain_boundary(scene).no_slip {
+        shared.push("boundary/solids_drag");
+    }
+    shared.push("boundary/shepard_pressure");
+    let after_time_step = composer.with_flag("AFTER_TIME_STEP", true);
+    let source = after_time_step.compose_pass(&shared, &[HookSite::Density], "measure/solid_loads")?;
+    Ok(Stage::new("solid loads", source, "main", Dispatch::Items(particles)))
 }
 
 /// The probes' readings from `probe_values` (pressure, fluid share per probe).

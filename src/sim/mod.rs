@@ -14,6 +14,7 @@
 //! The boundary models the step calls are in src/boundary/. The simulation knows nothing of
 //! windows, cameras or input: the stir reaches it as plain parameters (`StirForce`).
 
+pub mod bodies;
 pub mod buffers;
 pub mod checkpoint;
 pub mod fault;

@@ -18,7 +18,7 @@ use super::profile::{time_stages, PassTimings};
 use super::program::{CompiledProgram, Convergence, LoopState, Part, Repeat, StepProgram};
 use super::stats::{FrameStats, PARTIAL_STRIDE};
 use super::stir::{StirForce, StirParams};
-use crate::boundary::solids::SolidLoad;
+use crate::boundary::solids::{any_body, BodyState, BodyStateGpu, SolidLoad, BODY_STATE, MAX_SOLIDS};
 use crate::gpu::binding::NamedBuffer;
 use crate::gpu::readback::{read_buffer, read_pod, AsyncReadback};
 use crate::gpu::GpuContext;
@@ -504,8 +504,39 @@ impl World {
         if self.scene.solids.is_empty() {
             return Vec::new();
         }
-        let partials = self.run_readout::<[f32; 4]>(measure::SOLID_LOADS, "solid_load_partials");
+        // With bodies the step computed them (src/sim/bodies.rs); without, the readout does.
+        let partials = if any_body(&self.scene.solids) {
+            let buffer = self.buffers.buffer("solid_load_partials");
+            read_pod(&self.device, &self.queue, buffer, (buffer.size() / 16) as usize)
+        } else {
+            self.run_readout::<[f32; 4]>(measure::SOLID_LOADS, "solid_load_partials")
+        };
         measure::decode_loads(&partials, self.scene.solids.len())
+    }
+
+    /// The scene's solids where they are at the state's time `time` (the step's f32 clock, as
+    /// `read_state` gives it): a scripted solid where its script has it, a body where the step
+    /// left it (reading its state from the GPU).
+    pub fn solids_now(&self, time: f64) -> Vec<crate::boundary::Solid> {
+        let bodies = self.read_bodies();
+        let posed = |(k, solid): (usize, &crate::boundary::Solid)| match (&solid.body, bodies.get(k)) {
+            (Some(_), Some(state)) => {
+                crate::boundary::Solid { position: state.position, rotation: state.rotation, ..solid.clone() }
+            }
+            _ => solid.at(time),
+        };
+        self.scene.solids.iter().enumerate().map(posed).collect()
+    }
+
+    /// Every solid's body state, in the scene's order (a solid that is not a body at its scene
+    /// pose); empty without bodies.
+    pub fn read_bodies(&self) -> Vec<BodyState> {
+        if !any_body(&self.scene.solids) {
+            return Vec::new();
+        }
+        let states: Vec<BodyStateGpu> =
+            read_pod(&self.device, &self.queue, self.buffers.buffer(BODY_STATE), MAX_SOLIDS);
+        states.iter().take(self.scene.solids.len()).map(|s| s.state()).collect()
     }
 
     /// The diagnostic of the fault `state` records, if any (`state` as `advance_to` or

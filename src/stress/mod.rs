@@ -217,8 +217,8 @@ fn inside_solids(world: &World, time: f64) -> Option<String> {
     if world.scene().solids.is_empty() {
         return None;
     }
-    // Where the solids' scripts have them now (the f32 clock's time, the pose the GPU met).
-    let solids: Vec<_> = world.scene().solids.iter().map(|s| s.at(time)).collect();
+    // Where the solids are now (the f32 clock's time, the pose the GPU met).
+    let solids = world.solids_now(time);
     let snapshot = world.read_particles();
     let tolerance = 1e-6 * world.scene().smoothing_length();
     snapshot.position.iter().find_map(|p| {

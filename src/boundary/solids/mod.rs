@@ -26,10 +26,12 @@
 //! lateral moment) is the mirrored fluid's pressure gradient along the face, not a load: a
 //! frictionless face takes none.
 
+pub mod body;
 pub mod mesh;
 pub mod motion;
 pub mod shape;
 
+pub use body::{Body, BodyState};
 pub use mesh::MeshSdf;
 pub use motion::{Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
 pub use shape::{Solid, SolidShape, Surface};
@@ -43,10 +45,18 @@ use glam::DVec3;
 /// Most `[[solids]]` a scene may have: the GPU uniform block has room for this many.
 pub const MAX_SOLIDS: usize = 8;
 
+/// The bodies' state buffer: written by the step, so a checkpoint holds it.
+pub const BODY_STATE: &str = "body_state";
+
 /// The WGSL every solids site needs: the meshes' grids (under SOLID_MESHES), the shapes, the
 /// scripts (under MOVING_SOLIDS) and the parameter block.
-pub const SHAPE_MODULES: &[&str] =
-    &["boundary/solid_mesh", "boundary/solid_shapes", "boundary/solid_motion", "boundary/solids_params"];
+pub const SHAPE_MODULES: &[&str] = &[
+    "boundary/solid_mesh",
+    "boundary/solid_shapes",
+    "boundary/solid_motion",
+    "boundary/bodies_state",
+    "boundary/solids_params",
+];
 
 /// Host mirror of `Solid` in shaders/boundary/solid_shapes.wgsl.
 #[repr(C)]
@@ -164,10 +174,21 @@ pub struct SolidMotions {
     pub keyframes: [KeyframeGpu; MAX_KEYFRAMES],
 }
 
+/// Whether any of `solids` moves, by a script or as a body (the flag MOVING_SOLIDS).
+pub fn any_moving(solids: &[Solid]) -> bool {
+    solids.iter().any(|s| !s.motion.is_static() || s.body.is_some())
+}
+
+/// Whether any of `solids` is a dynamic body (the flag DYNAMIC_BODIES).
+pub fn any_body(solids: &[Solid]) -> bool {
+    solids.iter().any(|s| s.body.is_some())
+}
+
 impl SolidMotions {
-    /// The scripts of `solids`, their keyframes one after another; `None` when none moves.
+    /// The scripts of `solids`, their keyframes one after another (a body's, or a resting solid's,
+    /// all zero); `None` when none moves.
     pub fn new(solids: &[Solid]) -> Option<Self> {
-        if solids.iter().all(|s| s.motion.is_static()) {
+        if !any_moving(solids) {
             return None;
         }
         let mut block: SolidMotions = Zeroable::zeroed();
@@ -194,6 +215,87 @@ impl SolidMotions {
     }
 }
 
+/// Host mirror of `BodyParams` in shaders/boundary/bodies_state.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct BodyParamsGpu {
+    /// xyz: 1 / the principal moments; w: 1 / the mass.
+    pub inverse_inertia: [f32; 4],
+    /// x: the reach from the centre; y: 1 for a body; z: its contacts' Coulomb friction.
+    pub reach: [f32; 4],
+}
+
+/// Host mirror of `Bodies` in shaders/boundary/bodies_state.wgsl (the `body_params` uniform).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct BodiesGpu {
+    pub bodies: [BodyParamsGpu; MAX_SOLIDS],
+}
+
+/// Host mirror of `BodyState` in shaders/boundary/bodies_state.wgsl (`body_state`, one per solid).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct BodyStateGpu {
+    pub position: [f32; 4],
+    pub rotation: [f32; 4],
+    pub velocity: [f32; 4],
+    pub angular_velocity: [f32; 4],
+    pub previous_position: [f32; 4],
+    pub previous_rotation: [f32; 4],
+    pub acceleration: [f32; 4],
+    pub angular_acceleration: [f32; 4],
+}
+
+impl BodyStateGpu {
+    /// A body at its scene pose with its initial velocities (and anything else at rest there).
+    pub fn initial(solid: &Solid) -> Self {
+        let position = solid.position.as_vec3().extend(0.0).to_array();
+        let rotation = solid.rotation.as_quat().to_array();
+        let (velocity, angular_velocity) =
+            solid.body.map_or((DVec3::ZERO, DVec3::ZERO), |b| (b.velocity, b.angular_velocity));
+        Self {
+            position,
+            rotation,
+            velocity: velocity.as_vec3().extend(0.0).to_array(),
+            angular_velocity: angular_velocity.as_vec3().extend(0.0).to_array(),
+            previous_position: position,
+            previous_rotation: rotation,
+            ..Self::default()
+        }
+    }
+
+    pub fn state(&self) -> BodyState {
+        let v = |a: [f32; 4]| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64);
+        let r = self.rotation.map(|c| c as f64);
+        BodyState {
+            position: v(self.position),
+            rotation: glam::DQuat::from_xyzw(r[0], r[1], r[2], r[3]),
+            velocity: v(self.velocity),
+            angular_velocity: v(self.angular_velocity),
+        }
+    }
+}
+
+/// The bodies' constants and initial states of `solids`; `None` without a body.
+fn bodies_gpu(solids: &[Solid]) -> Option<(BodiesGpu, Vec<BodyStateGpu>)> {
+    if !any_body(solids) {
+        return None;
+    }
+    let mut params = BodiesGpu { bodies: [BodyParamsGpu::default(); MAX_SOLIDS] };
+    let mut states = vec![BodyStateGpu::default(); MAX_SOLIDS];
+    for (k, solid) in solids.iter().enumerate().take(MAX_SOLIDS) {
+        states[k] = BodyStateGpu::initial(solid);
+        if let Some(body) = solid.body {
+            let inverse = body.inertia.recip().as_vec3();
+            params.bodies[k] = BodyParamsGpu {
+                inverse_inertia: [inverse.x, inverse.y, inverse.z, (1.0 / body.mass) as f32],
+                reach: [solid.shape.bounding_radius() as f32, 1.0, body.friction as f32, 0.0],
+            };
+        }
+    }
+    Some((params, states))
+}
+
 /// The model, present when the scene has solids.
 pub struct Solids {
     table: WallTable,
@@ -203,6 +305,8 @@ pub struct Solids {
     mesh_grids: Vec<f32>,
     /// The scripts, when a solid moves.
     motions: Option<SolidMotions>,
+    /// The bodies' constants and initial states, when a solid is a body.
+    bodies: Option<(BodiesGpu, Vec<BodyStateGpu>)>,
 }
 
 impl Solids {
@@ -214,6 +318,7 @@ impl Solids {
             no_slip: domain.no_slip,
             mesh_grids,
             motions: SolidMotions::new(&domain.solids),
+            bodies: bodies_gpu(&domain.solids),
         }
     }
 }
@@ -244,6 +349,7 @@ impl BoundaryModel for Solids {
     fn flags(&self, flags: &mut Flags) {
         flags.set("SOLID_MESHES", !self.mesh_grids.is_empty());
         flags.set("MOVING_SOLIDS", self.motions.is_some());
+        flags.set("DYNAMIC_BODIES", self.bodies.is_some());
     }
 
     fn tables(&self) -> Vec<BoundaryTable> {
@@ -270,6 +376,20 @@ impl BoundaryModel for Solids {
                 kind: BufferKind::Uniform,
                 layout: DataLayout::Value { size: std::mem::size_of::<SolidMotions>() as u32 },
                 contents: bytemuck::bytes_of(motions).to_vec(),
+            });
+        }
+        if let Some((params, states)) = &self.bodies {
+            tables.push(BoundaryTable {
+                name: "body_params",
+                kind: BufferKind::Uniform,
+                layout: DataLayout::Value { size: std::mem::size_of::<BodiesGpu>() as u32 },
+                contents: bytemuck::bytes_of(params).to_vec(),
+            });
+            tables.push(BoundaryTable {
+                name: BODY_STATE,
+                kind: BufferKind::Storage,
+                layout: DataLayout::Array { stride: std::mem::size_of::<BodyStateGpu>() as u32 },
+                contents: bytemuck::cast_slice(states).to_vec(),
             });
         }
         tables
@@ -394,6 +514,7 @@ mod tests {
             contains_fluid: false,
             motion: Default::default(),
             kinematics: Default::default(),
+            body: None,
         }
     }
 
@@ -401,7 +522,7 @@ mod tests {
     fn the_scripts_match_the_wgsl() {
         use crate::gpu::binding::{assert_layout_with, host_layout};
         let mut flags = Flags::new();
-        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", true);
+        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", true).set("DYNAMIC_BODIES", false);
         let modules = ["boundary/solid_shapes", "boundary/solid_motion"];
         let motion = host_layout!(SolidMotionGpu { velocity, amplitude, axis, pivot, first_keyframe, keyframe_count });
         assert_layout_with(&modules, &flags, "SolidMotion", motion);

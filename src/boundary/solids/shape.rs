@@ -10,6 +10,7 @@
 //! there and rounds convex edges and corners smoothly (an obstacle's fluid is outside). Inside,
 //! a box's distance is to its nearest face: a container's corners keep their sharp normals.
 
+use super::body::Body;
 use super::mesh::MeshSdf;
 use super::motion::{Kinematics, Motion};
 use glam::{DQuat, DVec2, DVec3};
@@ -176,6 +177,8 @@ pub struct Solid {
     pub motion: Motion,
     /// How its points move at the pose it holds: zero for the scene's solid, set by `at`.
     pub kinematics: Kinematics,
+    /// A dynamic body (`[solids.body]`): moved by the fluid's loads and gravity, not a script.
+    pub body: Option<Body>,
 }
 
 /// A solid's surface seen from a point.
@@ -310,6 +313,7 @@ mod tests {
             contains_fluid: false,
             motion: Motion::default(),
             kinematics: Kinematics::default(),
+            body: None,
         };
         let outside = solid.surface(DVec3::new(1.0, 4.0, 3.0));
         assert!((outside.distance - 1.0).abs() < 1e-12 && (outside.normal - DVec3::Y).length() < 1e-12);

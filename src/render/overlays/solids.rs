@@ -4,7 +4,7 @@
 //! Only a scene with solids has this layer; where they move, it poses them in the WGSL at the
 //! World's own clock (its `state` and `solid_motion` buffers).
 
-use crate::boundary::solids::{SolidGpu, MAX_SOLIDS};
+use crate::boundary::solids::{any_body, any_moving, SolidGpu, MAX_SOLIDS};
 use crate::gpu::binding::{BindingError, BufferKind, BufferShape, DataLayout, NamedBuffer};
 use crate::gpu::shader::Flags;
 use crate::render::frame::{uniform, FrameUniforms, LIGHT_FROM};
@@ -33,11 +33,13 @@ const MODULES: &[&str] = &[
     "boundary/solid_mesh",
     "boundary/solid_shapes",
     "boundary/solid_motion",
+    "boundary/bodies_state",
     "render/solids",
 ];
 
-/// The World's buffers a scene with moving solids binds: the scripts and the step's clock.
-const MOVING_BUFFERS: [&str; 2] = ["solid_motion", "state"];
+/// The World's buffers a scene with moving solids binds: the scripts, the step's clock and the
+/// bodies' constants and state.
+const MOVING_BUFFERS: [&str; 4] = ["solid_motion", "state", "body_params", "body_state"];
 
 pub struct Solids {
     pipeline: wgpu::RenderPipeline,
@@ -76,7 +78,8 @@ impl Solids {
         );
         let mut flags = Flags::new();
         flags.set("SOLID_MESHES", !grids.is_empty());
-        flags.set("MOVING_SOLIDS", scene.solids.iter().any(|s| !s.motion.is_static()));
+        flags.set("MOVING_SOLIDS", any_moving(&scene.solids));
+        flags.set("DYNAMIC_BODIES", any_body(&scene.solids)).set("BODIES_PASS", false);
         let spec = PipelineSpec {
             label: "solids",
             modules: MODULES,
@@ -130,7 +133,7 @@ mod tests {
         let layout =
             host_layout!(SolidsView { inverse_view_projection, view_projection, eye, light, count, solids, bounds });
         let mut flags = Flags::new();
-        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", false);
+        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", false).set("DYNAMIC_BODIES", false).set("BODIES_PASS", false);
         assert_layout_with(MODULES, &flags, "SolidsView", layout);
     }
 
@@ -139,7 +142,7 @@ mod tests {
     fn the_clock_is_the_step_state() {
         use crate::sim::params::StepState;
         let mut flags = Flags::new();
-        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", true);
+        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", true).set("DYNAMIC_BODIES", false).set("BODIES_PASS", false);
         let clock = (
             vec![
                 ("dt", std::mem::offset_of!(StepState, dt) as u32),

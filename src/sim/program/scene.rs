@@ -7,6 +7,7 @@
 //! | stir (switchable) | interaction | shaders/interaction/stir.wgsl |
 //! | timestep | advance | shaders/core/ |
 //! | the solver's that need dt (DFSPH's solves) | correct | src/sim/solver/ |
+//! | body loads, bodies (scenes with bodies) | advance | src/sim/bodies.rs |
 //! | integrate | advance | shaders/core/ |
 //!
 //! and the `statistics` readout, with the `probes` and `solid_loads` readouts where the scene has
@@ -15,6 +16,7 @@
 //! not use is not in the WGSL, so it is neither compiled nor executed.
 
 use super::{Composer, Dispatch, Part, ProgramEntry, Stage, StepProgram};
+use crate::boundary::solids::{any_body, SHAPE_MODULES};
 use crate::boundary::{BoundarySet, DomainBoundary, HookSite};
 use crate::gpu::shader::{Flags, ShaderError};
 use crate::gpu::Workgroups;
@@ -121,12 +123,20 @@ impl StepProgram {
         let mut stir = ProgramEntry::once("stir", Part::Interaction, vec![Stage::new("stir", stir, "main", each)]);
         stir.switchable = true;
         program.add_entry(stir);
-        let timestep = composer.compose(&["core/common", "core/guards", "forces/params", "core/timestep"])?;
+        // With bodies the time step reads their speeds.
+        let bodies = [&["core/common", "core/guards", "forces/params"], SHAPE_MODULES, &["core/timestep"]].concat();
+        let timestep_modules: &[&str] = if any_body(&scene.solids) {
+            &bodies
+        } else {
+            &["core/common", "core/guards", "forces/params", "core/timestep"]
+        };
+        let timestep = composer.compose(timestep_modules)?;
         let timestep = Stage::new("timestep", timestep, "main", Dispatch::Workgroups(1));
         program.add_entry(ProgramEntry::once("timestep", Part::Advance, vec![timestep]));
         for entry in corrections {
             program.add_entry(entry);
         }
+        crate::sim::bodies::add_to(&mut program, &composer, scene, particles)?;
         let integrate =
             composer.compose_pass(&["core/common", "core/guards"], &[HookSite::Integrate], "core/integrate")?;
         program.add_entry(ProgramEntry::once(

@@ -1,0 +1,247 @@
+// The bodies pass (src/boundary/solids/body.rs has the equations; src/sim/bodies.rs places it),
+// one workgroup, once a step after the loads pass and before integration: for each body, the
+// fluid's force and torque summed over the loads' workgroup partials (in a fixed order), then
+//   v' = v + dt (F / M + g),  x' = x + dt v',
+//   w' = w + dt I^-1 (tau - w x I w),  q' = normalize(q + dt/2 (w', 0) q),   I = R I_body R^T,
+// the old pose kept as the previous one (the particles' correction meets the body between the
+// two); then the contacts: each body's contact points against every wall plane (a box's
+// corners, a capsule's or cylinder's ends, a sphere's lowest point) and each pair's
+// bounding spheres, an overlap removed along its normal and the velocity into it reflected with
+// the walls' restitution and the sliding stopped by Coulomb friction (impulses at the contact
+// point, so a box tips); along a periodic axis
+// the body wraps. A step with dt = 0 (a reached target, a fault) leaves the bodies where they are.
+// in:  params, state.dt, solids, body_params, solid_load_partials
+// in/out: body_state
+
+@group(0) @binding(auto) var<storage, read> solid_load_partials: array<vec4<f32>>;
+
+const BODY_THREADS: u32 = 64u;
+// Sweeps over a body's contact points per wall.
+const CONTACT_SWEEPS: u32 = 8u;
+
+var<workgroup> load_sums: array<array<vec3<f32>, 3>, 64>;
+
+fn conjugate(q: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(-q.xyz, q.w);
+}
+
+// I^-1 x for body k at rotation q: R (I_body^-1 (R^T x)).
+fn inverse_inertia_times(k: u32, q: vec4<f32>, x: vec3<f32>) -> vec3<f32> {
+    return rotate(q, body_params.bodies[k].inverse_inertia.xyz * rotate(conjugate(q), x));
+}
+
+// I w for body k at rotation q.
+fn inertia_times(k: u32, q: vec4<f32>, w: vec3<f32>) -> vec3<f32> {
+    return rotate(q, rotate(conjugate(q), w) / body_params.bodies[k].inverse_inertia.xyz);
+}
+
+fn integrate_body(k: u32, force: vec3<f32>, torque: vec3<f32>) {
+    var body = body_state[k];
+    body.previous_position = body.position;
+    body.previous_rotation = body.rotation;
+    let dt = state.dt;
+    if (dt <= 0.0) {
+        body.acceleration = vec4<f32>(0.0);
+        body.angular_acceleration = vec4<f32>(0.0);
+        body_state[k] = body;
+        return;
+    }
+    let q = body.rotation;
+    let a = force * body_params.bodies[k].inverse_inertia.w + params.gravity;
+    let v = body.velocity.xyz + dt * a;
+    let w = body.angular_velocity.xyz;
+    let alpha = inverse_inertia_times(k, q, torque - cross(w, inertia_times(k, q, w)));
+    let w_next = w + dt * alpha;
+    body.position = vec4<f32>(body.position.xyz + dt * v, 0.0);
+    body.rotation = normalize(q + 0.5 * dt * quaternion_product(vec4<f32>(w_next, 0.0), q));
+    body.velocity = vec4<f32>(v, 0.0);
+    body.angular_velocity = vec4<f32>(w_next, 0.0);
+    body.acceleration = vec4<f32>(a, 0.0);
+    body.angular_acceleration = vec4<f32>(alpha, 0.0);
+    body_state[k] = body;
+}
+
+// How many points body k meets a wall with: a box its corners, a capsule's and a cylinder's two
+// ends, a sphere one.
+fn contact_point_count(k: u32) -> u32 {
+    switch solids.solids[k].shape {
+        case SOLID_BOX: {
+            return 8u;
+        }
+        case SOLID_CAPSULE, SOLID_CYLINDER: {
+            return 2u;
+        }
+        default: {
+            return 1u;
+        }
+    }
+}
+
+// Contact point i of body k (at its current pose) against a wall of normal n: a box's corner i;
+// the lowest point along n of a capsule's or a cylinder's end i; a sphere's lowest point.
+fn contact_point(k: u32, i: u32, n: vec3<f32>) -> vec3<f32> {
+    let s = solids.solids[k];
+    let body = body_state[k];
+    let c = body.position.xyz;
+    let q = body.rotation;
+    let size = s.size.xyz;
+    switch s.shape {
+        case SOLID_BOX: {
+            let corner = vec3<f32>(f32(i & 1u), f32((i >> 1u) & 1u), f32((i >> 2u) & 1u)) * 2.0 - vec3<f32>(1.0);
+            return c + rotate(q, corner * size);
+        }
+        case SOLID_CAPSULE, SOLID_CYLINDER: {
+            let axis = rotate(q, vec3<f32>(0.0, 1.0, 0.0));
+            let end = c + (2.0 * f32(i) - 1.0) * size.y * axis;
+            if (s.shape == SOLID_CAPSULE) {
+                return end - size.x * n;
+            }
+            let across = n - dot(n, axis) * axis;
+            let length_across = length(across);
+            return select(end, end - size.x * across / length_across, length_across > 1e-6);
+        }
+        default: {
+            return c - size.x * n;
+        }
+    }
+}
+
+// The impulse along the unit vector d at body k's point r (from its centre) that changes that
+// point's speed along d by `speed_change`.
+fn impulse_for(k: u32, q: vec4<f32>, r: vec3<f32>, d: vec3<f32>, speed_change: f32) -> f32 {
+    let turn = inverse_inertia_times(k, q, cross(r, d));
+    return speed_change / (body_params.bodies[k].inverse_inertia.w + dot(d, cross(turn, r)));
+}
+
+// Applies the impulse j d at body k's point r.
+fn apply_impulse(k: u32, body: ptr<function, BodyState>, r: vec3<f32>, d: vec3<f32>, j: f32) {
+    let q = (*body).rotation;
+    (*body).velocity = vec4<f32>((*body).velocity.xyz + j * body_params.bodies[k].inverse_inertia.w * d, 0.0);
+    (*body).angular_velocity = vec4<f32>((*body).angular_velocity.xyz + j * inverse_inertia_times(k, q, cross(r, d)), 0.0);
+}
+
+// Removes body k's overlap `depth` along n at its point p, reflects its velocity into the wall
+// there with the restitution, and takes its sliding velocity there by Coulomb friction (at most
+// the body's friction coefficient times the normal impulse).
+fn resolve_contact(k: u32, n: vec3<f32>, p: vec3<f32>, depth: f32) {
+    var body = body_state[k];
+    body.position = vec4<f32>(body.position.xyz + depth * n, 0.0);
+    let r = p + depth * n - body.position.xyz;
+    let point_velocity = body.velocity.xyz + cross(body.angular_velocity.xyz, r);
+    let normal_speed = dot(point_velocity, n);
+    if (normal_speed < 0.0) {
+        let q = body.rotation;
+        let normal = impulse_for(k, q, r, n, -(1.0 + solids.restitution) * normal_speed);
+        apply_impulse(k, &body, r, n, normal);
+        let sliding = body.velocity.xyz + cross(body.angular_velocity.xyz, r);
+        let tangential = sliding - dot(sliding, n) * n;
+        let slip = length(tangential);
+        if (slip > 0.0) {
+            let t = tangential / slip;
+            let friction = min(impulse_for(k, q, r, t, slip), body_params.bodies[k].reach.z * normal);
+            apply_impulse(k, &body, r, t, -friction);
+        }
+    }
+    body_state[k] = body;
+}
+
+// Body k against the domain's walls, and wrapped along its periodic axes.
+fn keep_in_domain(k: u32) {
+    for (var axis = 0u; axis < 3u; axis++) {
+        var e = vec3<f32>(0.0);
+        e[axis] = 1.0;
+        if (params.inv_period[axis] > 0.0) {
+            let period = params.domain_max[axis] - params.domain_min[axis];
+            var body = body_state[k];
+            let shift = -floor((body.position[axis] - params.domain_min[axis]) / period) * period;
+            body.position[axis] += shift;
+            body.previous_position[axis] += shift;
+            body_state[k] = body;
+            continue;
+        }
+        // Each contact point in turn, from the pose and velocity the ones before it left, over
+        // several sweeps (sequential impulses: a box flat on the floor stops on all four corners).
+        for (var sweep = 0u; sweep < CONTACT_SWEEPS; sweep++) {
+            for (var i = 0u; i < contact_point_count(k); i++) {
+                let low = contact_point(k, i, e);
+                if (low[axis] < params.domain_min[axis]) {
+                    resolve_contact(k, e, low, params.domain_min[axis] - low[axis]);
+                }
+                let high = contact_point(k, i, -e);
+                if (high[axis] > params.domain_max[axis]) {
+                    resolve_contact(k, -e, high, high[axis] - params.domain_max[axis]);
+                }
+            }
+        }
+    }
+}
+
+// Bodies k and l as their bounding spheres: pushed apart, their approach reflected.
+fn keep_apart(k: u32, l: u32) {
+    var a = body_state[k];
+    var b = body_state[l];
+    let gap = b.position.xyz - a.position.xyz;
+    let distance = length(gap);
+    let overlap = body_params.bodies[k].reach.x + body_params.bodies[l].reach.x - distance;
+    if (overlap <= 0.0 || distance <= 0.0) {
+        return;
+    }
+    let n = gap / distance;
+    let inverse_a = body_params.bodies[k].inverse_inertia.w;
+    let inverse_b = body_params.bodies[l].inverse_inertia.w;
+    let share = inverse_a / (inverse_a + inverse_b);
+    a.position = vec4<f32>(a.position.xyz - overlap * share * n, 0.0);
+    b.position = vec4<f32>(b.position.xyz + overlap * (1.0 - share) * n, 0.0);
+    let approach = dot(b.velocity.xyz - a.velocity.xyz, n);
+    if (approach < 0.0) {
+        let impulse = -(1.0 + solids.restitution) * approach / (inverse_a + inverse_b);
+        a.velocity = vec4<f32>(a.velocity.xyz - impulse * inverse_a * n, 0.0);
+        b.velocity = vec4<f32>(b.velocity.xyz + impulse * inverse_b * n, 0.0);
+    }
+    body_state[k] = a;
+    body_state[l] = b;
+}
+
+@compute @workgroup_size(64)
+fn main(@builtin(local_invocation_index) lid: u32) {
+    let blocks = arrayLength(&solid_load_partials) / (3u * MAX_SOLIDS);
+    for (var k = 0u; k < MAX_SOLIDS; k++) {
+        if (!is_body(k)) {
+            continue;
+        }
+        var load = array<vec3<f32>, 3>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+        for (var w = lid; w < blocks; w += BODY_THREADS) {
+            for (var c = 0u; c < 3u; c++) {
+                load[c] += solid_load_partials[3u * (MAX_SOLIDS * w + k) + c].xyz;
+            }
+        }
+        load_sums[lid] = load;
+        for (var stride = BODY_THREADS / 2u; stride > 0u; stride = stride >> 1u) {
+            workgroupBarrier();
+            if (lid < stride) {
+                for (var c = 0; c < 3; c++) {
+                    load_sums[lid][c] += load_sums[lid + stride][c];
+                }
+            }
+        }
+        workgroupBarrier();
+        if (lid == 0u) {
+            integrate_body(k, load_sums[0][0] + load_sums[0][1], load_sums[0][2]);
+        }
+        workgroupBarrier();
+    }
+    if (lid == 0u && state.dt > 0.0) {
+        for (var k = 0u; k < MAX_SOLIDS; k++) {
+            for (var l = k + 1u; l < MAX_SOLIDS; l++) {
+                if (is_body(k) && is_body(l)) {
+                    keep_apart(k, l);
+                }
+            }
+        }
+        for (var k = 0u; k < MAX_SOLIDS; k++) {
+            if (is_body(k)) {
+                keep_in_domain(k);
+            }
+        }
+    }
+}

@@ -1,0 +1,188 @@
+//! Dynamic rigid bodies (`[solids.body]`, src/boundary/solids/body.rs): the bodies pass against
+//! its f64 twin, and against known answers: Archimedes (a sphere of half water's density floats
+//! half submerged), a heavy box that sinks comes to rest on the floor, and the momentum of fluid
+//! plus body in a closed periodic box.
+
+mod common;
+
+use common::gpu;
+use common::incompressible::to_dvec3;
+use glam::DVec3;
+use tamshy::boundary::solids::body;
+use tamshy::scene::text::{entry, table};
+use tamshy::scene::{Scene, SceneText};
+use tamshy::sim::World;
+
+const SIDE: f64 = 0.25;
+const DEPTH: f64 = 0.125;
+const SPACING: f64 = 0.0125;
+
+/// A closed tank 0.25 m square with water 0.125 m deep at spacing 0.0125 (4 000 particles),
+/// solved by DFSPH, with a body of `density` whose `shape` entries are given, settled by a
+/// damping field on the fluid.
+fn tank_with(shape: Vec<(&'static str, toml::Value)>, density: f64) -> Scene {
+    let mut solid = shape;
+    solid.push(entry("body", table(vec![entry("density", density)])));
+    SceneText::new()
+        .set("end_time", 1.5)
+        .set("domain.max", [SIDE, 0.3, SIDE])
+        .set("fluid.spacing", SPACING)
+        .clear_blocks()
+        .add_box([0.0, 0.0, 0.0], [SIDE, DEPTH, SIDE])
+        .set("solver.method", "dfsph")
+        .remove("solver.sound_speed")
+        .set("solver.tolerance", 0.005)
+        .set("viscosity.kinematic", 1e-4)
+        .set("time.dt_max", 4e-3)
+        .add_field(vec![entry("kind", "damping"), entry("rate", 6.0)])
+        .add_solid(solid)
+        .scene()
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The fraction of a sphere of radius r at height y below a surface at height `surface`.
+fn sphere_fraction_below(y: f64, r: f64, surface: f64) -> f64 {
+    let depth = (surface - (y - r)).clamp(0.0, 2.0 * r);
+    depth * depth * (3.0 * r - depth) / (4.0 * r * r * r)
+}
+
+#[test]
+fn a_sphere_of_half_waters_density_floats_half_submerged() {
+    let r = 0.05;
+    let scene = tank_with(
+        vec![entry("shape", "sphere"), entry("position", [0.125, DEPTH + r + 0.005, 0.125]), entry("radius", r)],
+        500.0,
+    );
+    let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+    let started = std::time::Instant::now();
+    world.advance_to(scene.end_time);
+    let ball = world.read_bodies()[0];
+    // The water's surface: its volume (the lattice's, at rest density) plus what the sphere displaces.
+    let area = SIDE * SIDE;
+    let water = world.particle_count() as f64 * SPACING.powi(3);
+    let sphere = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let mut fraction = 0.5;
+    for _ in 0..50 {
+        fraction = sphere_fraction_below(ball.position.y, r, (water + fraction * sphere) / area);
+    }
+    eprintln!(
+        "floating sphere, {} particles, {:.1} s wall: centre at {:.4} m, {:.1} % submerged, speed {:.4} m/s",
+        world.particle_count(),
+        started.elapsed().as_secs_f64(),
+        ball.position.y,
+        100.0 * fraction,
+        ball.velocity.length()
+    );
+    assert!((fraction - 0.5).abs() < 0.05 * 0.5, "{:.1} % of the sphere is under water", 100.0 * fraction);
+    assert!(ball.velocity.length() < 0.02, "still moving at {} m/s", ball.velocity.length());
+}
+
+/// The fluid under a body resting on the floor is a film thinner than a spacing, whose pressure
+/// the solver resolves poorly: the loads on the box jump by several times its weight from step
+/// to step (measured: -6 to +14 N on 2.8 N). The contacts hold it on the floor through that, so
+/// what is asserted is where it rests, not how still it sits.
+#[test]
+fn a_heavy_box_sinks_and_rests_on_the_floor() {
+    let scene = tank_with(
+        vec![
+            entry("shape", "box"),
+            entry("position", [0.125, 0.17, 0.125]),
+            entry("size", [0.06, 0.04, 0.06]),
+            entry("rotation", [0.0, 0.0, 15.0]),
+        ],
+        2000.0,
+    );
+    let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+    let corners: Vec<DVec3> = (0..8)
+        .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - DVec3::ONE)
+        .map(|c| c * DVec3::new(0.03, 0.02, 0.03))
+        .collect();
+    let mut centres = Vec::new();
+    for frame in 0..=10 {
+        let time = 1.0 + 0.05 * frame as f64;
+        world.advance_to(time);
+        let solid = &world.solids_now(time)[0];
+        let lowest = corners.iter().map(|c| (solid.rotation * *c + solid.position).y).fold(f64::INFINITY, f64::min);
+        assert!(lowest > -1e-4 && lowest < 0.002, "t = {time}: its lowest corner is {lowest} m off the floor");
+        let particles = world.read_particles();
+        let inside = to_dvec3(&particles.position).iter().filter(|x| solid.surface(**x).distance < -1e-6).count();
+        assert_eq!(inside, 0, "t = {time}: {inside} particles inside the box");
+        centres.push(solid.position);
+    }
+    let wander = centres.iter().map(|c| c.distance(centres[0])).fold(0.0, f64::max);
+    eprintln!("sunk box: rests on the floor from 1 s to 1.5 s, its centre within {wander:.5} m");
+    assert!(wander < SPACING, "its centre wandered {wander} m over the last half second");
+}
+
+/// One step's body update against `body::integrate` from the loads the step summed.
+#[test]
+fn the_bodies_pass_integrates_as_its_f64_twin() {
+    let scene = tank_with(
+        vec![entry("shape", "box"), entry("position", [0.125, 0.1, 0.125]), entry("size", [0.08, 0.05, 0.06])],
+        700.0,
+    );
+    let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+    world.clear_target_time();
+    world.step(20);
+    let before = world.read_bodies()[0];
+    world.step(1);
+    let after = world.read_bodies()[0];
+    let loads = world.read_solid_loads()[0];
+    let dt = world.read_state().last_step_dt as f64;
+    let body = scene.solids[0].body.unwrap();
+    let expected = body::integrate(&before, &body, loads.force(), loads.torque, scene.forces.gravity, dt);
+    assert!(loads.force().length() > 1.0, "the fluid holds it up: {}", loads.force());
+    let scale = before.velocity.length().max(dt * 9.81);
+    assert!(
+        (after.velocity - expected.velocity).length() < 1e-3 * scale,
+        "{} against {}",
+        after.velocity,
+        expected.velocity
+    );
+    assert!((after.position - expected.position).length() < 1e-6, "{} against {}", after.position, expected.position);
+    let w_scale = before.angular_velocity.length().max(1e-3);
+    assert!(
+        (after.angular_velocity - expected.angular_velocity).length() < 1e-3 * w_scale,
+        "{} against {}",
+        after.angular_velocity,
+        expected.angular_velocity
+    );
+}
+
+/// A sphere moving through fluid at rest in a box periodic along every axis, without gravity:
+/// the fluid's and the sphere's momentum together stays what it was.
+#[test]
+fn fluid_and_body_momentum_is_conserved() {
+    let scene = SceneText::new()
+        .set("domain.max", [0.3, 0.3, 0.3])
+        .set("domain.periodic", ["x", "y", "z"])
+        .set("fluid.spacing", 0.015)
+        .clear_blocks()
+        .add_box([0.0, 0.0, 0.0], [0.3, 0.3, 0.3])
+        .set("forces.gravity", [0.0, 0.0, 0.0])
+        .set("solver.sound_speed", 5.0)
+        .set("viscosity.kinematic", 1e-3)
+        .set("viscosity.artificial", 0.0)
+        .add_solid(vec![
+            entry("shape", "sphere"),
+            entry("position", [0.15, 0.15, 0.15]),
+            entry("radius", 0.04),
+            entry("body", table(vec![entry("density", 1500.0), entry("velocity", [0.2, 0.05, 0.0])])),
+        ])
+        .scene()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+    let mass = scene.particle_mass();
+    let body = scene.solids[0].body.unwrap();
+    let momentum = |world: &World| {
+        let fluid: DVec3 = to_dvec3(&world.read_particles().velocity).iter().map(|v| *v * mass).sum();
+        (fluid, world.read_bodies()[0].velocity * body.mass)
+    };
+    let (_, start) = momentum(&world);
+    world.advance_to(0.2);
+    let (fluid, sphere) = momentum(&world);
+    let total = fluid + sphere;
+    eprintln!("momentum: start {start}, fluid {fluid}, sphere {sphere}, total {total}");
+    assert!((start - sphere).length() > 0.05 * start.length(), "the fluid took up some of the sphere's momentum");
+    assert!((total - start).length() < 1e-3 * start.length(), "total {total} against {start}");
+}
