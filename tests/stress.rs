@@ -56,6 +56,7 @@ stable!(
     stir_max_2s,
     dfsph_steps_10x_wcsph,
     dfsph_thrown_100ms,
+    dfsph_heavy_body_10ms,
     pbf_steps_10x_wcsph,
     pbf_thrown_100ms,
     inviscid,

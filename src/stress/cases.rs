@@ -336,6 +336,26 @@ pub fn all() -> Vec<Case> {
                 Expect::Stable,
             )
         },
+        // A dense body thrown into the column at 10 m/s: the body's speed sets dt, its contacts
+        // keep it in the box and the correction keeps the fluid out of it.
+        Case {
+            density_error_bound: 0.3,
+            ..case(
+                "dfsph_heavy_body_10ms",
+                "DFSPH, a body of 5 rho0 thrown into the column at 10 m/s (density bound 0.3)",
+                dfsph(base()).add_solid(vec![
+                    entry("shape", "box"),
+                    entry("position", [0.05, 0.225, 0.05]),
+                    entry("size", [0.03, 0.03, 0.03]),
+                    entry(
+                        "body",
+                        crate::scene::text::table(vec![entry("density", 5000.0), entry("velocity", [0.0, -10.0, 0.0])]),
+                    ),
+                ]),
+                0.1,
+                Expect::Stable,
+            )
+        },
         // PBF in the same two places.
         Case {
             density_error_bound: 0.3,

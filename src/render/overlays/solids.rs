@@ -133,7 +133,11 @@ mod tests {
         let layout =
             host_layout!(SolidsView { inverse_view_projection, view_projection, eye, light, count, solids, bounds });
         let mut flags = Flags::new();
-        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", false).set("DYNAMIC_BODIES", false).set("BODIES_PASS", false);
+        flags
+            .set("SOLID_MESHES", false)
+            .set("MOVING_SOLIDS", false)
+            .set("DYNAMIC_BODIES", false)
+            .set("BODIES_PASS", false);
         assert_layout_with(MODULES, &flags, "SolidsView", layout);
     }
 
@@ -142,7 +146,11 @@ mod tests {
     fn the_clock_is_the_step_state() {
         use crate::sim::params::StepState;
         let mut flags = Flags::new();
-        flags.set("SOLID_MESHES", false).set("MOVING_SOLIDS", true).set("DYNAMIC_BODIES", false).set("BODIES_PASS", false);
+        flags
+            .set("SOLID_MESHES", false)
+            .set("MOVING_SOLIDS", true)
+            .set("DYNAMIC_BODIES", false)
+            .set("BODIES_PASS", false);
         let clock = (
             vec![
                 ("dt", std::mem::offset_of!(StepState, dt) as u32),
