@@ -186,3 +186,50 @@ fn fluid_and_body_momentum_is_conserved() {
     assert!((start - sphere).length() > 0.05 * start.length(), "the fluid took up some of the sphere's momentum");
     assert!((total - start).length() < 1e-3 * start.length(), "total {total} against {start}");
 }
+
+/// A scripted cursor pressed on the floating sphere grabs it (it does not stir) and, dragged up
+/// the screen, lifts it out of the water; released, the sphere falls back.
+#[test]
+fn a_scripted_cursor_grabs_a_body_and_lifts_it() {
+    use tamshy::interaction::{ScriptedStir, StirScript, StirSettings};
+    use tamshy::render::{camera_for, ColourMode, FrameHook, FrameTime, FrameView};
+    let r = 0.05;
+    let scene = tank_with(
+        vec![entry("shape", "sphere"), entry("position", [0.125, DEPTH + r + 0.005, 0.125]), entry("radius", r)],
+        500.0,
+    );
+    let camera = camera_for(&scene, None, None);
+    let viewport = glam::Vec2::new(640.0, 360.0);
+    let pixel = |x: DVec3| {
+        let clip = camera.view_projection(viewport.x / viewport.y) * x.as_vec3().extend(1.0);
+        let ndc = clip.truncate() / clip.w;
+        [(ndc.x + 1.0) * 0.5 * viewport.x, (1.0 - ndc.y) * 0.5 * viewport.y]
+    };
+    // Pressed on the sphere's top at 0.4 s, dragged to a point 0.1 m higher by 0.8 s, let go at 1.0 s.
+    let top = DVec3::new(0.125, DEPTH + r, 0.125);
+    let (start, end) = (pixel(top), pixel(top + DVec3::new(0.0, 0.1, 0.0)));
+    let script = StirScript::parse(
+        &format!(
+            "viewport = [640, 360]\n[[key]]\ntime = 0.4\ncursor = [{}, {}]\npressed = true\n\
+             [[key]]\ntime = 0.8\ncursor = [{}, {}]\npressed = true\n[[key]]\ntime = 1.0\ncursor = [{}, {}]\npressed = false\n",
+            start[0], start[1], end[0], end[1], end[0], end[1]
+        ),
+        "grab.toml",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+    let mut hook = ScriptedStir::new(script, StirSettings::for_scene(&scene), viewport);
+    let mut view = FrameView { camera, mode: ColourMode::Speed };
+    world.advance_to(0.4);
+    let resting = world.read_bodies()[0].position.y;
+    hook.before_frame(&mut world, &mut view, FrameTime { index: 1, time: 0.95 }).unwrap();
+    assert_eq!(hook.grabbed(), Some(0), "the press on the sphere grabbed it");
+    assert!(!world.is_stirring(), "a grab does not stir");
+    let held = world.read_bodies()[0].position.y;
+    eprintln!("grabbed sphere: centre at {resting:.4} m before, {held:.4} m held up");
+    assert!(held > resting + 0.06, "held at {held} m, from {resting} m");
+    hook.before_frame(&mut world, &mut view, FrameTime { index: 2, time: 1.4 }).unwrap();
+    assert_eq!(hook.grabbed(), None, "let go");
+    let dropped = world.read_bodies()[0].position.y;
+    assert!(dropped < held - 0.03, "released at {held} m, it is at {dropped} m");
+}

@@ -10,10 +10,34 @@
 // the walls' restitution and the sliding stopped by Coulomb friction (impulses at the contact
 // point, so a box tips); along a periodic axis
 // the body wraps. A step with dt = 0 (a reached target, a fault) leaves the bodies where they are.
-// in:  params, state.dt, solids, body_params, solid_load_partials
+// in:  params, state.dt, solids, body_params, solid_load_partials, body_grab
 // in/out: body_state
 
 @group(0) @binding(auto) var<storage, read> solid_load_partials: array<vec4<f32>>;
+
+// The mouse's grab (src/sim/bodies.rs `GrabParams`): a spring per unit mass pulling one point of
+// one body to a target.
+struct BodyGrab {
+    // xyz: the target; w: 1 while grabbing
+    goal: vec4<f32>,
+    // xyz: the grabbed point in the body's frame; w: the body's index
+    anchor: vec4<f32>,
+    // x: stiffness k (1/s^2); y: damping c (1/s)
+    gains: vec4<f32>,
+}
+
+@group(0) @binding(auto) var<uniform> body_grab: BodyGrab;
+
+// The grab's force on body k and its point of application from the centre.
+fn grab_on(k: u32, body: BodyState) -> array<vec3<f32>, 2> {
+    if (body_grab.goal.w == 0.0 || u32(body_grab.anchor.w) != k) {
+        return array<vec3<f32>, 2>(vec3<f32>(0.0), vec3<f32>(0.0));
+    }
+    let r = rotate(body.rotation, body_grab.anchor.xyz);
+    let point_velocity = body.velocity.xyz + cross(body.angular_velocity.xyz, r);
+    let pull = body_grab.gains.x * (body_grab.goal.xyz - body.position.xyz - r) - body_grab.gains.y * point_velocity;
+    return array<vec3<f32>, 2>(pull / body_params.bodies[k].inverse_inertia.w, r);
+}
 
 const BODY_THREADS: u32 = 64u;
 // Sweeps over a body's contact points per wall.
@@ -35,8 +59,11 @@ fn inertia_times(k: u32, q: vec4<f32>, w: vec3<f32>) -> vec3<f32> {
     return rotate(q, rotate(conjugate(q), w) / body_params.bodies[k].inverse_inertia.xyz);
 }
 
-fn integrate_body(k: u32, force: vec3<f32>, torque: vec3<f32>) {
+fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
     var body = body_state[k];
+    let grab = grab_on(k, body);
+    let force = fluid_force + grab[0];
+    let torque = fluid_torque + cross(grab[1], grab[0]);
     body.previous_position = body.position;
     body.previous_rotation = body.rotation;
     let dt = state.dt;

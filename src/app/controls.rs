@@ -24,7 +24,7 @@ pub enum Action {
 
 /// Input → effect, for the help text and the README.
 pub const CONTROLS: &[(&str, &str)] = &[
-    ("left drag", "stir the fluid along the ray under the cursor"),
+    ("left drag", "on a dynamic body: drag it by a spring; elsewhere: stir the fluid along the ray under the cursor"),
     ("right drag", "orbit the camera"),
     ("middle drag, shift + right drag", "pan"),
     ("wheel", "zoom"),

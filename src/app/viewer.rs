@@ -9,7 +9,7 @@ use super::pacing::Pacing;
 use super::sizing::{fit_to_adapter, measure, Choice};
 use super::ViewOptions;
 use crate::gpu::GpuContext;
-use crate::interaction::StirSettings;
+use crate::interaction::{CursorTool, StirSettings};
 use crate::render::{
     camera_for, read_texture_rgba8, render_frame, write_png, ColourMode, DepthTarget, OffscreenTarget, OrbitCamera,
     SceneRenderer,
@@ -42,6 +42,8 @@ struct Simulation {
     world: World,
     renderer: SceneRenderer,
     stir: StirSettings,
+    /// What the left button does: grab a body or stir.
+    cursor: CursorTool,
     /// How the particle count was picked for the adapter (None: the count was asked for).
     sizing: Option<Choice>,
     /// Wall seconds of one step on this adapter, measured without drawing, for the pacing.
@@ -61,7 +63,7 @@ impl Simulation {
         let world = World::new(ctx, &interactive(scene.clone()))?;
         let renderer = SceneRenderer::new(&ctx.device, format, &world);
         let stir = StirSettings::for_scene(&scene);
-        Ok(Self { scene, world, renderer, stir, sizing, step_cost, stopped: None })
+        Ok(Self { scene, world, renderer, stir, cursor: CursorTool::default(), sizing, step_cost, stopped: None })
     }
 
     /// `scene` at the count asked for on the command line, else at the one that suits the
@@ -398,17 +400,19 @@ impl Viewer {
         Ok(true)
     }
 
-    /// The stir this frame: the script's while it runs, else the left button's.
+    /// The cursor this frame, the script's while it runs, else the left button's: it grabs the
+    /// body it pressed on, or stirs (`CursorTool`).
     fn apply_stir(&mut self) {
         let viewport = self.viewport();
-        let stir = match &self.options.script {
-            Some(script) => script.stir_at(self.pacing.target(), &self.camera, viewport, &mut self.sim.stir),
+        let ray = match &self.options.script {
+            Some(script) => script.ray_at(self.pacing.target(), &self.camera, viewport, &mut self.sim.stir),
             None => match (self.pointer.stirring, self.pointer.cursor) {
-                (true, Some(cursor)) => Some(self.sim.stir.along(self.camera.ray_through_pixel(cursor, viewport))),
+                (true, Some(cursor)) => Some(self.camera.ray_through_pixel(cursor, viewport)),
                 _ => None,
             },
         };
-        self.sim.world.set_stir(stir.map(|s| s.force()).as_ref());
+        let sim = &mut self.sim;
+        sim.cursor.apply(&mut sim.world, ray, &sim.stir);
     }
 
     fn advance(&mut self) {

@@ -18,8 +18,9 @@
 //! Presses are carried out by `tamshy view` (src/app/), which checks their keys; `tamshy render`
 //! refuses a script that has any.
 
+use super::grab::CursorTool;
 use super::stir::{Stir, StirMode, StirSettings};
-use crate::render::{FrameHook, FrameTime, FrameView, OrbitCamera};
+use crate::render::{FrameHook, FrameTime, FrameView, OrbitCamera, Ray};
 use crate::scene::SceneError;
 use crate::sim::World;
 use glam::Vec2;
@@ -165,8 +166,15 @@ impl StirScript {
         }
     }
 
-    /// The stir at `time` seen through `camera` in a `viewport` pixel frame: `None` while the
-    /// scripted button is up.
+    /// The cursor's ray at `time` through `camera` in a `viewport` pixel frame, with the stir
+    /// settings of the keys so far applied to `settings`: `None` while the scripted button is up.
+    pub fn ray_at(&self, time: f64, camera: &OrbitCamera, viewport: Vec2, settings: &mut StirSettings) -> Option<Ray> {
+        self.settings_at(time, settings);
+        let state = self.cursor_at(time, viewport);
+        state.pressed.then(|| camera.ray_through_pixel(state.cursor, viewport))
+    }
+
+    /// The stir at `time` (`ray_at` along with the settings): what a press that grabs no body does.
     pub fn stir_at(
         &self,
         time: f64,
@@ -174,9 +182,7 @@ impl StirScript {
         viewport: Vec2,
         settings: &mut StirSettings,
     ) -> Option<Stir> {
-        self.settings_at(time, settings);
-        let state = self.cursor_at(time, viewport);
-        state.pressed.then(|| settings.along(camera.ray_through_pixel(state.cursor, viewport)))
+        self.ray_at(time, camera, viewport, settings).map(|ray| settings.along(ray))
     }
 }
 
@@ -185,31 +191,38 @@ impl StirScript {
 const CURSOR_INTERVAL: f64 = 1.0 / 120.0;
 
 /// Applies a script to a headless frame sequence (`tamshy render --stir`): between frames the
-/// World is stepped in stretches of at most `CURSOR_INTERVAL`, each with the stir the script gives
-/// at its start, seen through the frame's camera.
+/// World is stepped in stretches of at most `CURSOR_INTERVAL`, each with the cursor the script
+/// gives at its start, seen through the frame's camera: a press on a dynamic body grabs it, any
+/// other press stirs (`CursorTool`).
 pub struct ScriptedStir {
     script: StirScript,
     settings: StirSettings,
     viewport: Vec2,
     time: f64,
+    cursor: CursorTool,
 }
 
 impl ScriptedStir {
     pub fn new(script: StirScript, settings: StirSettings, viewport: Vec2) -> Self {
-        Self { script, settings, viewport, time: 0.0 }
+        Self { script, settings, viewport, time: 0.0, cursor: CursorTool::default() }
+    }
+
+    /// The body the scripted cursor holds now, if any.
+    pub fn grabbed(&self) -> Option<usize> {
+        self.cursor.grabbed()
     }
 }
 
 impl FrameHook for ScriptedStir {
     fn before_frame(&mut self, world: &mut World, view: &mut FrameView, frame: FrameTime) -> anyhow::Result<()> {
         while self.time < frame.time {
-            let stir = self.script.stir_at(self.time, &view.camera, self.viewport, &mut self.settings);
-            world.set_stir(stir.map(|s| s.force()).as_ref());
+            let ray = self.script.ray_at(self.time, &view.camera, self.viewport, &mut self.settings);
+            self.cursor.apply(world, ray, &self.settings);
             self.time = (self.time + CURSOR_INTERVAL).min(frame.time);
             world.advance_to(self.time);
         }
-        let stir = self.script.stir_at(frame.time, &view.camera, self.viewport, &mut self.settings);
-        world.set_stir(stir.map(|s| s.force()).as_ref());
+        let ray = self.script.ray_at(frame.time, &view.camera, self.viewport, &mut self.settings);
+        self.cursor.apply(world, ray, &self.settings);
         Ok(())
     }
 }

@@ -514,6 +514,15 @@ impl World {
         measure::decode_loads(&partials, self.scene.solids.len())
     }
 
+    /// Starts, moves or (with `None`) lets go of the grab on a body (a scene without bodies has
+    /// nothing to grab: ignored).
+    pub fn set_grab(&mut self, grab: Option<&crate::sim::bodies::GrabForce>) {
+        if let Some(buffer) = self.buffers.get(crate::sim::bodies::BODY_GRAB) {
+            let params = crate::sim::bodies::GrabParams::new(grab);
+            self.queue.write_buffer(buffer, 0, bytemuck::bytes_of(&params));
+        }
+    }
+
     /// The scene's solids where they are at the state's time `time` (the step's f32 clock, as
     /// `read_state` gives it): a scripted solid where its script has it, a body where the step
     /// left it (reading its state from the GPU).
