@@ -153,4 +153,15 @@ fn point_acceleration(motion: SolidKinematics, x: vec3<f32>) -> vec3<f32> {
     let w = motion.angular_velocity;
     return motion.acceleration + cross(motion.angular_acceleration, r) + cross(w, cross(w, r));
 }
+
+// Solid s (solid k's scene placement) where it is at t: a body where the bodies pass last left
+// it (boundary/bodies_state.wgsl), any other solid where its script has it.
+fn solid_where(s: Solid, k: u32, t: f32) -> Solid {
+#if DYNAMIC_BODIES
+    if (is_body(k)) {
+        return body_solid(s, k, false);
+    }
+#endif
+    return posed_solid(s, k, t);
+}
 #endif

@@ -38,7 +38,7 @@ fn solid_terms(k: u32, x: vec3<f32>) -> SolidTerms {
     let n = surface.yzw;
     var g = params.gravity;
 #if MOVING_SOLIDS
-    let motion = solid_moving(k);
+    let motion = solid_moving(k, solids_time());
     let wall = x - surface.x * n;
     g -= point_acceleration(motion, wall);
     let u = point_velocity(motion, wall);

@@ -34,17 +34,6 @@ fn solid_during(k: u32, span: f32, f: f32) -> Solid {
 #endif
 }
 
-#if MOVING_SOLIDS
-// How solid k's points move at state.time, where the displacement ends.
-fn solid_moving_at_end(k: u32) -> SolidKinematics {
-#if DYNAMIC_BODIES
-    if (is_body(k)) {
-        return body_kinematics(k);
-    }
-#endif
-    return solid_kinematics(solids.solids[k], k, state.time);
-}
-#endif
 
 fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
     var corrected = false;
@@ -83,7 +72,8 @@ fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: p
             *x += (SOLID_CLEARANCE * params.h - surface.x) * normal;
         }
 #if MOVING_SOLIDS
-        let wall = point_velocity(solid_moving_at_end(k), *x);
+        // Where the displacement ends.
+        let wall = point_velocity(solid_moving(k, state.time), *x);
         *v -= wall;
 #endif
         let normal_speed = dot(*v, normal);

@@ -31,26 +31,21 @@ fn solids_time() -> f32 {
 #endif
 }
 
-// How solid k's points move where the step's forces see it.
-fn solid_moving(k: u32) -> SolidKinematics {
+// How solid k's points move at t (a body: as the bodies pass last left it).
+fn solid_moving(k: u32, t: f32) -> SolidKinematics {
 #if DYNAMIC_BODIES
     if (is_body(k)) {
         return body_kinematics(k);
     }
 #endif
-    return solid_kinematics(solids.solids[k], k, solids_time());
+    return solid_kinematics(solids.solids[k], k, t);
 }
 #endif
 
-// Solid k where the step's forces see it (a body: where the bodies pass last left it).
+// Solid k where the step's forces see it.
 fn solid_at(k: u32) -> Solid {
-#if DYNAMIC_BODIES
-    if (is_body(k)) {
-        return body_solid(solids.solids[k], k, false);
-    }
-#endif
 #if MOVING_SOLIDS
-    return posed_solid(solids.solids[k], k, solids_time());
+    return solid_where(solids.solids[k], k, solids_time());
 #else
     return solids.solids[k];
 #endif

@@ -42,13 +42,8 @@ struct StepClock {
 
 // Solid k where the fluid drawn meets it.
 fn solid_shown(k: u32) -> Solid {
-#if DYNAMIC_BODIES
-    if (is_body(k)) {
-        return body_solid(solids_view.solids[k], k, false);
-    }
-#endif
 #if MOVING_SOLIDS
-    return posed_solid(solids_view.solids[k], k, state.time);
+    return solid_where(solids_view.solids[k], k, state.time);
 #else
     return solids_view.solids[k];
 #endif
