@@ -10,12 +10,14 @@
 //!
 //! with I = R I_body Rᵀ the inertia of the body's shape about its centre (its `position`, the
 //! centre of mass of a uniform body) turned with it. Then it keeps the bodies in the domain and
-//! apart: a box's eight corners and every other shape's bounding sphere against each wall
-//! plane, and two bodies' bounding spheres against each other; an overlap is removed along its
-//! normal (the lighter body moving more), the velocity into it reflected with the walls'
-//! restitution, and at a wall the sliding taken by Coulomb friction (`friction` times the
-//! normal impulse at most). The new pose and velocities move the body's boundary in the next step, as a
-//! scripted solid's script does. `integrate` is the f64 twin of the pass's integration.
+//! apart: a box's corners, a capsule's or a cylinder's ends and a sphere's lowest point against
+//! each wall plane (eight sweeps of sequential impulses), and two bodies' bounding spheres
+//! against each other; an overlap is removed along its normal (the lighter body moving more), the
+//! velocity into it reflected with the walls' restitution, and at a wall the sliding taken by
+//! Coulomb friction (`friction` times the normal impulse at most). The new pose and velocities
+//! move the body's boundary in the next step, as a scripted solid's script does. `integrate` is
+//! the f64 twin of the pass's integration; the f64 reference's steps do not move bodies (a body
+//! stands at its scene pose there).
 
 use super::shape::SolidShape;
 use glam::{DMat3, DQuat, DVec3};
