@@ -18,7 +18,7 @@ use super::profile::{time_stages, PassTimings};
 use super::program::{CompiledProgram, Convergence, LoopState, Part, Repeat, StepProgram};
 use super::stats::{FrameStats, PARTIAL_STRIDE};
 use super::stir::{StirForce, StirParams};
-use crate::boundary::solids::{any_body, BodyState, BodyStateGpu, SolidLoad, BODY_STATE, MAX_SOLIDS};
+use crate::boundary::solids::{any_body, BodyState, BodyStateGpu, SolidLoad, BODY_STATE};
 use crate::gpu::binding::NamedBuffer;
 use crate::gpu::readback::{read_buffer, read_pod, AsyncReadback};
 use crate::gpu::GpuContext;
@@ -475,9 +475,13 @@ impl World {
             self.compiled.encode_readout(&mut pass, readout);
         }
         self.queue.submit([encoder.finish()]);
-        let buffer = self.buffers.buffer(buffer);
-        let elements = (buffer.size() / std::mem::size_of::<T>() as u64) as usize;
-        read_pod(&self.device, &self.queue, buffer, elements)
+        self.read_whole(buffer)
+    }
+
+    /// All of the buffer named `name`, as elements of `T`, waiting for the GPU.
+    fn read_whole<T: bytemuck::Pod>(&self, name: &str) -> Vec<T> {
+        let buffer = self.buffers.buffer(name);
+        read_pod(&self.device, &self.queue, buffer, (buffer.size() / std::mem::size_of::<T>() as u64) as usize)
     }
 
     /// What each of the step's iteration loops did in the last step (DFSPH's divergence and
@@ -506,8 +510,7 @@ impl World {
         }
         // With bodies the step computed them (src/sim/bodies.rs); without, the readout does.
         let partials = if any_body(&self.scene.solids) {
-            let buffer = self.buffers.buffer("solid_load_partials");
-            read_pod(&self.device, &self.queue, buffer, (buffer.size() / 16) as usize)
+            self.read_whole::<[f32; 4]>("solid_load_partials")
         } else {
             self.run_readout::<[f32; 4]>(measure::SOLID_LOADS, "solid_load_partials")
         };
@@ -543,8 +546,7 @@ impl World {
         if !any_body(&self.scene.solids) {
             return Vec::new();
         }
-        let states: Vec<BodyStateGpu> =
-            read_pod(&self.device, &self.queue, self.buffers.buffer(BODY_STATE), MAX_SOLIDS);
+        let states: Vec<BodyStateGpu> = self.read_whole(BODY_STATE);
         states.iter().take(self.scene.solids.len()).map(|s| s.state()).collect()
     }
 
