@@ -123,14 +123,13 @@ impl StepProgram {
         let mut stir = ProgramEntry::once("stir", Part::Interaction, vec![Stage::new("stir", stir, "main", each)]);
         stir.switchable = true;
         program.add_entry(stir);
-        // With bodies the time step reads their speeds.
-        let bodies = [&["core/common", "core/guards", "forces/params"], SHAPE_MODULES, &["core/timestep"]].concat();
-        let timestep_modules: &[&str] = if any_body(&scene.solids) {
-            &bodies
-        } else {
-            &["core/common", "core/guards", "forces/params", "core/timestep"]
-        };
-        let timestep = composer.compose(timestep_modules)?;
+        let mut timestep_modules = vec!["core/common", "core/guards", "forces/params"];
+        if any_body(&scene.solids) {
+            // The time step reads the bodies' speeds.
+            timestep_modules.extend_from_slice(SHAPE_MODULES);
+        }
+        timestep_modules.push("core/timestep");
+        let timestep = composer.compose(&timestep_modules)?;
         let timestep = Stage::new("timestep", timestep, "main", Dispatch::Workgroups(1));
         program.add_entry(ProgramEntry::once("timestep", Part::Advance, vec![timestep]));
         for entry in corrections {
