@@ -5,6 +5,7 @@ pub mod bench;
 pub mod boundary;
 pub mod cli;
 pub mod export;
+pub mod flow;
 pub mod gpu;
 pub mod interaction;
 pub mod kernel;

@@ -122,7 +122,7 @@ impl Output {
         if self.verbose || index.is_multiple_of(self.print_every) || last {
             self.progress.clear();
             println!(
-                "{:>9} {:>10.3e} {:>6} {:>9.4} {:>+10.3e} {:>10.3e} {:>11.4e} {:>8} {:>6}{}",
+                "{:>9} {:>10.3e} {:>6} {:>9.4} {:>+10.3e} {:>10.3e} {:>11.4e} {:>8} {:>6}{}{}",
                 time_text(stats.time, self.fine_time),
                 stats.dt,
                 stats.substeps,
@@ -132,7 +132,8 @@ impl Output {
                 stats.kinetic_energy,
                 stats.wall_corrections,
                 stats.nonfinite,
-                solve_columns(stats)
+                solve_columns(stats),
+                flow_columns(stats)
             );
         }
         Ok(())
@@ -159,6 +160,17 @@ const TABLE_HEADER: &str = "   time_s         dt substp max_speed  rho_err_mean 
 /// The table's columns for a solver that iterates: per solve, its iterations per step.
 const SOLVE_HEADER: &str = "  iterations";
 
+/// The table's columns for a scene with emitters or drains.
+const FLOW_HEADER: &str = "    alive  emitted  drained";
+
+/// The particles alive, emitted and drained, in a scene with open flow; nothing in a closed one.
+fn flow_columns(stats: &FrameStats) -> String {
+    match &stats.flow {
+        Some(flow) => format!(" {:>8} {:>8} {:>8}", stats.alive, flow.emitted, flow.drained),
+        None => String::new(),
+    }
+}
+
 /// A solver's iterations per step, each solve's in step order (`2.0/5.4` for DFSPH's divergence
 /// and density solves); nothing for a solver that does not iterate.
 fn solve_columns(stats: &FrameStats) -> String {
@@ -184,7 +196,7 @@ fn open_outputs(
     check_file(path, "--stats")?;
     let file = std::fs::File::create(path).with_context(|| format!("--stats {}: cannot create it", path.display()))?;
     let mut csv = std::io::BufWriter::new(file);
-    writeln!(csv, "{}", FrameStats::CSV_HEADER)?;
+    writeln!(csv, "{}", FrameStats::csv_header(scene.flow.is_open()))?;
     Ok((Some(csv), exporter))
 }
 
@@ -219,17 +231,22 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
         print_every: (rows_expected / 20).max(1),
         fine_time: row_interval < 1e-3,
     };
+    let particles = match scene.flow.capacity {
+        Some(capacity) => format!("{} (capacity {capacity})", count(world.population().alive as u64, "particle")),
+        None => count(world.particle_count() as u64, "particle"),
+    };
     println!(
         "{}: {}, h = {} m, {} on {}",
         scene.name,
-        count(world.particle_count() as u64, "particle"),
+        particles,
         crate::show::rounded(scene.smoothing_length(), 4),
         describe_solver(scene),
         ctx.describe()
     );
     let mut rows = vec![world.statistics()];
     let solve_header = if rows[0].solves.is_empty() { "" } else { SOLVE_HEADER };
-    println!("{TABLE_HEADER}{solve_header}");
+    let flow_header = if rows[0].flow.is_some() { FLOW_HEADER } else { "" };
+    println!("{TABLE_HEADER}{solve_header}{flow_header}");
     let started = Instant::now();
     out.row(first_frame as u64, &rows[0], false)?;
     export_frame(&mut exporter, &world, first_frame, false)?;

@@ -243,3 +243,37 @@ fn the_vorticity_colour_mode_adds_nothing_to_any_step() {
         assert!(plan.readouts.iter().all(|r| r.name != "vorticity"), "{name}");
     }
 }
+
+/// A closed scene has no flow in its step: no live count, no emitters or drains entry, no flow
+/// uniform; an open one has the emitters first and the drains' count right after the sort, and
+/// every particle pass bounds itself by the live count.
+#[test]
+fn emitters_and_drains_are_in_the_step_only_where_the_scene_has_them() {
+    for name in ["dam_break.toml", "floating_bodies.toml", "wave_tank.toml"] {
+        let closed = program(&common::load_scene(name));
+        for (entry, stage) in closed.stages() {
+            for code in ["var<storage, read_write> population", "fn in_drain", "var<uniform> flow", "in_drain(x)"] {
+                assert!(!stage.source.contains(code), "{name}: {}: `{code}` in a closed scene", entry.name);
+            }
+        }
+        assert!(closed.entry("emitters").is_none() && closed.entry("drains").is_none());
+        assert!(closed.buffer("flow").is_none() && closed.buffer("nozzle_points").is_none());
+    }
+    let open = common::load_scene("tap_drain.toml");
+    let slots = open.particle_slots(open.particle_count()) as u32;
+    let program = StepProgram::for_scene(&open, slots, 256).unwrap();
+    let names: Vec<&str> = program.entries.iter().map(|e| e.name.as_str()).collect();
+    assert_eq!(&names[..5], ["emitters", "cell_key", "counting sort", "drains", "reorder"], "{names:?}");
+    assert!(source(&program, "cell_key").contains("select(cell_key(cell_of(x)), flow.dead_key, in_drain(x))"));
+    assert!(source(&program, "forces").contains("return population.alive;"));
+    // Only DFSPH carries a warm start an emitted particle must start without.
+    assert!(!stage_source(&program, "emit layers").contains("dfsph_carried[slot]"));
+    let mut dfsph = open.clone();
+    dfsph.solver.method = SolverMethod::Dfsph(Default::default());
+    let program = StepProgram::for_scene(&dfsph, slots, 256).unwrap();
+    assert!(stage_source(&program, "emit layers").contains("dfsph_carried[slot] = vec2<f32>(0.0);"));
+    // A fountain's nozzle without drains: no dead key, no drains' count.
+    let fountain = common::load_scene("fountain.toml");
+    let program = StepProgram::for_scene(&fountain, 3200, 256).unwrap();
+    assert!(program.entry("drains").is_none() && !source(&program, "cell_key").contains("in_drain"));
+}

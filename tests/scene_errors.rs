@@ -621,3 +621,107 @@ fn a_bad_body_names_its_key() {
         assert_error(&error_of(&with_body(extra, body)), key, needles);
     }
 }
+
+/// BASE with `[flow]` text (its capacity, emitters and drains).
+fn with_flow(flow: &str) -> String {
+    format!("{BASE}{flow}\n")
+}
+
+const NOZZLE: &str = "[[flow.emitters]]\nposition = [0.5, 0.3, 0.25]\ndirection = [0.0, -2.0, 0.0]\nradius = 0.04";
+
+#[test]
+fn an_open_flow_is_read_with_its_nozzles_and_drains() {
+    let text = with_flow(&format!(
+        "[flow]\ncapacity = 5000\n{NOZZLE}\nvolume_rate = 0.001\nstop = 2.0\n[[flow.drains]]\nface = \"+x\"\n\
+         [[flow.drains]]\nmin = [0.9, 0.0, 0.0]\nmax = [1.0, 0.1, 0.1]"
+    ));
+    let scene = Scene::from_toml_str(&text, FILE).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.flow.capacity, Some(5000));
+    let nozzle = &scene.flow.emitters[0];
+    assert_eq!(nozzle.direction, DVec3::new(0.0, -1.0, 0.0), "normalised");
+    assert_eq!((nozzle.start, nozzle.stop), (0.0, 2.0));
+    // 13 points of 0.02² m² carry 0.001 m³/s at 0.001 / (13 × 0.0004) m/s.
+    assert!((nozzle.speed(0.02) - 0.001 / (13.0 * 0.0004)).abs() < 1e-12);
+    let face = &scene.flow.drains[0];
+    // The face's slab is one support radius (2 × 0.02) deep.
+    assert_eq!((face.min.x, face.max.x, face.face.as_deref()), (0.96, 1.0, Some("+x")));
+    // --particles respacing keeps the capacity's volume: twice the spacing, an eighth the slots.
+    let coarse = scene.with_particle_count(scene.particle_count() / 8).unwrap_or_else(|e| panic!("{e}"));
+    let ratio = coarse.flow.capacity.unwrap() as f64 / 5000.0;
+    assert!((ratio - (0.02 / coarse.fluid.spacing).powi(3)).abs() < 0.01, "{ratio}");
+}
+
+#[test]
+fn a_bad_flow_names_its_key() {
+    let speed = format!("{NOZZLE}\nspeed = 1.0");
+    let cases: Vec<(String, &str, Vec<&str>)> = vec![
+        (speed.clone(), "flow.capacity", vec!["required with [[flow.emitters]]"]),
+        ("[flow]\ncapacity = 100".into(), "flow.capacity", vec!["only allowed with"]),
+        (format!("[flow]\ncapacity = 100.5\n{speed}"), "flow.capacity", vec!["whole number"]),
+        (format!("[flow]\ncapacity = 100\n{speed}"), "flow.capacity", vec!["below the 1000 particles"]),
+        (format!("[flow]\ncapacity = 2000\n{NOZZLE}"), "flow.emitters[0].speed", vec!["volume_rate", "required"]),
+        (
+            format!("[flow]\ncapacity = 2000\n{speed}\nvolume_rate = 1.0"),
+            "flow.emitters[0].volume_rate",
+            vec!["not both"],
+        ),
+        (
+            format!("[flow]\ncapacity = 2000\n{speed}\nstart = 1.0\nstop = 0.5"),
+            "flow.emitters[0].stop",
+            vec!["must be in (1, 1e6] (s)"],
+        ),
+        (
+            format!("[flow]\ncapacity = 2000\n{}\nspeed = 1.0", NOZZLE.replace("[0.0, -2.0, 0.0]", "[0.0, 0.0, 0.0]")),
+            "flow.emitters[0].direction",
+            vec!["non-zero"],
+        ),
+        (
+            format!("[flow]\ncapacity = 2000\n{}\nspeed = 1.0", NOZZLE.replace("[0.5, 0.3, 0.25]", "[0.5, 0.3, 0.49]")),
+            "flow.emitters[0].position",
+            vec!["outside the domain"],
+        ),
+        (
+            format!("[flow]\ncapacity = 2000\n{}\nspeed = 1.0", NOZZLE.replace("0.04", "0.4")),
+            "flow.emitters[0].radius",
+            vec!["at most 1024"],
+        ),
+        ("[[flow.drains]]\nface = \"up\"".into(), "flow.drains[0].face", vec!["\"-x\"", "\"+z\""]),
+        ("[[flow.drains]]\nmin = [0.0, 0.0, 0.0]".into(), "flow.drains[0].max", vec!["go together"]),
+        ("[[flow.drains]]\nface = \"-y\"\nmin = [0.0, 0.0, 0.0]".into(), "flow.drains[0].face", vec!["not both"]),
+        ("[[flow.drains]]\nface = \"-y\"\ndepth = 2.0".into(), "flow.drains[0].depth", vec!["must be in (0, 0.5] (m)"]),
+        (
+            "[[flow.drains]]\nmin = [2.0, 0.0, 0.0]\nmax = [3.0, 1.0, 1.0]".into(),
+            "flow.drains[0].min",
+            vec!["does not reach into the domain"],
+        ),
+        (
+            format!("[flow]\ncapacity = 2000\n{speed}\n[[flow.drains]]\nmin = [0.4, 0.2, 0.2]\nmax = [0.6, 0.4, 0.3]"),
+            "flow.emitters[0].position",
+            vec!["inside flow.drains[0]"],
+        ),
+    ];
+    for (flow, key, needles) in cases {
+        assert_error(&error_of(&with_flow(&flow)), key, &needles);
+    }
+    let solid = "[[solids]]\nname = \"post\"\nshape = \"sphere\"\nposition = [0.5, 0.28, 0.25]\nradius = 0.03";
+    let inside = format!("{BASE}{solid}\n[flow]\ncapacity = 2000\n{speed}\n");
+    assert_error(&error_of(&inside), "flow.emitters[0].position", &["inside the sphere `post`"]);
+    let periodic = edited("restitution = 0.0", "restitution = 0.0\nperiodic = [\"x\"]");
+    assert_error(
+        &error_of(&format!("{periodic}[[flow.drains]]\nface = \"+x\"\n")),
+        "flow.drains[0].face",
+        &["periodic"],
+    );
+}
+
+#[test]
+fn only_an_emitter_lets_a_scene_start_empty() {
+    let empty = BASE.replace("[[fluid.blocks]]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.2]\n", "");
+    assert_ne!(empty, BASE);
+    assert_error(&error_of(&empty), "fluid.blocks", &["at least one", "[[flow.emitters]]"]);
+    let filled = format!("{empty}[flow]\ncapacity = 500\n{NOZZLE}\nspeed = 1.0\n");
+    let scene = Scene::from_toml_str(&filled, FILE).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.particle_count(), 0);
+    let respaced = scene.with_particle_count(100).unwrap_err();
+    assert!(respaced.message.contains("starts with no fluid"), "{respaced}");
+}

@@ -52,7 +52,7 @@ const N: u32 = 1001;
 fn source(modules: &[&str], own: &[&str]) -> String {
     let mut texts = embedded(modules).unwrap();
     texts.extend(own.iter().map(|&text| ModuleText { name: "test", text }));
-    compose_texts(&texts, &Flags::new()).unwrap()
+    compose_texts(&texts, tamshy::sim::flow::closed(&mut Flags::new())).unwrap()
 }
 
 fn initial_values() -> Vec<f32> {
@@ -75,7 +75,8 @@ fn halving_loop(max_iterations: u32, min_iterations: u32, tolerance: f32) -> Ste
         "main",
         Dispatch::Items(N),
     );
-    let convergence = Convergence { name: "halving".into(), max_iterations, min_iterations, tolerance, error_items: N };
+    let convergence =
+        Convergence { name: "halving".into(), max_iterations, min_iterations, tolerance, error_items: N, live: false };
     program_with(ProgramEntry {
         name: "halving".into(),
         part: Part::Solve,
@@ -259,8 +260,14 @@ fn a_loop_body_that_does_not_fit_its_loop_is_refused_before_the_gpu() {
         "main",
         Dispatch::Items(N),
     );
-    let convergence =
-        Convergence { name: "halving".into(), max_iterations: 5, min_iterations: 1, tolerance: 0.01, error_items: N };
+    let convergence = Convergence {
+        name: "halving".into(),
+        max_iterations: 5,
+        min_iterations: 1,
+        tolerance: 0.01,
+        error_items: N,
+        live: false,
+    };
     let mut program = StepProgram::new(256);
     program.add_buffer(BufferSpec::uniform("count", &[N, 0, 0, 0]));
     program.add_buffer(BufferSpec::array("value", 4, N as u64, Extent::Particles));

@@ -71,6 +71,16 @@ stable!(
     sharp_corner,
 );
 
+/// The jet fills the slots and is refused from then on, the counts balancing at every sample
+/// (the suite checks that); 1 024 particles plus 36 layers of 13 fit in 1 500.
+#[test]
+fn emitter_at_capacity() {
+    let outcome = outcome("emitter_at_capacity");
+    let (alive, flow) = outcome.flow.expect("the case has open flow");
+    assert_eq!((alive, flow.emitted, flow.drained), (1024 + 36 * 13, 36 * 13, 0), "{flow:?}");
+    assert!(flow.refused >= 13 * 10, "the full buffers refused layers for a while: {flow:?}");
+}
+
 #[test]
 fn fixed_dt_above_cfl() {
     let outcome = outcome("fixed_dt_above_cfl");

@@ -231,7 +231,12 @@ fn keep_apart(k: u32, l: u32) {
 
 @compute @workgroup_size(64)
 fn main(@builtin(local_invocation_index) lid: u32) {
+#if OPEN_FLOW
+    // The loads pass ran over the live particles: the blocks past its workgroups are older.
+    let blocks = population.groups;
+#else
     let blocks = arrayLength(&solid_load_partials) / (3u * MAX_SOLIDS);
+#endif
     for (var k = 0u; k < MAX_SOLIDS; k++) {
         if (!is_body(k)) {
             continue;

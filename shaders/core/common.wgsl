@@ -18,6 +18,8 @@ struct SimParams {
     gravity: vec3<f32>,
     rest_density: f32,
     grid_dims: vec3<u32>,
+    // the particle slots the buffers hold: the particles of a closed scene, flow.capacity with
+    // emitters or drains (then live_count() says how many are alive)
     particle_count: u32,
     inv_h: f32,
     // c0 of the solver (src/scene/model.rs `SolverMethod::sound_speed`): the CFL condition's
@@ -89,6 +91,51 @@ struct StepState {
 }
 
 @group(0) @binding(auto) var<storage, read_write> state: StepState;
+
+#if OPEN_FLOW
+// The particle population of a scene with emitters or drains (src/sim/flow.rs `Population`):
+// slots 0..alive hold the live particles, in the order the last step left them; the emission
+// pass appends to them and the drain count shortens them (shaders/flow/).
+struct Population {
+    alive: u32,
+    emitted: u32,
+    drained: u32,
+    // points of layers left out whole because the buffers were full (alive + layer > capacity)
+    refused: u32,
+    // points of emitted layers left out because fluid was in the way
+    blocked: u32,
+    // the id the next emitted particle gets
+    next_id: u32,
+    // workgroups of a particle pass over the live particles: the partial sums to add up
+    groups: u32,
+    _pad0: u32,
+    // per nozzle: the layers it has handled (emitted, refused or blocked)
+    layers: array<u32, 8>,
+}
+
+@group(0) @binding(auto) var<storage, read_write> population: Population;
+
+// The workgroups (x, y) of a pass of `size` invocations over `items`, split over two dimensions
+// as the host splits them (src/gpu/compute.rs `Workgroups::for_items`).
+fn live_workgroups(items: u32, size: u32) -> vec2<u32> {
+    let count = (items + size - 1u) / size;
+    if (count <= 65535u) {
+        return vec2<u32>(count, 1u);
+    }
+    let y = (count + 65534u) / 65535u;
+    return vec2<u32>((count + y - 1u) / y, y);
+}
+#endif
+
+// The particles a pass works on, slots 0..live_count(): every slot of a closed scene
+// (params.particle_count), the live ones where emitters and drains change the count on the GPU.
+fn live_count() -> u32 {
+#if OPEN_FLOW
+    return population.alive;
+#else
+    return params.particle_count;
+#endif
+}
 
 
 const NO_FAULT: u32 = 0xffffffffu;

@@ -33,7 +33,7 @@ fn capped(v: vec3<f32>) -> vec3<f32> {
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i >= params.particle_count) {
+    if (i >= live_count()) {
         return;
     }
     let dt = state.dt;

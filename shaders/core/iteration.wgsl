@@ -8,7 +8,8 @@
 //   end_iteration: mean error = sum(loop_error) / error_items (summed in a fixed order, so the
 //                  decision is deterministic); done when iterations >= min_iterations and the mean
 //                  error <= tolerance (converged), or iterations = max_iterations
-// in:  loop_control (host-written), loop_error (the body's per-workgroup partial sums)
+// in:  loop_control (host-written), loop_error (the body's per-workgroup partial sums);
+//      population (OPEN_FLOW: composed after core/common)
 // out: loop_state (iterations run, done, converged, the last mean error), loop_dispatch
 
 const MAX_LOOP_DISPATCHES: u32 = 8u;
@@ -24,7 +25,8 @@ struct LoopControl {
     dispatch_count: u32,
     _pad0: u32,
     _pad1: u32,
-    // the full workgroup counts (x, y, z, unused) of the body's dispatches, in recording order
+    // the full workgroup counts (x, y, z) of the body's dispatches, in recording order, and (w)
+    // the workgroup size of one that runs over the particles (0 for the others)
     sizes: array<vec4<u32>, MAX_LOOP_DISPATCHES>,
 }
 
@@ -49,10 +51,40 @@ const LOOP_REDUCTION: u32 = 256u;
 var<workgroup> error_sums: array<f32, LOOP_REDUCTION>;
 var<workgroup> finished: u32;
 
+// Dispatch d's full size: with open flow, a pass over the particles (sizes[d].w, its workgroup
+// size, > 0) covers the live ones only.
+fn body_size(d: u32) -> vec3<u32> {
+#if OPEN_FLOW
+    let per_particle = loop_control.sizes[d].w;
+    if (per_particle > 0u) {
+        return vec3<u32>(live_workgroups(population.alive, per_particle), 1u);
+    }
+#endif
+    return loop_control.sizes[d].xyz;
+}
+
+// The error is the mean over this many items, reported by this many workgroups: with open flow
+// the live particles and the workgroups over them.
+fn error_items() -> u32 {
+#if OPEN_FLOW
+    return population.alive;
+#else
+    return loop_control.error_items;
+#endif
+}
+
+fn error_partials() -> u32 {
+#if OPEN_FLOW
+    return population.groups;
+#else
+    return loop_control.partial_count;
+#endif
+}
+
 // The body's dispatch sizes times `scale` (1: run, 0: skip).
 fn write_dispatches(scale: u32) {
     for (var d = 0u; d < loop_control.dispatch_count; d++) {
-        let size = loop_control.sizes[d].xyz * scale;
+        let size = body_size(d) * scale;
         loop_dispatch[3u * d] = size.x;
         loop_dispatch[3u * d + 1u] = size.y;
         loop_dispatch[3u * d + 2u] = size.z;
@@ -78,7 +110,8 @@ fn end_iteration(@builtin(local_invocation_index) lid: u32) {
         return;
     }
     var own = 0.0;
-    for (var k = lid; k < loop_control.partial_count; k += LOOP_REDUCTION) {
+    let partials = error_partials();
+    for (var k = lid; k < partials; k += LOOP_REDUCTION) {
         own += loop_error[k];
     }
     error_sums[lid] = own;
@@ -93,7 +126,7 @@ fn end_iteration(@builtin(local_invocation_index) lid: u32) {
         return;
     }
     let iterations = loop_state.iterations + 1u;
-    let error = error_sums[0] / f32(max(loop_control.error_items, 1u));
+    let error = error_sums[0] / f32(max(error_items(), 1u));
     let converged = iterations >= loop_control.min_iterations && error <= loop_control.tolerance;
     loop_state.iterations = iterations;
     loop_state.error = error;

@@ -47,7 +47,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
     var s = array<f32, 7>(0.0, 0.0, 0.0, -LARGEST, 0.0, 0.0, 0.0);
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         s = particle_statistics(i);
     }
     sums[lid] = s;

@@ -136,7 +136,7 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         let a = particle_acceleration(i);
         acceleration[i] = vec4<f32>(a, 0.0);
         if (!is_finite3(v_i)) {

@@ -69,7 +69,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     var x = vec3<f32>(0.0);
     var p_wall = 0.0;
     var left = 1.0;
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         x = sorted_position[i].xyz;
         near = solids_coverage(x) > 0.0;
         if (near) {

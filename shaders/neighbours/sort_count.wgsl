@@ -25,7 +25,7 @@ fn clear_counts(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) 
 fn count_keys(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
               @builtin(local_invocation_index) lid: u32) {
     let i = workgroup_index(wid, nwg) * 256u + lid;
-    if (i < sort_config.n) {
+    if (i < sort_items()) {
         arrival[i] = atomicAdd(&cell_start[sort_key[i]], 1u);
     }
 }

@@ -21,7 +21,7 @@ const MAX_STABLE_CELL: u32 = 256u;
 fn place_in_cells(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
                   @builtin(local_invocation_index) lid: u32) {
     let i = workgroup_index(wid, nwg) * 256u + lid;
-    if (i < sort_config.n) {
+    if (i < sort_items()) {
         slots[cell_start[sort_key[i]] + arrival[i]] = i;
     }
 }
@@ -30,7 +30,7 @@ fn place_in_cells(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups
 fn order_in_cells(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
                   @builtin(local_invocation_index) lid: u32) {
     let i = workgroup_index(wid, nwg) * 256u + lid;
-    if (i >= sort_config.n) {
+    if (i >= sort_items()) {
         return;
     }
     let key = sort_key[i];

@@ -357,7 +357,7 @@ impl Viewer {
             count(frames, "frame"),
             frames as f64 / wall,
             simulated / wall,
-            count(self.sim.world.particle_count() as u64, "particle")
+            count(self.sim.world.population().alive as u64, "particle")
         )
     }
 
@@ -520,11 +520,18 @@ impl Viewer {
         let solves: String = self.stats.as_ref().map_or(String::new(), |s| {
             s.solves.iter().map(|solve| format!(" | {} {:.1} it", solve_label(&solve.name), solve.iterations)).collect()
         });
+        // With emitters or drains: alive of the capacity, and what came and went.
+        let particles =
+            match (self.stats.as_ref().and_then(|s| s.flow.map(|f| (s.alive, f))), self.sim.scene.flow.capacity) {
+                (Some((alive, flow)), Some(capacity)) => {
+                    format!("{alive}/{capacity} particles (+{} −{})", flow.emitted, flow.drained)
+                }
+                _ => format!("{} particles", self.sim.world.particle_count()),
+            };
         format!(
-            "Tamshy: {} | {:.0} fps | {} particles{auto} | {} substeps | dt {:.2e} s | t {:.3} s ({:.2}x) | ρ err {:+.2}%{solves} | {} | stir {} {state}",
+            "Tamshy: {} | {:.0} fps | {particles}{auto} | {} substeps | dt {:.2e} s | t {:.3} s ({:.2}x) | ρ err {:+.2}%{solves} | {} | stir {} {state}",
             self.sim.scene.name,
             self.counter.fps,
-            self.sim.world.particle_count(),
             self.substeps,
             dt,
             time,

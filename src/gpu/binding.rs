@@ -289,10 +289,11 @@ macro_rules! host_layout {
 pub(crate) use host_layout;
 
 /// Asserts that the WGSL struct `name` of the composed `modules` has the host struct's fields
-/// (padding aside) at the same offsets, and the same size.
+/// (padding aside) at the same offsets, and the same size; composed as for a closed scene (the
+/// flow's flags off: shaders/core/common.wgsl tests OPEN_FLOW).
 #[cfg(test)]
 pub(crate) fn assert_layout(modules: &[&str], name: &str, host: (Vec<(&str, u32)>, u32)) {
-    assert_layout_with(modules, &crate::gpu::shader::Flags::new(), name, host);
+    assert_layout_with(modules, crate::sim::flow::closed(&mut crate::gpu::shader::Flags::new()), name, host);
 }
 
 /// `assert_layout` for modules that test `flags`.

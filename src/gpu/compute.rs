@@ -46,11 +46,17 @@ pub struct BoundPass {
     pub kernel: ComputeKernel,
     pub group: wgpu::BindGroup,
     pub size: Workgroups,
+    /// Where set, the workgroup counts are read on the GPU from this buffer at this offset
+    /// instead (a pass over a count only the GPU knows, such as the live particles).
+    pub indirect: Option<(wgpu::Buffer, u64)>,
 }
 
 impl BoundPass {
     pub fn encode(&self, pass: &mut wgpu::ComputePass<'_>) {
-        self.kernel.dispatch(pass, &self.group, self.size);
+        match &self.indirect {
+            Some((arguments, offset)) => self.kernel.dispatch_indirect(pass, &self.group, arguments, *offset),
+            None => self.kernel.dispatch(pass, &self.group, self.size),
+        }
     }
 }
 

@@ -152,7 +152,8 @@ pub fn render_sequence(
 /// The caption of a frame at simulated `time`, `simulated_seconds` of wall time into the run:
 /// the time, the particle count and how fast the simulation ran against real time.
 fn caption(world: &World, time: f64, simulated_seconds: f64) -> String {
-    let particles = crate::show::count(world.particle_count() as u64, "particle");
+    // With emitters or drains, the live count at this frame.
+    let particles = crate::show::count(world.population().alive as u64, "particle");
     let speed = if simulated_seconds > 0.0 && time > 0.0 {
         format!("  ·  {:.3}x real time", time / simulated_seconds)
     } else {
@@ -278,6 +279,7 @@ pub struct RenderSummary {
     pub frames: usize,
     /// Simulated time of the last frame (s): `end_time` rounded down to a whole frame.
     pub last_time: f64,
+    /// Alive at the last frame (every particle of a closed scene).
     pub particles: u32,
     /// Everything, from building the World to writing the last frame.
     pub wall_seconds: f64,
@@ -336,7 +338,7 @@ pub fn render_to_directory(
     Ok(RenderSummary {
         frames: times.len(),
         last_time: times.last().copied().unwrap_or(0.0),
-        particles: world.particle_count(),
+        particles: world.population().alive,
         wall_seconds: started.elapsed().as_secs_f64(),
         timing,
     })

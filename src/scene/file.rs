@@ -8,6 +8,7 @@
 
 use super::model::*;
 use crate::boundary::solids::{Body, Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
+use crate::flow::{face_region, FACES, MAX_DRAINS, MAX_EMITTERS, MAX_LAYER_POINTS};
 use crate::kernel::KernelKind;
 use crate::show::{number, rounded};
 use glam::DVec3;
@@ -128,6 +129,39 @@ struct RawScene {
     solids: Vec<RawSolid>,
     #[serde(default)]
     probes: Vec<RawProbe>,
+    flow: Option<RawFlow>,
+}
+
+/// `[flow]`: emitters, drains and the particles they may keep alive at once.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawFlow {
+    capacity: Option<f64>,
+    #[serde(default)]
+    emitters: Vec<RawEmitter>,
+    #[serde(default)]
+    drains: Vec<RawDrain>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEmitter {
+    position: Vec3,
+    direction: Vec3,
+    radius: f64,
+    speed: Option<f64>,
+    volume_rate: Option<f64>,
+    start: Option<f64>,
+    stop: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDrain {
+    min: Option<Vec3>,
+    max: Option<Vec3>,
+    face: Option<String>,
+    depth: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -639,7 +673,8 @@ impl Checker<'_> {
     }
 
     fn scene(&self, raw: RawScene, origin: &str) -> Result<Scene, SceneError> {
-        let fluid = self.fluid(&raw.fluid)?;
+        let raw_flow = raw.flow.unwrap_or_default();
+        let fluid = self.fluid(&raw.fluid, !raw_flow.emitters.is_empty())?;
         let max_mach_given = raw.limits.as_ref().is_some_and(|l| l.max_mach.is_some());
         let scene = Scene {
             name: raw.name.unwrap_or_else(|| default_name(origin)),
@@ -655,8 +690,10 @@ impl Checker<'_> {
             // by up to 2x keeps every particle a mesh acts on inside its grid).
             solids: self.solids(&raw.solids, 2.0 * raw.solver.support.unwrap_or(2.0) * raw.fluid.spacing)?,
             probes: self.probes(&raw.probes)?,
+            flow: Flow::default(),
             origin: DVec3::ZERO,
         };
+        let scene = Scene { flow: self.flow(&raw_flow, &scene)?, ..scene };
         self.sound_speed_keys(&scene, max_mach_given)?;
         self.blocks_inside_domain(&scene)?;
         self.solids_reach_the_domain(&scene)?;
@@ -801,14 +838,18 @@ impl Checker<'_> {
         })
     }
 
-    fn fluid(&self, raw: &RawFluid) -> Result<Fluid, SceneError> {
+    fn fluid(&self, raw: &RawFluid, emitted: bool) -> Result<Fluid, SceneError> {
         let spacing = self.number("fluid.spacing", raw.spacing, Range::Positive, "metres")?;
         let rest_density =
             self.optional("fluid.rest_density", raw.rest_density, 1000.0, REST_DENSITY_RANGE, "kg/m^3")?;
         let jitter =
             self.optional("fluid.jitter", raw.jitter, 0.0, Range::UpToBelow(0.0, 0.5), "fraction of fluid.spacing")?;
-        if raw.blocks.is_empty() {
-            return Err(self.error("fluid.blocks", "at least one [[fluid.blocks]] table is required"));
+        if raw.blocks.is_empty() && !emitted {
+            return Err(self.error(
+                "fluid.blocks",
+                "at least one [[fluid.blocks]] table is required (a scene may start empty only with \
+                 [[flow.emitters]] to fill it)",
+            ));
         }
         let blocks: Vec<FluidBlock> =
             raw.blocks.iter().enumerate().map(|(i, b)| self.block(i, b)).collect::<Result<_, _>>()?;
@@ -1563,6 +1604,218 @@ impl Checker<'_> {
         Ok(())
     }
 
+    /// `[flow]`, given the rest of the scene (its domain, spacing and support).
+    fn flow(&self, raw: &RawFlow, scene: &Scene) -> Result<Flow, SceneError> {
+        if raw.emitters.len() > MAX_EMITTERS {
+            let message = format!("{} [[flow.emitters]] given: at most {MAX_EMITTERS} are allowed", raw.emitters.len());
+            return Err(self.error("flow.emitters", message));
+        }
+        if raw.drains.len() > MAX_DRAINS {
+            let message = format!("{} [[flow.drains]] given: at most {MAX_DRAINS} are allowed", raw.drains.len());
+            return Err(self.error("flow.drains", message));
+        }
+        let drains: Vec<Drain> =
+            raw.drains.iter().enumerate().map(|(i, d)| self.drain(i, d, scene)).collect::<Result<_, _>>()?;
+        let emitters: Vec<Emitter> = raw
+            .emitters
+            .iter()
+            .enumerate()
+            .map(|(i, e)| self.emitter(i, e, scene, &drains))
+            .collect::<Result<_, _>>()?;
+        let capacity = match raw.capacity {
+            Some(value) => {
+                if emitters.is_empty() && drains.is_empty() {
+                    return Err(self.error(
+                        "flow.capacity",
+                        "flow.capacity is only allowed with [[flow.emitters]] or [[flow.drains]]: a closed \
+                         scene's buffers hold its initial particles",
+                    ));
+                }
+                let value =
+                    self.number("flow.capacity", value, Range::Closed(1.0, MAX_PARTICLES as f64), "particles")?;
+                if value.fract() != 0.0 {
+                    return Err(self.error(
+                        "flow.capacity",
+                        format!("flow.capacity = {} must be a whole number of particles", number(value)),
+                    ));
+                }
+                Some(value as usize)
+            }
+            None if !emitters.is_empty() => {
+                return Err(self.error(
+                    "flow.capacity",
+                    "flow.capacity is required with [[flow.emitters]]: the particle buffers are allocated once, \
+                     for the most particles alive at once",
+                ))
+            }
+            None => None,
+        };
+        Ok(Flow { capacity, emitters, drains })
+    }
+
+    fn emitter(&self, index: usize, raw: &RawEmitter, scene: &Scene, drains: &[Drain]) -> Result<Emitter, SceneError> {
+        let key = |name: &str| format!("flow.emitters[{index}].{name}");
+        let position = self.vec3(&key("position"), raw.position, Range::Finite, "m")?;
+        let direction = self.vec3(&key("direction"), raw.direction, Range::Finite, "")?;
+        if direction.length() <= 1e-9 || !direction.length().is_finite() {
+            return Err(self.error(
+                &key("direction"),
+                format!("{} must be a non-zero vector: the jet leaves along it", key("direction")),
+            ));
+        }
+        let spacing = scene.fluid.spacing;
+        let diagonal = scene.domain.size().length();
+        let radius = self.number(&key("radius"), raw.radius, Range::AboveUpTo(0.0, diagonal), "m")?;
+        let rate = match (raw.speed, raw.volume_rate) {
+            (Some(speed), None) => {
+                EmissionRate::Speed(self.number(&key("speed"), speed, Range::AboveUpTo(0.0, MAX_SPEED), "m/s")?)
+            }
+            (None, Some(rate)) => {
+                EmissionRate::Volume(self.number(&key("volume_rate"), rate, Range::AboveUpTo(0.0, 1e6), "m^3/s")?)
+            }
+            (Some(_), Some(_)) => {
+                return Err(self.error(
+                    &key("volume_rate"),
+                    format!("give {} or {}, not both: either fixes the other", key("speed"), key("volume_rate")),
+                ))
+            }
+            (None, None) => {
+                return Err(self.error(
+                    &key("speed"),
+                    format!("{} (m/s) or {} (m^3/s) is required", key("speed"), key("volume_rate")),
+                ))
+            }
+        };
+        let start = self.optional(&key("start"), raw.start, 0.0, Range::Closed(0.0, 1e6), "s")?;
+        let stop = match raw.stop {
+            Some(stop) => self.number(&key("stop"), stop, Range::AboveUpTo(start, 1e6), "s")?,
+            None => f64::INFINITY,
+        };
+        let emitter = Emitter { position, direction: direction.normalize(), radius, rate, start, stop };
+        let points = emitter.layer_points(spacing);
+        if points.len() > MAX_LAYER_POINTS {
+            return Err(self.error(
+                &key("radius"),
+                format!(
+                    "{} = {} m holds {} points per layer at fluid.spacing = {} m; at most {MAX_LAYER_POINTS} \
+                     are allowed (about {} spacings across)",
+                    key("radius"),
+                    number(radius),
+                    points.len(),
+                    number(spacing),
+                    (2.0f64 * (MAX_LAYER_POINTS as f64 / std::f64::consts::PI).sqrt()).floor()
+                ),
+            ));
+        }
+        let (dmin, dmax) = (scene.domain.min, scene.domain.max);
+        if let Some(outside) = points.iter().find(|p| p.clamp(dmin, dmax) != **p) {
+            return Err(self.error(
+                &key("position"),
+                format!(
+                    "the nozzle's layer reaches {} outside the domain [{}, {}]: every emitted particle must \
+                     start inside it (move the nozzle or shrink {})",
+                    point(*outside),
+                    point(dmin),
+                    point(dmax),
+                    key("radius")
+                ),
+            ));
+        }
+        // Where the solids are when the nozzle opens (a body at its starting pose).
+        for solid in scene.solids.iter().map(|s| s.at(start)) {
+            if let Some(inside) = points.iter().find(|p| solid.surface(**p).distance < 0.0) {
+                return Err(self.error(
+                    &key("position"),
+                    format!(
+                        "the nozzle's layer reaches {} inside the {} `{}`: every emitted particle must start \
+                         in the fluid's space",
+                        point(*inside),
+                        solid.shape.name(),
+                        solid.name
+                    ),
+                ));
+            }
+        }
+        if let Some(d) = drains.iter().position(|d| d.contains(position)) {
+            return Err(self.error(
+                &key("position"),
+                format!(
+                    "the nozzle at {} is inside flow.drains[{d}], which would remove what it emits",
+                    point(position)
+                ),
+            ));
+        }
+        Ok(emitter)
+    }
+
+    fn drain(&self, index: usize, raw: &RawDrain, scene: &Scene) -> Result<Drain, SceneError> {
+        let key = |name: &str| format!("flow.drains[{index}].{name}");
+        let (dmin, dmax) = (scene.domain.min, scene.domain.max);
+        match (&raw.face, raw.min, raw.max) {
+            (Some(face), None, None) => {
+                let names: Vec<String> = FACES.iter().map(|f| format!("\"{}\"", f.0)).collect();
+                let Some(&(name, axis, side)) = FACES.iter().find(|f| f.0 == face) else {
+                    return Err(self.error(
+                        &key("face"),
+                        format!("{} = {face:?} is not a face: use one of {}", key("face"), names.join(", ")),
+                    ));
+                };
+                if scene.domain.periodic[axis] {
+                    return Err(self.error(
+                        &key("face"),
+                        format!(
+                            "{} = \"{name}\" is on a periodic axis, whose faces are joined: there is no outflow \
+                             through it",
+                            key("face")
+                        ),
+                    ));
+                }
+                let size = scene.domain.size()[axis];
+                let depth = self.optional(
+                    &key("depth"),
+                    raw.depth,
+                    scene.smoothing_length().min(size),
+                    Range::AboveUpTo(0.0, size),
+                    "m",
+                )?;
+                let (min, max) = face_region(dmin, dmax, axis, side, depth);
+                Ok(Drain { min, max, face: Some(name.to_owned()) })
+            }
+            (None, Some(min), Some(max)) => {
+                self.forbid(&key("depth"), &raw.depth, "a drain given by min and max", "a drain given by its face")?;
+                let (min, max) = self.ordered_box(&key("min"), &key("max"), min, max, "m")?;
+                if (max.min(dmax) - min.max(dmin)).min_element() <= 0.0 {
+                    return Err(self.error(
+                        &key("min"),
+                        format!(
+                            "the drain [{}, {}] does not reach into the domain [{}, {}], so it would never drain",
+                            point(min),
+                            point(max),
+                            point(dmin),
+                            point(dmax)
+                        ),
+                    ));
+                }
+                Ok(Drain { min, max, face: None })
+            }
+            (Some(_), _, _) => Err(self
+                .error(&key("face"), format!("give {} or {} and {}, not both", key("face"), key("min"), key("max")))),
+            (None, None, None) => Err(self.error(
+                &key("face"),
+                format!(
+                    "{} (a domain face, e.g. \"+x\") or {} and {} is required",
+                    key("face"),
+                    key("min"),
+                    key("max")
+                ),
+            )),
+            (None, _, _) => Err(self.error(
+                &key("max"),
+                format!("{} and {} go together: give both corners of the drain's box", key("min"), key("max")),
+            )),
+        }
+    }
+
     /// A probe outside the domain box could never see fluid.
     fn probes_inside_domain(&self, scene: &Scene) -> Result<(), SceneError> {
         let (dmin, dmax) = (scene.domain.min, scene.domain.max);
@@ -1880,7 +2133,9 @@ impl Scene {
     pub(crate) fn check_spawn(&self, file: &str) -> Result<(), SceneError> {
         let spacing = self.fluid.spacing;
         let count = self.count_particles_up_to(MAX_PARTICLES + 1);
-        if count == 0 {
+        // Only a scene without blocks may spawn nothing, where emitters bring all its fluid.
+        let emitted_only = self.fluid.blocks.is_empty() && !self.flow.emitters.is_empty();
+        if count == 0 && !emitted_only {
             return Err(SceneError::new(
                 file,
                 Some("fluid.spacing"),
@@ -1899,6 +2154,17 @@ impl Scene {
                      {MAX_PARTICLES}: use a larger spacing",
                     number(spacing),
                     self.describe_large_count()
+                ),
+            ));
+        }
+        if let Some(capacity) = self.flow.capacity.filter(|&capacity| capacity < count) {
+            return Err(SceneError::new(
+                file,
+                Some("flow.capacity"),
+                format!(
+                    "flow.capacity = {capacity} is below the {count} particles the fluid blocks spawn at \
+                     fluid.spacing = {}: the buffers must hold them",
+                    number(spacing)
                 ),
             ));
         }
@@ -2048,7 +2314,8 @@ mod tests {
                 let path = entry.unwrap().path();
                 if path.extension().is_some_and(|e| e == "toml") {
                     let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
-                    assert!(scene.particle_count() > 0, "{}", path.display());
+                    // A scene may start empty only to be filled by its emitters.
+                    assert!(scene.particle_count() > 0 || !scene.flow.emitters.is_empty(), "{}", path.display());
                     found += 1;
                 }
             }

@@ -3,6 +3,7 @@
 
 use crate::boundary::PeriodicBox;
 pub use crate::boundary::{Solid, SolidShape};
+pub use crate::flow::{Drain, EmissionRate, Emitter, Flow};
 use crate::kernel::KernelKind;
 use glam::DVec3;
 
@@ -23,6 +24,8 @@ pub struct Scene {
     pub solids: Vec<Solid>,
     /// Points where the fluid's pressure is sampled (`[[probes]]`).
     pub probes: Vec<Probe>,
+    /// Emitters, drains and the capacity they need (`[flow]`); empty in a closed scene.
+    pub flow: Flow,
     /// Where the domain's lower corner lies in the scene file's coordinates. Every position of
     /// the scene (domain, blocks, force fields) is stored relative to it, so the simulation's f32
     /// positions resolve the spacing wherever the file places the domain; what a user reads
@@ -67,6 +70,13 @@ impl Scene {
         }
         for probe in &mut self.probes {
             probe.position -= shift;
+        }
+        for emitter in &mut self.flow.emitters {
+            emitter.position -= shift;
+        }
+        for drain in &mut self.flow.drains {
+            drain.min -= shift;
+            drain.max -= shift;
         }
         self
     }

@@ -78,6 +78,12 @@ impl Scene {
         self.solids.iter().map(bound).fold(0.0, f64::max)
     }
 
+    /// The particle slots a World of this scene allocates when it starts with `initial`
+    /// particles: `flow.capacity` with open flow (never fewer than `initial`), else `initial`.
+    pub fn particle_slots(&self, initial: usize) -> usize {
+        self.flow.capacity.map_or(initial, |capacity| capacity.max(initial))
+    }
+
     /// Edge of a neighbour-grid cell. The dense grid's neighbour loop walks contiguous runs of
     /// cells, so smaller cells mean fewer candidates beyond h at little cost: h/2, unless that
     /// grid would have more than `MAX_DENSE_CELLS` cells, then h. The hash grid uses h, since
@@ -275,8 +281,19 @@ impl Scene {
         if n > MAX_PARTICLES {
             return Err(fail(format!("cannot spawn {n} particles: at most 2^28 = {MAX_PARTICLES} are allowed")));
         }
+        if self.fluid.blocks.is_empty() {
+            return Err(fail(
+                "the scene starts with no fluid (its emitters bring all of it), so there is no particle count \
+                 to respace it to: set fluid.spacing instead"
+                    .into(),
+            ));
+        }
         let spacing = self.spacing_for_count(n);
-        let scene = self.with_spacing(spacing);
+        let mut scene = self.with_spacing(spacing);
+        if let Some(capacity) = scene.flow.capacity {
+            // The lattice need not scale exactly as the volume: the capacity holds the blocks at least.
+            scene.flow.capacity = Some(capacity.max(scene.count_particles_up_to(MAX_PARTICLES + 1)));
+        }
         scene.check_spawn(&self.name).map_err(|error| self.respacing_error(n, &scene, error))?;
         scene.check_support_fits_domain(n)?;
         super::file::check_steps_and_frames(&scene, &self.name)?;
@@ -380,6 +397,11 @@ impl Scene {
             scene.domain.max[axis] = new_max;
         }
         scene.fluid.spacing = spacing;
+        // The capacity holds the same volume of fluid at the new spacing.
+        if let Some(capacity) = self.flow.capacity {
+            let scale = (self.fluid.spacing / spacing).powi(3);
+            scene.flow.capacity = Some(((capacity as f64 * scale).ceil() as usize).clamp(1, MAX_PARTICLES));
+        }
         scene
     }
 

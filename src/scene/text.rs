@@ -148,6 +148,16 @@ impl SceneText {
         self.push_table(&[], "probes", entries)
     }
 
+    /// Adds a `[[flow.emitters]]` entry (set `flow.capacity` too).
+    pub fn add_emitter(self, entries: Entries) -> Self {
+        self.push_table(&["flow"], "emitters", entries)
+    }
+
+    /// Adds a `[[flow.drains]]` entry.
+    pub fn add_drain(self, entries: Entries) -> Self {
+        self.push_table(&["flow"], "drains", entries)
+    }
+
     fn push_table(mut self, tables: &[&str], array: &str, entries: Entries) -> Self {
         let item: toml::Table = entries.into_iter().map(|(key, value)| (key.to_owned(), value)).collect();
         let list =

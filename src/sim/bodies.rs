@@ -98,7 +98,7 @@ mod tests {
     #[test]
     fn the_bodies_blocks_match_the_wgsl() {
         let mut flags = Flags::new();
-        flags
+        crate::sim::flow::closed(&mut flags)
             .set("SOLID_MESHES", false)
             .set("MOVING_SOLIDS", true)
             .set("DYNAMIC_BODIES", true)

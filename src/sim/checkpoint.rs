@@ -37,6 +37,8 @@ pub fn is_saved(spec: &BufferSpec, loop_states: &[String]) -> bool {
     let grows = matches!(spec.extent, Extent::Particles | Extent::Cells);
     (grows && !spec.working)
         || spec.name == "state"
+        || spec.name == crate::sim::flow::POPULATION
+        || spec.name == crate::sim::flow::LIVE_DISPATCH
         || spec.name == crate::boundary::solids::BODY_STATE
         || loop_states.contains(&spec.name)
 }

@@ -89,7 +89,7 @@ pub fn loads_stage(composer: &Composer<'_>, scene: &Scene, particles: u32) -> Re
     shared.push("boundary/shepard_pressure");
     let after_time_step = composer.with_flag("AFTER_TIME_STEP", true);
     let source = after_time_step.compose_pass(&shared, &[HookSite::Density], "measure/solid_loads")?;
-    Ok(Stage::new("solid loads", source, "main", Dispatch::Items(particles)))
+    Ok(Stage::new("solid loads", source, "main", Dispatch::Particles(particles)))
 }
 
 /// The probes' readings from `probe_values` (pressure, fluid share per probe).
@@ -97,11 +97,16 @@ pub fn decode_probes(values: &[[f32; 2]]) -> Vec<ProbeReading> {
     values.iter().map(|v| ProbeReading { pressure: v[0] as f64, fluid: v[1] as f64 }).collect()
 }
 
+/// The vec4s of `solid_load_partials` one workgroup writes.
+pub fn loads_per_workgroup() -> usize {
+    MAX_SOLIDS * LOAD_VECTORS as usize
+}
+
 /// The loads of the first `solids` solids from all of `solid_load_partials` (one block of
 /// `MAX_SOLIDS` solids per workgroup): each solid's partials summed in f64.
 pub fn decode_loads(partials: &[[f32; 4]], solids: usize) -> Vec<SolidLoad> {
     let vector = |v: [f32; 4]| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64);
-    let per_workgroup = MAX_SOLIDS * LOAD_VECTORS as usize;
+    let per_workgroup = loads_per_workgroup();
     (0..solids)
         .map(|s| {
             let mut load = SolidLoad::default();

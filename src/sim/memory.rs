@@ -11,6 +11,9 @@ use std::fmt;
 #[derive(Clone, Debug, PartialEq)]
 pub struct MemoryEstimate {
     pub particles: u32,
+    /// The particle slots are a scene's `flow.capacity` (its emitters' and drains'), not its
+    /// initial particles: the advice is then to lower the capacity.
+    pub from_capacity: bool,
     /// Every buffer of the program.
     pub total_bytes: u64,
     /// The per-particle buffers' element sizes added up.
@@ -44,10 +47,20 @@ impl MemoryEstimate {
         });
         Self {
             particles,
+            from_capacity: false,
             total_bytes: buffers.iter().map(BufferSpec::bytes).sum(),
             per_particle_bytes,
             grid_bytes: sum(Extent::Cells),
             largest_binding: largest.map_or((String::new(), 0), |b| (b.name.clone(), b.bytes())),
+        }
+    }
+
+    /// What the buffers were sized for, as the messages say it.
+    fn counted(&self) -> String {
+        if self.from_capacity {
+            format!("{} particle slots (flow.capacity)", self.particles)
+        } else {
+            format!("{} particles", self.particles)
         }
     }
 
@@ -91,24 +104,30 @@ impl fmt::Display for SimError {
         match self {
             SimError::TooLarge { estimate, buffer, buffer_bytes, limit } => write!(
                 f,
-                "{} particles do not fit this adapter: buffer `{buffer}` needs {} but the adapter \
+                "{} do not fit this adapter: buffer `{buffer}` needs {} but the adapter \
                  binds at most {} per buffer (total needed {}, {} B per particle + {} of grid); \
-                 use fewer particles (--particles) or a coarser spacing",
-                estimate.particles,
+                 {}",
+                estimate.counted(),
                 format_bytes(*buffer_bytes),
                 format_bytes(*limit),
                 format_bytes(estimate.total_bytes),
                 estimate.per_particle_bytes,
                 format_bytes(estimate.grid_bytes),
+                if estimate.from_capacity {
+                    "lower flow.capacity, or use a coarser spacing"
+                } else {
+                    "use fewer particles (--particles) or a coarser spacing"
+                },
             ),
             SimError::OutOfMemory { estimate, message } => write!(
                 f,
-                "out of GPU memory: {} particles need {} ({} B per particle + {} of grid) and the \
-                 driver refused the allocation ({message}); use fewer particles (--particles)",
-                estimate.particles,
+                "out of GPU memory: {} need {} ({} B per particle + {} of grid) and the \
+                 driver refused the allocation ({message}); {}",
+                estimate.counted(),
                 format_bytes(estimate.total_bytes),
                 estimate.per_particle_bytes,
                 format_bytes(estimate.grid_bytes),
+                if estimate.from_capacity { "lower flow.capacity" } else { "use fewer particles (--particles)" },
             ),
             SimError::Program(message) => {
                 write!(f, "internal error: the step's shaders do not fit together ({message}); please report it")

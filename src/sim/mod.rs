@@ -18,6 +18,7 @@ pub mod bodies;
 pub mod buffers;
 pub mod checkpoint;
 pub mod fault;
+pub mod flow;
 pub mod measure;
 mod memory;
 pub mod neighbours;

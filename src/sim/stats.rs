@@ -1,6 +1,7 @@
 //! Per-frame statistics of a run: what `tamshy run --stats` writes, one row per frame.
 
 use super::fault::{DtLimit, Fault};
+use super::flow::Population;
 use super::params::StepState;
 use super::program::LoopState;
 
@@ -84,6 +85,32 @@ pub struct FrameStats {
     pub fault: Option<Fault>,
     /// The solver's iteration loops, in step order (none for SESPH and WCSPH).
     pub solves: Vec<SolveStats>,
+    /// Particles alive, and (with emitters or drains, `flow`) the counts that changed them.
+    pub alive: u64,
+    pub flow: Option<FlowCounts>,
+}
+
+/// A scene with open flow's counts since the start (src/sim/flow.rs `Population`):
+/// alive = initial + emitted − drained.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FlowCounts {
+    pub emitted: u64,
+    pub drained: u64,
+    /// Emitted points left out because their layer would not fit in `flow.capacity`.
+    pub refused: u64,
+    /// Emitted points left out because fluid was in the way.
+    pub blocked: u64,
+}
+
+impl From<&Population> for FlowCounts {
+    fn from(p: &Population) -> Self {
+        Self {
+            emitted: p.emitted as u64,
+            drained: p.drained as u64,
+            refused: p.refused as u64,
+            blocked: p.blocked as u64,
+        }
+    }
 }
 
 impl FrameStats {
@@ -92,17 +119,27 @@ impl FrameStats {
 kinetic_energy,potential_energy,wall_corrections,nonfinite,outside,dt_bound,dt_limit,dt_cuts,speed_clamps,\
 divergence_iterations,divergence_error,density_iterations,density_error";
 
+    /// The columns a scene with emitters or drains adds after `CSV_HEADER`.
+    pub const CSV_FLOW_HEADER: &'static str = ",alive,emitted,drained,refused,blocked";
+
+    /// The CSV header of a scene, with the flow's columns where it has open flow.
+    pub fn csv_header(open_flow: bool) -> String {
+        format!("{}{}", Self::CSV_HEADER, if open_flow { Self::CSV_FLOW_HEADER } else { "" })
+    }
+
     /// The loops the CSV columns report, by their names' endings (0 where the solver has none).
     const CSV_SOLVES: [&'static str; 2] = ["_divergence", "_density"];
 
-    /// Combines the GPU step state, the previous row's counters, the per-workgroup partials and
-    /// the iteration loops' states (`loops`: name and state, in step order).
+    /// Combines the GPU step state, the previous row's counters, the per-workgroup partials of
+    /// the `particle_count` live particles, the iteration loops' states (`loops`: name and
+    /// state, in step order) and, with open flow, the population.
     pub fn from_gpu(
         state: &StepState,
         previous: Option<&FrameStats>,
         partials: &[f32],
         particle_count: u32,
         loops: &[(String, LoopState)],
+        flow: Option<&Population>,
     ) -> Self {
         let mut sums = [0.0f64; 7];
         sums[DENSITY_ERROR_MAX] = f64::NEG_INFINITY;
@@ -145,6 +182,8 @@ divergence_iterations,divergence_error,density_iterations,density_error";
                     SolveStats::new(name, loop_state, before, steps - previous_steps)
                 })
                 .collect(),
+            alive: particle_count as u64,
+            flow: flow.map(FlowCounts::from),
         }
     }
 
@@ -161,8 +200,12 @@ divergence_iterations,divergence_error,density_iterations,density_error";
                 format!(",{:.3},{:.6e}", solve.iterations, solve.error)
             })
             .collect();
+        let flow = match &self.flow {
+            Some(f) => format!(",{},{},{},{},{}", self.alive, f.emitted, f.drained, f.refused, f.blocked),
+            None => String::new(),
+        };
         format!(
-            "{:.9},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{},{},{}{solves}",
+            "{:.9},{:.6e},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{:.6e},{},{},{}{solves}{flow}",
             self.time,
             self.dt,
             self.substeps,

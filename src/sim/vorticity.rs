@@ -77,7 +77,7 @@ impl Vorticity {
         let group =
             kernel.bind(device, |name| buffers.named(name).or_else(|| world.named_buffer(name))).map_err(program)?;
         let size = Workgroups::for_items(particles, kernel.workgroup_size());
-        Ok(Self { buffers, pass: BoundPass { kernel, group, size }, particles })
+        Ok(Self { buffers, pass: BoundPass { kernel, group, size, indirect: None }, particles })
     }
 
     /// Records the pass: `vorticity` then holds ω of the World's last sorted state.

@@ -11,6 +11,7 @@
 use super::buffers::BufferTable;
 use super::checkpoint::{self, Checkpoint, SavedBuffer};
 use super::fault::{Fault, FaultReport, ParticleReport};
+use super::flow::{live_arguments, Population, LIVE_DISPATCH, POPULATION};
 use super::measure::{self, ProbeReading};
 use super::memory::{MemoryEstimate, SimError};
 use super::params::{SimParams, StepState};
@@ -27,6 +28,10 @@ use std::borrow::Cow;
 
 /// Most steps recorded into one submission by `advance_to`.
 const MAX_STEPS_PER_SUBMIT: u32 = 256;
+
+/// The step state's and the population's sizes, the head of a statistics read.
+const STATE_BYTES: u64 = std::mem::size_of::<StepState>() as u64;
+const POPULATION_BYTES: u64 = std::mem::size_of::<Population>() as u64;
 
 /// The switchable entry of the stir pass.
 const STIR: &str = "stir";
@@ -101,30 +106,37 @@ impl World {
     /// Builds the step for `scene`: spawns its particles, checks the memory they need against the
     /// adapter, allocates the buffers and compiles only the passes and terms the scene uses.
     pub fn new(ctx: &GpuContext, scene: &Scene) -> Result<Self, SimError> {
-        let particle_count = scene.particle_count() as u32;
-        let program = StepProgram::for_scene(scene, particle_count, ctx.workgroup_size)?;
-        Self::build(ctx, scene, particle_count, program, || Cow::Owned(scene.spawn()))
+        let initial = scene.particle_count() as u32;
+        let slots = scene.particle_slots(initial as usize) as u32;
+        let program = StepProgram::for_scene(scene, slots, ctx.workgroup_size)?;
+        Self::build(ctx, scene, (initial, slots), program, || Cow::Owned(scene.spawn()))
     }
 
     /// Like `new`, with the initial particles given instead of spawned from the scene's blocks
     /// (for adversarial packings: coincident particles, all in one cell). The particle mass is
     /// still the scene's.
     pub fn with_particles(ctx: &GpuContext, scene: &Scene, initial: &InitialParticles) -> Result<Self, SimError> {
-        let particle_count = u32::try_from(initial.positions.len()).unwrap_or(u32::MAX);
-        let program = StepProgram::for_scene(scene, particle_count, ctx.workgroup_size)?;
-        Self::build(ctx, scene, particle_count, program, || Cow::Borrowed(initial))
+        let count = u32::try_from(initial.positions.len()).unwrap_or(u32::MAX);
+        let slots = u32::try_from(scene.particle_slots(count as usize)).unwrap_or(u32::MAX);
+        let program = StepProgram::for_scene(scene, slots, ctx.workgroup_size)?;
+        Self::build(ctx, scene, (count, slots), program, || Cow::Borrowed(initial))
     }
 
-    /// Checks `program`'s memory against the adapter before `initial` makes the particles
-    /// (spawning millions is not free), then allocates, uploads and compiles.
+    /// Checks `program`'s memory for `slots` particles against the adapter before `initial`
+    /// makes the `count` it starts with (spawning millions is not free), then allocates, uploads
+    /// and compiles.
     fn build<'a>(
         ctx: &GpuContext,
         scene: &Scene,
-        particle_count: u32,
+        (count, slots): (u32, u32),
         program: StepProgram,
         initial: impl FnOnce() -> Cow<'a, InitialParticles>,
     ) -> Result<Self, SimError> {
-        let memory = MemoryEstimate::of(&program.buffers, particle_count);
+        let particle_count = slots;
+        let memory = MemoryEstimate {
+            from_capacity: scene.flow.capacity.is_some_and(|capacity| capacity as u32 == slots),
+            ..MemoryEstimate::of(&program.buffers, particle_count)
+        };
         memory.check(&ctx.limits)?;
         let initial = initial();
         let device = ctx.device.clone();
@@ -133,12 +145,15 @@ impl World {
         let upload = |name: &str, bytes: &[u8]| ctx.queue.write_buffer(buffers.buffer(name), 0, bytes);
         upload("position", bytemuck::cast_slice(&vec4s(&initial.positions, 1.0)));
         upload("velocity", bytemuck::cast_slice(&vec4s(&initial.velocities, 0.0)));
-        let ids: Vec<u32> = (0..particle_count).collect();
+        let ids: Vec<u32> = (0..count).collect();
         upload("particle_id", bytemuck::cast_slice(&ids));
+        upload(POPULATION, bytemuck::bytes_of(&Population::initial(count, ctx.workgroup_size)));
+        if scene.flow.is_open() {
+            upload(LIVE_DISPATCH, bytemuck::cast_slice(&live_arguments(count, ctx.workgroup_size)));
+        }
         let partials = buffers.buffer("statistics_partials").size();
         let loops = (loop_conditions(&program).count() * std::mem::size_of::<LoopState>()) as u64;
-        let statistics_readback =
-            AsyncReadback::new(&device, std::mem::size_of::<StepState>() as u64 + loops + partials);
+        let statistics_readback = AsyncReadback::new(&device, STATE_BYTES + POPULATION_BYTES + loops + partials);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(SimError::OutOfMemory { estimate: memory, message: error.to_string() });
         }
@@ -168,8 +183,19 @@ impl World {
         &self.scene
     }
 
+    /// The particle slots the buffers hold: every particle of a closed scene, `flow.capacity` in
+    /// a scene with emitters or drains (`population` says how many are alive).
     pub fn particle_count(&self) -> u32 {
         self.particle_count
+    }
+
+    /// The particle population now (alive, emitted, drained), waiting for the GPU; a closed
+    /// scene's is its slots, all alive.
+    pub fn population(&self) -> Population {
+        if !self.scene.flow.is_open() {
+            return Population::initial(self.particle_count, self.workgroup_size);
+        }
+        read_pod(&self.device, &self.queue, self.buffers.buffer(POPULATION), 1)[0]
     }
 
     /// Invocations per workgroup of the particle passes (from the context it was built on).
@@ -315,10 +341,10 @@ impl World {
             let mut pass = encoder.begin_compute_pass(&Default::default());
             self.compiled.encode_readout(&mut pass, "statistics");
         }
-        let state_bytes = std::mem::size_of::<StepState>() as u64;
         let loop_bytes = std::mem::size_of::<LoopState>() as u64;
-        self.statistics_readback.record_copy(encoder, self.buffers.buffer("state"), state_bytes, 0);
-        let mut offset = state_bytes;
+        self.statistics_readback.record_copy(encoder, self.buffers.buffer("state"), STATE_BYTES, 0);
+        self.statistics_readback.record_copy(encoder, self.buffers.buffer(POPULATION), POPULATION_BYTES, STATE_BYTES);
+        let mut offset = STATE_BYTES + POPULATION_BYTES;
         for convergence in loop_conditions(&self.program) {
             let state = self.buffers.buffer(&convergence.state_buffer());
             self.statistics_readback.record_copy(encoder, state, loop_bytes, offset);
@@ -355,25 +381,33 @@ impl World {
     }
 
     fn decode_statistics(&mut self, bytes: &[u8]) -> FrameStats {
-        let state_bytes = std::mem::size_of::<StepState>();
+        let (state_bytes, population_bytes) = (STATE_BYTES as usize, POPULATION_BYTES as usize);
         let state: StepState = bytemuck::pod_read_unaligned(&bytes[..state_bytes]);
+        let population: Population = bytemuck::pod_read_unaligned(&bytes[state_bytes..state_bytes + population_bytes]);
         let loop_bytes = std::mem::size_of::<LoopState>();
-        let mut offset = state_bytes;
+        let mut offset = state_bytes + population_bytes;
         let mut loops = Vec::new();
         for convergence in loop_conditions(&self.program) {
             loops.push((convergence.name.clone(), bytemuck::pod_read_unaligned(&bytes[offset..offset + loop_bytes])));
             offset += loop_bytes;
         }
-        let workgroups = self.particle_count.div_ceil(self.workgroup_size) as usize;
+        // The workgroups the readout ran: over the live particles with open flow; the others'
+        // partials are older.
+        let workgroups = match self.scene.flow.is_open() {
+            true => population.groups as usize,
+            false => self.particle_count.div_ceil(self.workgroup_size) as usize,
+        };
         let partials: Vec<f32> = bytemuck::pod_collect_to_vec(&bytes[offset..]);
         let partials = &partials[..workgroups * PARTIAL_STRIDE];
-        let stats = FrameStats::from_gpu(&state, self.last_stats.as_ref(), partials, self.particle_count, &loops);
+        let open = self.scene.flow.is_open().then_some(&population);
+        let stats = FrameStats::from_gpu(&state, self.last_stats.as_ref(), partials, population.alive, &loops, open);
         self.last_stats = Some(stats.clone());
         stats
     }
 
+    /// The live particles' values of the per-particle buffer `name`.
     fn read<T: bytemuck::Pod>(&self, name: &str) -> Vec<T> {
-        read_pod(&self.device, &self.queue, self.buffers.buffer(name), self.particle_count as usize)
+        read_pod(&self.device, &self.queue, self.buffers.buffer(name), self.population().alive as usize)
     }
 
     /// Every particle's id, position, velocity, density and pressure, waiting for the GPU.
@@ -463,7 +497,9 @@ impl World {
         let loops: Vec<(String, LoopState)> = loop_conditions(&self.program)
             .map(|c| (c.name.clone(), bytemuck::pod_read_unaligned(saved(&c.state_buffer()))))
             .collect();
-        self.last_stats = Some(FrameStats::from_gpu(&state, None, &[], self.particle_count, &loops));
+        let population: Population = bytemuck::pod_read_unaligned(saved(POPULATION));
+        let open = self.scene.flow.is_open().then_some(&population);
+        self.last_stats = Some(FrameStats::from_gpu(&state, None, &[], population.alive, &loops, open));
         Ok(())
     }
 
@@ -514,7 +550,12 @@ impl World {
         } else {
             self.run_readout::<[f32; 4]>(measure::SOLID_LOADS, "solid_load_partials")
         };
-        measure::decode_loads(&partials, self.scene.solids.len())
+        // With open flow only the live particles' workgroups wrote partials this step.
+        let blocks = match self.scene.flow.is_open() {
+            true => self.population().groups as usize * measure::loads_per_workgroup(),
+            false => partials.len(),
+        };
+        measure::decode_loads(&partials[..blocks.min(partials.len())], self.scene.solids.len())
     }
 
     /// Starts, moves or (with `None`) lets go of the grab on a body (a scene without bodies has
@@ -560,7 +601,8 @@ impl World {
     /// with a summary of its neighbourhood (from the state the run stopped in).
     pub fn fault_report(&self, fault: Fault) -> FaultReport {
         let state = self.read_state();
-        let particle = fault.sorted_index.filter(|&i| i < self.particle_count).map(|index| {
+        let alive = self.population().alive;
+        let particle = fault.sorted_index.filter(|&i| i < alive).map(|index| {
             let snapshot = self.read_particles();
             let i = index as usize;
             let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];

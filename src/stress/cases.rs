@@ -377,6 +377,20 @@ pub fn all() -> Vec<Case> {
                 Expect::Stable,
             )
         },
+        // A jet at a tenth of c0 into the column until the buffers are full: from then on every
+        // layer is refused, and the counts must still balance (src/stress/mod.rs checks them).
+        case(
+            "emitter_at_capacity",
+            "a 2 m/s jet of 13-point layers into the column, flow.capacity = 1 500 (full after 0.23 s)",
+            base().set("flow.capacity", 1500_i64).add_emitter(vec![
+                entry("position", [0.3, 0.2, 0.05]),
+                entry("direction", [-1.0, -1.0, 0.0]),
+                entry("radius", 2.0 * spacing),
+                entry("speed", 2.0),
+            ]),
+            0.3,
+            Expect::Stable,
+        ),
         Case {
             particles: Some(1 << 28),
             ..case(

@@ -10,6 +10,7 @@ use crate::gpu::GpuContext;
 use crate::interaction::StirSettings;
 use crate::render::camera_for;
 use crate::scene::Scene;
+use crate::sim::stats::FlowCounts;
 use crate::sim::{DtLimit, FrameStats, World};
 use cases::Case;
 use std::fmt::Write as _;
@@ -78,6 +79,8 @@ pub struct Outcome {
     /// What set dt in the last frame.
     pub dt_limit: Option<DtLimit>,
     pub wall_seconds: f64,
+    /// With emitters or drains: the particles alive and the flow's counts at the last sample.
+    pub flow: Option<(u64, FlowCounts)>,
 }
 
 impl Outcome {
@@ -98,6 +101,7 @@ impl Outcome {
             dt_range: (f64::INFINITY, 0.0),
             dt_limit: None,
             wall_seconds: 0.0,
+            flow: None,
         }
     }
 
@@ -112,6 +116,7 @@ impl Outcome {
         self.max_speed = self.max_speed.max(stats.max_speed);
         self.energy_end = energy(stats);
         self.particles_lost = stats.nonfinite + stats.outside;
+        self.flow = stats.flow.map(|flow| (stats.alive, flow));
         if stats.substeps > 0 && stats.dt > 0.0 {
             self.dt_range = (self.dt_range.0.min(stats.dt), self.dt_range.1.max(stats.dt));
             self.dt_limit = Some(stats.dt_limit);
@@ -164,6 +169,8 @@ pub fn run_case(ctx: &GpuContext, case: &Case) -> Outcome {
         world.set_stir(Some(&stir.along(camera.ray_through_pixel(0.5 * viewport, viewport)).force()));
     }
     let first = world.statistics();
+    // With emitters or drains, alive + drained − emitted must stay the count the run started with.
+    let initial = first.flow.map(|flow| first.alive + flow.drained - flow.emitted);
     outcome.energy_start = energy(&first);
     outcome.record(&first);
     let samples = (case.duration * SAMPLES_PER_SECOND).clamp(1.0, MAX_SAMPLES).ceil() as u32;
@@ -177,7 +184,15 @@ pub fn run_case(ctx: &GpuContext, case: &Case) -> Outcome {
             outcome.verdict = Verdict::Stopped(world.fault_report(fault).to_string());
             break;
         }
-        if let Some(failure) = failure(case, &stats).or_else(|| inside_solids(&world, stats.time)) {
+        let unbalanced = initial.zip(stats.flow).and_then(|(initial, flow)| {
+            (stats.alive + flow.drained != initial + flow.emitted).then(|| {
+                format!(
+                    "the counts do not balance at t = {:.4} s: {} alive, {initial} initial + {} emitted - {} drained",
+                    stats.time, stats.alive, flow.emitted, flow.drained
+                )
+            })
+        });
+        if let Some(failure) = failure(case, &stats).or(unbalanced).or_else(|| inside_solids(&world, stats.time)) {
             outcome.verdict = Verdict::Failed(failure);
             break;
         }

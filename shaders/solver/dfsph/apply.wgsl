@@ -55,7 +55,7 @@ fn apply(i: u32) -> vec3<f32> {
 fn apply_divergence(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
                     @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         dfsph_velocity[i] += vec4<f32>(apply(i), 0.0);
         dfsph_stiffness[i].y += kappa_i;
     }
@@ -65,7 +65,7 @@ fn apply_divergence(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgrou
 fn apply_density(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
                  @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         dfsph_velocity[i] += vec4<f32>(state.dt * apply(i), 0.0);
         dfsph_stiffness[i].x += kappa_i;
     }

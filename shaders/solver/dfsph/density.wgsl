@@ -67,7 +67,7 @@ fn particle_density(i: u32) -> f32 {
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         atomicMax(&workgroup_max_density_error, bitcast<u32>(particle_density(i)));
     }
     workgroupBarrier();

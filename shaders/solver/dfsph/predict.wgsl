@@ -77,7 +77,7 @@ fn predict_divergence(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgr
                       @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
     var error = 0.0;
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         let rho_hat = density[i] / params.rest_density;
         let total = dfsph_stiffness[i].y;
         if (rho_hat >= DIVERGENCE_MIN_DENSITY) {
@@ -95,7 +95,7 @@ fn predict_density(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroup
                    @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
     var error = 0.0;
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         let rho_hat = density[i] / params.rest_density;
         let chosen = max(state.last_step_dt, state.dt);
         let r = (rho_hat - 1.0) * (state.dt / chosen) + state.dt * density_rate(i, rho_hat);

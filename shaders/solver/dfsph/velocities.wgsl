@@ -36,7 +36,7 @@ const WARM_START: f32 = 0.5;
 fn begin_divergence(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
                     @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i >= params.particle_count) {
+    if (i >= live_count()) {
         return;
     }
     dfsph_velocity[i] = sorted_velocity[i];
@@ -50,7 +50,7 @@ fn begin_divergence(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgrou
 fn begin_density(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
                  @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i >= params.particle_count) {
+    if (i >= live_count()) {
         return;
     }
     dfsph_velocity[i] += vec4<f32>(state.dt * acceleration[i].xyz, 0.0);
@@ -61,7 +61,7 @@ fn begin_density(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups)
 fn finish(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
           @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i >= params.particle_count) {
+    if (i >= live_count()) {
         return;
     }
     let dt = state.dt;

@@ -75,7 +75,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
     var error = 0.0;
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         error = particle_constraint(i);
     }
     report_iteration_error(wid, nwg, lid, error);

@@ -32,7 +32,7 @@ var<workgroup> workgroup_max_density_error: atomic<u32>;
 fn begin(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
          @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i >= params.particle_count) {
+    if (i >= live_count()) {
         return;
     }
     pbf_position[i] = sorted_position[i];
@@ -43,7 +43,7 @@ fn begin(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: ve
 fn displace(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i >= params.particle_count) {
+    if (i >= live_count()) {
         return;
     }
     let delta = pbf_delta[i].xyz;
@@ -76,7 +76,7 @@ fn projected(i: u32) -> vec4<f32> {
 fn finish(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
           @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         let v = projected(i);
 #if PBF_XSPH
         pbf_velocity[i] = v;

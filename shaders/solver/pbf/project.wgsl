@@ -44,7 +44,7 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2_start: f32) {
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i >= params.particle_count) {
+    if (i >= live_count()) {
         return;
     }
     var delta = vec3<f32>(0.0);

@@ -42,7 +42,7 @@ fn equation_of_state(rho: f32) -> f32 {
 fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let i = global_index(wid, nwg, lid);
-    if (i < params.particle_count) {
+    if (i < live_count()) {
         let rho = particle_density(i);
         let compression = max(rho / params.rest_density - 1.0, 0.0);
         atomicMax(&workgroup_max_density_error, bitcast<u32>(compression));

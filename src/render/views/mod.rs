@@ -3,6 +3,7 @@
 //! screen-space liquid surface (surface/). `FluidView` names them for the window's key and `tamshy render --view`; only the
 //! chosen one is built.
 
+pub mod live_draw;
 pub mod sprites;
 pub mod surface;
 

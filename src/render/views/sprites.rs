@@ -10,6 +10,7 @@ use crate::render::colour::{ColourMode, ColourRange};
 use crate::render::frame::uniform;
 use crate::render::layer::{DrawTarget, Layer, ViewState};
 use crate::render::pipeline::{render_pipeline, Output, PipelineSpec};
+use crate::render::views::live_draw::{LiveDraw, PerParticle};
 use crate::sim::World;
 
 /// Sprite radius as a multiple of the particle spacing. 0.5 would make lattice neighbours just
@@ -50,7 +51,7 @@ pub struct Sprites {
     params: SpriteParams,
     pipeline: wgpu::RenderPipeline,
     group: wgpu::BindGroup,
-    particle_count: u32,
+    particles: LiveDraw,
     ranges: [ColourRange; ColourMode::ALL.len()],
     shape: Shape,
     /// Whether `vorticity` is bound to the World's vorticity (not the stand-in).
@@ -105,7 +106,14 @@ impl Sprites {
             params,
             pipeline,
             group,
-            particle_count: world.particle_count(),
+            particles: LiveDraw::new(
+                device,
+                world,
+                match shape {
+                    Shape::Spheres => PerParticle::Instance { vertices: SPRITE_VERTICES },
+                    Shape::Points => PerParticle::Vertex,
+                },
+            ),
             ranges: ColourMode::ALL.map(|mode| mode.range(scene)),
             shape,
             has_vorticity: vorticity.is_some(),
@@ -150,16 +158,11 @@ impl Layer for Sprites {
     }
 
     fn draw(&self, encoder: &mut wgpu::CommandEncoder, target: &DrawTarget<'_>) {
-        if self.particle_count == 0 {
-            return;
-        }
+        self.particles.prepare(encoder);
         let mut pass = target.begin(encoder, self.label());
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.group, &[]);
-        match self.shape {
-            Shape::Spheres => pass.draw(0..SPRITE_VERTICES, 0..self.particle_count),
-            Shape::Points => pass.draw(0..self.particle_count, 0..1),
-        }
+        self.particles.draw(&mut pass);
     }
 }
 

@@ -36,28 +36,32 @@ pub fn flags(scene: &Scene, flags: &mut Flags) {
     flags.set("GRID_HASH", scene.domain.grid == GridKind::Hash);
 }
 
-/// Adds the search's buffers and its three entries (cell_key, counting sort, reorder).
+/// Adds the search's buffers and its three entries (cell_key, counting sort, reorder), with the
+/// drains' count after the sort in a scene with drains (src/sim/flow.rs).
 pub fn add_to(
     program: &mut StepProgram,
     composer: &Composer<'_>,
     scene: &Scene,
     particles: u32,
 ) -> Result<(), ShaderError> {
-    let sort = CountingSort::new(particles, key_count(scene, particles));
+    let sort = CountingSort::new(particles, crate::sim::flow::sort_keys(scene, key_count(scene, particles)));
     program.add_buffers([
         BufferSpec::per_particle("sorted_position", 16, particles),
         BufferSpec::per_particle("sorted_velocity", 16, particles),
         BufferSpec::per_particle("sorted_id", 4, particles),
     ]);
     program.add_buffers(sort.buffers());
-    let each = Dispatch::Items(particles);
-    let cell_key = composer.compose(&["core/common", "neighbours/grid", "neighbours/cell_key"])?;
+    let each = Dispatch::Particles(particles);
+    let cell_key = composer.compose(&["core/common", "flow/params", "neighbours/grid", "neighbours/cell_key"])?;
     program.add_entry(ProgramEntry::once(
         "cell_key",
         Part::Search,
         vec![Stage::new("cell_key", cell_key, "main", each)],
     ));
     program.add_entry(sort.entry(composer)?);
+    if let Some(drains) = crate::sim::flow::drain_entry(composer, scene)? {
+        program.add_entry(drains);
+    }
     let reorder = composer.compose(&["core/common", "neighbours/reorder"])?;
     program.add_entry(ProgramEntry::once("reorder", Part::Search, vec![Stage::new("reorder", reorder, "main", each)]));
     Ok(())

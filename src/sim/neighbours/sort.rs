@@ -61,7 +61,7 @@ impl CountingSort {
     pub fn entry(&self, composer: &Composer<'_>) -> Result<ProgramEntry, ShaderError> {
         let counting = composer.compose(&["core/common", "neighbours/sort_config", "neighbours/sort_count"])?;
         let placing = composer.compose(&["core/common", "neighbours/sort_config", "neighbours/sort_place"])?;
-        let particles = Dispatch::Items(self.n);
+        let particles = Dispatch::Particles(self.n);
         let mut stages = vec![
             Stage::new("clear cell counts", counting.clone(), "clear_counts", Dispatch::Items(self.key_count + 1)),
             Stage::new("count cell keys", counting, "count_keys", particles),
@@ -98,7 +98,7 @@ fn no_boundaries() -> BoundarySet {
 pub fn sort_on_gpu(ctx: &GpuContext, keys: &[u32], key_count: u32) -> (Vec<u32>, Vec<u32>) {
     let sort = CountingSort::new(keys.len() as u32, key_count);
     let boundaries = no_boundaries();
-    let composer = Composer::new(Flags::new(), &boundaries);
+    let composer = Composer::new(crate::sim::flow::closed(&mut Flags::new()).clone(), &boundaries);
     let mut program = StepProgram::new(ctx.workgroup_size);
     program.add_buffers(sort.buffers());
     program.add_entry(sort.entry(&composer).expect("the sort's WGSL composes"));
@@ -112,7 +112,7 @@ pub fn sort_on_gpu(ctx: &GpuContext, keys: &[u32], key_count: u32) -> (Vec<u32>,
 pub fn scan_on_gpu(ctx: &GpuContext, data: &[u32]) -> Vec<u32> {
     let scan = PrefixScan::new("scan_input", data.len() as u32, "test_scan");
     let boundaries = no_boundaries();
-    let composer = Composer::new(Flags::new(), &boundaries);
+    let composer = Composer::new(crate::sim::flow::closed(&mut Flags::new()).clone(), &boundaries);
     let mut program = StepProgram::new(ctx.workgroup_size);
     program.add_buffer(BufferSpec::array("scan_input", 4, data.len() as u64, Extent::Fixed));
     program.add_buffers(scan.buffers());
@@ -136,7 +136,7 @@ mod tests {
     fn the_sort_program_checks_on_the_cpu() {
         let sort = CountingSort::new(5000, 70_000);
         let boundaries = no_boundaries();
-        let composer = Composer::new(Flags::new(), &boundaries);
+        let composer = Composer::new(crate::sim::flow::closed(&mut Flags::new()).clone(), &boundaries);
         let mut program = StepProgram::new(256);
         program.add_buffers(sort.buffers());
         program.add_entry(sort.entry(&composer).unwrap());

@@ -3,7 +3,7 @@
 //! a compute pass, lists the labels of the dispatches it records, and gives the profiler one
 //! stage per entry. A switchable entry is built the first time it is switched on.
 
-use super::{Part, ProgramEntry, Repeat, Stage, StepProgram};
+use super::{Dispatch, Part, ProgramEntry, Repeat, Stage, StepProgram};
 use crate::gpu::binding::{BindingError, Reflection};
 use crate::gpu::compute::{BoundPass, ComputeKernel};
 use crate::gpu::Workgroups;
@@ -102,6 +102,21 @@ struct Builder<'a> {
     table: &'a BufferTable,
     workgroup_size: u32,
     modules: HashMap<String, (Reflection, wgpu::ShaderModule)>,
+    /// `live_dispatch` in a program with open flow.
+    live: Option<wgpu::Buffer>,
+}
+
+/// Where in `live_dispatch` (src/sim/flow.rs) the counts for passes of `size` invocations are:
+/// the particle passes' size first, then the sort's literal 256.
+fn live_offset(size: u32, workgroup_size: u32, label: &str) -> Result<u64, ProgramError> {
+    match size {
+        _ if size == workgroup_size => Ok(0),
+        crate::sim::flow::SORT_WORKGROUP => Ok(12),
+        _ => Err(ProgramError(format!(
+            "{label}: a pass over the live particles must have workgroups of {workgroup_size} or {}, not {size}",
+            crate::sim::flow::SORT_WORKGROUP
+        ))),
+    }
 }
 
 impl Builder<'_> {
@@ -135,7 +150,13 @@ impl Builder<'_> {
         let kernel = self.kernel(entry, stage)?;
         let group = self.group(&kernel, stage)?;
         let size = stage.dispatch.workgroups(kernel.workgroup_size());
-        Ok(BoundPass { kernel, group, size })
+        let indirect = match (&self.live, stage.dispatch) {
+            (Some(live), Dispatch::Particles(_)) => {
+                Some((live.clone(), live_offset(kernel.workgroup_size(), self.workgroup_size, &kernel.label)?))
+            }
+            _ => None,
+        };
+        Ok(BoundPass { kernel, group, size, indirect })
     }
 
     fn body(&mut self, entry: &ProgramEntry) -> Result<Body, ProgramError> {
@@ -147,15 +168,19 @@ impl Builder<'_> {
             Repeat::Until(convergence) => {
                 let mut passes = Vec::new();
                 let mut body = Vec::new();
+                let mut live_sizes = Vec::new();
                 for (index, stage) in entry.stages.iter().enumerate() {
                     let stage = convergence.alias_body(stage.clone());
                     let kernel = self.kernel(entry, &stage)?;
                     let group = self.group(&kernel, &stage)?;
                     body.push((stage.dispatch.workgroups(kernel.workgroup_size()), kernel.workgroup_size()));
+                    let per_particle = matches!(stage.dispatch, Dispatch::Particles(_));
+                    live_sizes.push(if per_particle { kernel.workgroup_size() } else { 0 });
                     passes.push(IndirectPass { kernel, group, offset: 12 * index as u64 });
                 }
                 convergence.check_body(&body, self.workgroup_size).map_err(ProgramError)?;
-                let sizes: Vec<Workgroups> = body.iter().map(|&(size, _)| size).collect();
+                let sizes: Vec<(Workgroups, u32)> =
+                    body.iter().zip(&live_sizes).map(|(&(size, _), &live)| (size, live)).collect();
                 let control = convergence.control(&sizes);
                 self.queue.write_buffer(
                     self.table.buffer(&convergence.control_buffer()),
@@ -185,6 +210,7 @@ pub struct CompiledProgram {
     entries: Vec<CompiledEntry>,
     readouts: Vec<CompiledEntry>,
     workgroup_size: u32,
+    open_flow: bool,
 }
 
 impl CompiledProgram {
@@ -195,11 +221,13 @@ impl CompiledProgram {
         program: &StepProgram,
         table: &BufferTable,
     ) -> Result<Self, ProgramError> {
+        let live = program.open_flow.then(|| table.buffer(crate::sim::flow::LIVE_DISPATCH).clone());
         let mut builder =
-            Builder { device, queue, table, workgroup_size: program.workgroup_size, modules: HashMap::new() };
+            Builder { device, queue, table, workgroup_size: program.workgroup_size, modules: HashMap::new(), live };
+        let live_flow = program.open_flow;
         let entries = program.entries.iter().map(|e| builder.entry(e)).collect::<Result<_, _>>()?;
         let readouts = program.readouts.iter().map(|e| builder.entry(e)).collect::<Result<_, _>>()?;
-        Ok(Self { entries, readouts, workgroup_size: program.workgroup_size })
+        Ok(Self { entries, readouts, workgroup_size: program.workgroup_size, open_flow: live_flow })
     }
 
     /// Switches the switchable entry `name` on or off, building it the first time it goes on.
@@ -212,13 +240,14 @@ impl CompiledProgram {
         on: bool,
     ) -> Result<(), ProgramError> {
         let workgroup_size = self.workgroup_size;
+        let live = self.open_flow.then(|| table.buffer(crate::sim::flow::LIVE_DISPATCH).clone());
         let entry = self
             .entries
             .iter_mut()
             .find(|e| e.spec.name == name && e.spec.switchable)
             .ok_or_else(|| ProgramError(format!("the program has no switchable entry `{name}`")))?;
         if on && entry.body.is_none() {
-            let mut builder = Builder { device, queue, table, workgroup_size, modules: HashMap::new() };
+            let mut builder = Builder { device, queue, table, workgroup_size, modules: HashMap::new(), live };
             entry.body = Some(builder.body(&entry.spec)?);
         }
         entry.on = on;

@@ -15,6 +15,9 @@
 //!
 //! The loop's buffers: `{name}_control` (the uniform above, written when the program is built),
 //! `{name}_state`, `{name}_dispatch` (indirect arguments) and `{name}_error` (the partial sums).
+//!
+//! With open flow (`live`), `begin_loop` sizes the body's particle stages to the live particles
+//! and `end_iteration` takes the mean over them (shaders/core/iteration.wgsl, OPEN_FLOW).
 
 use super::{Dispatch, Stage};
 use crate::gpu::shader::{compose, Flags};
@@ -36,6 +39,10 @@ pub struct Convergence {
     pub tolerance: f32,
     /// The mean error is the body's reported sum divided by this many items.
     pub error_items: u32,
+    /// The program has open flow (`StepProgram::dispatch_over_live_particles` sets it): the
+    /// body's particle stages run over the live particles and the mean is over them, both read
+    /// on the GPU from the population.
+    pub live: bool,
 }
 
 /// Host mirror of `LoopControl` in shaders/core/iteration.wgsl.
@@ -105,13 +112,14 @@ impl Convergence {
         ]
     }
 
-    /// The control block for a body whose dispatches have these sizes; the last one reports the error.
-    pub fn control(&self, body: &[Workgroups]) -> LoopControl {
+    /// The control block for a body whose dispatches have these sizes, each with its workgroup
+    /// size where it is a pass over the particles (0 otherwise); the last one reports the error.
+    pub fn control(&self, body: &[(Workgroups, u32)]) -> LoopControl {
         let mut sizes = [[0; 4]; MAX_LOOP_DISPATCHES];
-        for (slot, size) in sizes.iter_mut().zip(body) {
-            *slot = [size.x, size.y, 1, 0];
+        for (slot, (size, per_particle)) in sizes.iter_mut().zip(body) {
+            *slot = [size.x, size.y, 1, *per_particle];
         }
-        let reporting = body.last().map_or(0, |size| size.x * size.y);
+        let reporting = body.last().map_or(0, |(size, _)| size.x * size.y);
         LoopControl {
             max_iterations: self.max_iterations,
             min_iterations: self.min_iterations,
@@ -159,7 +167,11 @@ impl Convergence {
 
     /// `begin_loop` and `end_iteration`, bound to this loop's buffers.
     pub fn control_stages(&self) -> Vec<Stage> {
-        let source = compose(&["core/iteration"], &Flags::new()).expect("core/iteration composes on its own");
+        // With open flow the live count comes from the population, which core/common declares.
+        let mut flags = Flags::new();
+        let modules: &[&str] = if self.live { &["core/common", "core/iteration"] } else { &["core/iteration"] };
+        crate::sim::flow::closed(&mut flags).set("OPEN_FLOW", self.live);
+        let source = compose(modules, &flags).expect("core/iteration composes on its own");
         let bind = |stage: Stage| {
             stage
                 .alias("loop_control", self.control_buffer())
@@ -211,9 +223,10 @@ mod tests {
             min_iterations: 2,
             tolerance: 0.5,
             error_items: 1000,
+            live: false,
         };
-        let control = loop_.control(&[Workgroups { x: 4, y: 1 }, Workgroups { x: 3, y: 2 }]);
-        assert_eq!(control.sizes[..3], [[4, 1, 1, 0], [3, 2, 1, 0], [0; 4]]);
+        let control = loop_.control(&[(Workgroups { x: 4, y: 1 }, 256), (Workgroups { x: 3, y: 2 }, 0)]);
+        assert_eq!(control.sizes[..3], [[4, 1, 1, 256], [3, 2, 1, 0], [0; 4]]);
         assert_eq!((control.dispatch_count, control.partial_count), (2, 6));
         assert_eq!(loop_.partial_capacity(256), 4);
         let names: Vec<String> = loop_.buffers(256).into_iter().map(|b| b.name).collect();

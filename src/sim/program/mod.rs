@@ -35,6 +35,10 @@ pub enum Dispatch {
     /// One invocation per item; the workgroup size is the entry point's (its literal, or the
     /// WORKGROUP_SIZE pipeline constant of the context).
     Items(u32),
+    /// One invocation per particle slot, as `Items`; in a program with open flow
+    /// (`StepProgram::open_flow`), one per live particle: the counts are read on the GPU from
+    /// `live_dispatch` (src/sim/flow.rs), so an empty slot launches nothing.
+    Particles(u32),
     /// This many workgroups.
     Workgroups(u32),
 }
@@ -56,7 +60,7 @@ impl Dispatch {
     /// The workgroups for an entry point of `workgroup_size` invocations.
     pub fn workgroups(self, workgroup_size: u32) -> Workgroups {
         match self {
-            Dispatch::Items(items) => Workgroups::for_items(items, workgroup_size),
+            Dispatch::Items(items) | Dispatch::Particles(items) => Workgroups::for_items(items, workgroup_size),
             Dispatch::Workgroups(count) => Workgroups::linear(count),
         }
     }
@@ -91,6 +95,8 @@ pub enum Repeat {
 /// Which part of the step an entry belongs to; `World::evaluate` runs the search and the solve.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Part {
+    /// The emitters: first in the step, so what they add is searched and solved with the rest.
+    Flow,
     /// The neighbour search: cell keys, counting sort, reorder.
     Search,
     /// The pressure solver's entries: density, pressure, accelerations.
@@ -132,11 +138,25 @@ pub struct StepProgram {
     pub buffers: Vec<BufferSpec>,
     /// Invocations per workgroup of the particle passes (the WORKGROUP_SIZE pipeline constant).
     pub workgroup_size: u32,
+    /// The particle passes run over the live particles, a count the GPU keeps (emitters and
+    /// drains, src/sim/flow.rs): `Dispatch::Particles` stages and the iteration loops' bodies
+    /// are dispatched indirectly, from `live_dispatch`.
+    pub open_flow: bool,
 }
 
 impl StepProgram {
     pub fn new(workgroup_size: u32) -> Self {
-        Self { entries: Vec::new(), readouts: Vec::new(), buffers: Vec::new(), workgroup_size }
+        Self { entries: Vec::new(), readouts: Vec::new(), buffers: Vec::new(), workgroup_size, open_flow: false }
+    }
+
+    /// Makes the particle passes run over the live particles (see `open_flow`).
+    pub fn dispatch_over_live_particles(&mut self) {
+        self.open_flow = true;
+        for entry in self.entries.iter_mut().chain(&mut self.readouts) {
+            if let Repeat::Until(convergence) = &mut entry.repeat {
+                convergence.live = true;
+            }
+        }
     }
 
     pub fn add_buffer(&mut self, spec: BufferSpec) {

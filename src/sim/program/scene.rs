@@ -2,7 +2,8 @@
 //!
 //! | entry | part | from |
 //! |---|---|---|
-//! | cell_key, counting sort, reorder | search | src/sim/neighbours/ |
+//! | emitters (scenes with emitters) | flow | src/sim/flow.rs |
+//! | cell_key, counting sort, (drains,) reorder | search | src/sim/neighbours/, src/sim/flow.rs |
 //! | the solver's (density, forces for SESPH / WCSPH) | solve | src/sim/solver/ |
 //! | stir (switchable) | interaction | shaders/interaction/stir.wgsl |
 //! | timestep | advance | shaders/core/ |
@@ -68,6 +69,7 @@ fn step_flags(scene: &Scene, solver: &dyn PressureSolver, boundaries: &BoundaryS
     neighbours::flags(scene, &mut flags);
     solver.flags(&mut flags);
     boundaries.flags(&mut flags);
+    crate::sim::flow::flags(scene, &mut flags);
     flags
 }
 
@@ -107,6 +109,9 @@ impl StepProgram {
         let composer = Composer::new(step_flags(scene, solver.as_ref(), &boundaries), &boundaries);
         let mut program = StepProgram::new(workgroup_size);
         program.add_buffers(core_buffers(scene, particles, workgroup_size));
+        let grid_keys = crate::sim::params::key_count(scene, particles);
+        program.add_buffers(crate::sim::flow::buffers(scene, particles, grid_keys, workgroup_size));
+        crate::sim::flow::add_emitters(&mut program, &composer, scene, particles)?;
         program.add_buffers(
             boundaries.tables().into_iter().map(|t| BufferSpec::table(t.name, t.kind, t.layout, t.contents)),
         );
@@ -118,7 +123,7 @@ impl StepProgram {
         for entry in solve {
             program.add_entry(entry);
         }
-        let each = Dispatch::Items(particles);
+        let each = Dispatch::Particles(particles);
         let stir = composer.compose(&["core/common", "interaction/stir"])?;
         let mut stir = ProgramEntry::once("stir", Part::Interaction, vec![Stage::new("stir", stir, "main", each)]);
         stir.switchable = true;
@@ -147,6 +152,9 @@ impl StepProgram {
         let statistics = Stage::new("statistics", statistics, "main", each);
         program.add_readout(ProgramEntry::once("statistics", Part::Readout, vec![statistics]));
         crate::sim::measure::add_to(&mut program, &composer, scene, particles)?;
+        if scene.flow.is_open() {
+            program.dispatch_over_live_particles();
+        }
         Ok(program)
     }
 }

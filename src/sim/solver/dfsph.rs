@@ -95,6 +95,7 @@ impl Dfsph {
             min_iterations: self.solve.min_iterations,
             tolerance: tolerance as f32,
             error_items: particles,
+            live: false,
         }
     }
 }
@@ -110,7 +111,7 @@ struct SolveStages {
 
 impl SolveStages {
     fn entries(&self, solve: &str, loop_: Convergence) -> [ProgramEntry; 2] {
-        let each = Dispatch::Items(self.particles);
+        let each = Dispatch::Particles(self.particles);
         let apply = Stage::new(format!("{solve}: apply"), self.apply.clone(), &format!("apply_{solve}"), each);
         let predict = Stage::new(format!("{solve}: predict"), self.predict.clone(), &format!("predict_{solve}"), each);
         let start = Stage::new(format!("{solve}: begin"), self.velocities.clone(), &format!("begin_{solve}"), each);
@@ -158,7 +159,7 @@ impl PressureSolver for Dfsph {
     }
 
     fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError> {
-        let each = Dispatch::Items(particles);
+        let each = Dispatch::Particles(particles);
         // The density pass records the neighbours; every pass after it reads them.
         let recording = [&RECORDING_LOOP[..], &["solver/dfsph/params"]].concat();
         let shared = [&LISTED_LOOP[..], &["solver/dfsph/params"]].concat();

@@ -162,7 +162,7 @@ impl PressureSolver for Pbf {
     }
 
     fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError> {
-        let each = Dispatch::Items(particles);
+        let each = Dispatch::Particles(particles);
         let shared = [&NEIGHBOUR_LOOP[..], &["solver/pbf/params"]].concat();
         // The forces site brings the walls' push (and, with no-slip walls, the drag, which reads `forces`).
         let constraint_modules =
@@ -184,6 +184,7 @@ impl PressureSolver for Pbf {
             min_iterations: self.solve.min_iterations,
             tolerance: self.solve.tolerance as f32,
             error_items: particles,
+            live: false,
         };
         let constraint_stage = || Stage::new("constraint", constraint.clone(), "main", each);
         // The first constraint pass is outside the loop; its error sums land where the loop's

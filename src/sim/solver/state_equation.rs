@@ -69,7 +69,7 @@ impl PressureSolver for StateEquation {
     }
 
     fn entries(&self, composer: &Composer<'_>, particles: u32) -> Result<Vec<ProgramEntry>, ShaderError> {
-        let each = Dispatch::Items(particles);
+        let each = Dispatch::Particles(particles);
         let density_modules =
             [&NEIGHBOUR_LOOP[..], &["solver/state_equation/params", "solver/summed_density"]].concat();
         let density = composer.compose_pass(&density_modules, &[HookSite::Density], "solver/state_equation/density")?;

@@ -27,6 +27,7 @@ use crate::render::frame::{uniform, FrameUniforms};
 use crate::render::layer::{DrawTarget, Layer, ViewState};
 use crate::render::pipeline::{LayerPipeline, Output, PipelineSpec};
 use crate::render::target::padded_bytes_per_row;
+use crate::render::views::live_draw::{LiveDraw, PerParticle};
 use crate::sim::World;
 use images::Images;
 
@@ -163,7 +164,8 @@ pub struct Surface {
     /// The World's buffers the passes read (WORLD_BUFFERS), with their shapes, kept to bind the
     /// images sized at a resize.
     world_buffers: Vec<(&'static str, wgpu::Buffer, BufferShape)>,
-    particle_count: u32,
+    /// The splat's and the spray's draws, one impostor per live particle.
+    particles: LiveDraw,
     /// The frame's size at the last update (the images are this over `params.scale`).
     frame_size: (u32, u32),
     layout: BackgroundLayout,
@@ -257,7 +259,7 @@ impl Surface {
                     (name, named.buffer.clone(), named.shape)
                 })
                 .collect(),
-            particle_count: world.particle_count(),
+            particles: LiveDraw::new(device, world, PerParticle::Instance { vertices: SPLAT_VERTICES }),
             frame_size: (1, 1),
             layout,
             splat,
@@ -350,11 +352,12 @@ impl Layer for Surface {
                 texture.size(),
             );
         }
-        if self.particle_count > 0 {
+        self.particles.prepare(encoder);
+        {
             let mut pass = target.begin_colour_only(encoder, "surface splat");
             pass.set_pipeline(&self.splat.pipeline);
             pass.set_bind_group(0, &bound.splat, &[]);
-            pass.draw(0..SPLAT_VERTICES, 0..self.particle_count);
+            self.particles.draw(&mut pass);
         }
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -370,11 +373,9 @@ impl Layer for Surface {
         pass.set_pipeline(&self.composite.pipeline);
         pass.set_bind_group(0, &bound.composite, &[]);
         pass.draw(0..COMPOSITE_VERTICES, 0..1);
-        if self.particle_count > 0 {
-            pass.set_pipeline(&self.spray.pipeline);
-            pass.set_bind_group(0, &bound.spray, &[]);
-            pass.draw(0..SPLAT_VERTICES, 0..self.particle_count);
-        }
+        pass.set_pipeline(&self.spray.pipeline);
+        pass.set_bind_group(0, &bound.spray, &[]);
+        self.particles.draw(&mut pass);
     }
 }
 
