@@ -16,10 +16,12 @@
 // Only thread 0 reads and writes `population`; the others get what they need through workgroup
 // memory, loaded uniformly so the barriers stay in uniform control flow.
 // in:  params, state.time, flow, nozzle_points, cell_start, sorted_position (visit.wgsl)
-// in/out: position, velocity, particle_id, population, live_dispatch; dfsph_carried (FLOW_WARM_START: zeroed,
-//         an emitted particle has no warm start)
+// in/out: position, velocity, particle_id, population, live_dispatch; dfsph_carried
+//         (FLOW_WARM_START: zeroed, an emitted particle has no warm start)
 
 const EMIT_THREADS: u32 = 256u;
+// Most layers one nozzle emits in a step: the CFL condition keeps a step far shorter than this
+// many layer intervals (it moves the jet by at most cfl h, a spacing or two at the defaults).
 const MAX_LAYERS_PER_STEP: u32 = 4u;
 
 @group(0) @binding(auto) var<storage, read_write> position: array<vec4<f32>>;

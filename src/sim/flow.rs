@@ -1,8 +1,13 @@
 //! Emitters and drains on the GPU (src/flow/ has the scene's side and the rules). A scene with
 //! either has *open flow* (flag OPEN_FLOW): its buffers hold `flow.capacity` particle slots, and
-//! the live count is the `population` buffer's, which only the GPU changes. Every particle pass
-//! works on slots 0..live_count() (shaders/core/common.wgsl), so an empty slot costs a pass one
-//! invocation that returns at once and no neighbour work.
+//! the live count is the `population` buffer's, which only the GPU changes. Every pass over the
+//! particles (`Dispatch::Particles`) is dispatched indirectly from `live_dispatch`, which the
+//! emission and the drains' count rewrite with the count (shaders/flow/params.wgsl `set_live`),
+//! and works on slots 0..live_count() (shaders/core/common.wgsl): an empty slot launches
+//! nothing. (Dispatching every slot and letting the empty ones return made a step on lavapipe
+//! 1.8 times as dear with twice the slots: BENCHMARKS.md.) The iteration loops size their bodies
+//! and take their means over the live particles, and whatever adds up per-workgroup partials
+//! takes the live passes' workgroups only (`Population::groups`).
 //!
 //! | entry | part | what |
 //! |---|---|---|
@@ -36,9 +41,6 @@ pub const SORT_WORKGROUP: u32 = 256;
 /// closer than this to the fluid is left out (counted `blocked`). A jet leaving on time has its
 /// previous layer one spacing ahead.
 pub const CLEARANCE: f64 = 0.75;
-/// Most layers one nozzle emits in a step (a step longer than this many layer intervals leaves
-/// the older ones out, counted `blocked`); the CFL condition keeps a step far shorter.
-pub const MAX_LAYERS_PER_STEP: u32 = 4;
 
 /// Host mirror of `Population` in shaders/core/common.wgsl: the live count and its history.
 #[repr(C)]
