@@ -95,7 +95,9 @@ impl Simulation {
 
     fn describe(&self) -> String {
         let sizing = self.sizing.map(|choice| format!(", {}", choice.describe())).unwrap_or_default();
-        format!("{} of {}{sizing}", count(self.world.particle_count() as u64, "particle"), self.scene.name)
+        let particles = count(self.world.population().alive as u64, "particle");
+        let capacity = self.scene.flow.capacity.map(|c| format!(" (capacity {c})")).unwrap_or_default();
+        format!("{particles}{capacity} of {}{sizing}", self.scene.name)
     }
 
     fn camera(&self) -> OrbitCamera {
