@@ -224,6 +224,14 @@ fn idle_open_flow_leaves_the_step_bit_for_bit() {
     for method in ["wcsph", "dfsph", "pbf"] {
         assert_idle_flow_changes_nothing(column(method));
     }
+    // A body sums its loads over the live passes' workgroups only.
+    let ball = vec![
+        entry("shape", "sphere"),
+        entry("position", [0.06, 0.1, 0.1]),
+        entry("radius", 0.03),
+        entry("body", tamshy::scene::text::table(vec![entry("density", 500.0)])),
+    ];
+    assert_idle_flow_changes_nothing(column("wcsph").add_solid(ball));
 }
 
 fn assert_idle_flow_changes_nothing(closed: SceneText) {
@@ -250,6 +258,7 @@ fn assert_idle_flow_changes_nothing(closed: SceneText) {
     assert_eq!(a.position, b.position, "{method}: positions differ");
     assert_eq!(a.velocity, b.velocity, "{method}: velocities differ");
     assert_eq!(worlds[0].read_loops(), worlds[1].read_loops(), "{method}: the solves differ");
+    assert_eq!(worlds[0].read_bodies(), worlds[1].read_bodies(), "{method}: the bodies differ");
     assert_eq!(worlds[1].population().drained, 0);
 }
 
