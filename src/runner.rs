@@ -231,9 +231,15 @@ pub fn run(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunS
         print_every: (rows_expected / 20).max(1),
         fine_time: row_interval < 1e-3,
     };
-    let particles = match scene.flow.capacity {
-        Some(capacity) => format!("{} (capacity {capacity})", count(world.population().alive as u64, "particle")),
-        None => count(world.particle_count() as u64, "particle"),
+    // With emitters or drains: the live count, of the slots (the capacity), and the spawn.
+    let particles = match scene.flow.is_open() {
+        true => {
+            let population = world.population();
+            let spawned = population.alive + population.drained - population.emitted;
+            let capacity = world.particle_count();
+            format!("{} (capacity {capacity}, {spawned} spawned)", count(population.alive as u64, "particle"))
+        }
+        false => count(world.particle_count() as u64, "particle"),
     };
     println!(
         "{}: {}, h = {} m, {} on {}",

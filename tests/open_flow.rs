@@ -305,7 +305,10 @@ fn tamshy_run_prints_and_writes_the_counts_and_exports_the_live_particles() {
         common::tamshy(&[&args[..], &["--export", "vtk", "--out", out.to_str().unwrap(), "--every", "3"]].concat());
     let printed = String::from_utf8_lossy(&output.stdout).into_owned();
     assert!(output.status.success(), "{}", common::stderr(&output));
-    assert!(printed.contains("(capacity 14000)") && printed.contains("alive  emitted  drained"), "{printed}");
+    assert!(
+        printed.contains("(capacity 14000, 4800 spawned)") && printed.contains("alive  emitted  drained"),
+        "{printed}"
+    );
     let text = std::fs::read_to_string(&stats).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();

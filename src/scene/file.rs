@@ -1644,8 +1644,11 @@ impl Checker<'_> {
             None if !emitters.is_empty() => {
                 return Err(self.error(
                     "flow.capacity",
-                    "flow.capacity is required with [[flow.emitters]]: the particle buffers are allocated once, \
-                     for the most particles alive at once",
+                    format!(
+                        "flow.capacity is required with [[flow.emitters]]: the particle buffers are allocated \
+                         once, for the most particles alive at once (a whole number in [the particles the \
+                         blocks spawn, {MAX_PARTICLES}])"
+                    ),
                 ))
             }
             None => None,
