@@ -75,8 +75,7 @@ fn halving_loop(max_iterations: u32, min_iterations: u32, tolerance: f32) -> Ste
         "main",
         Dispatch::Items(N),
     );
-    let convergence =
-        Convergence { name: "halving".into(), max_iterations, min_iterations, tolerance, error_items: N, live: false };
+    let convergence = Convergence { name: "halving".into(), max_iterations, min_iterations, tolerance, error_items: N };
     program_with(ProgramEntry {
         name: "halving".into(),
         part: Part::Solve,
@@ -260,14 +259,8 @@ fn a_loop_body_that_does_not_fit_its_loop_is_refused_before_the_gpu() {
         "main",
         Dispatch::Items(N),
     );
-    let convergence = Convergence {
-        name: "halving".into(),
-        max_iterations: 5,
-        min_iterations: 1,
-        tolerance: 0.01,
-        error_items: N,
-        live: false,
-    };
+    let convergence =
+        Convergence { name: "halving".into(), max_iterations: 5, min_iterations: 1, tolerance: 0.01, error_items: N };
     let mut program = StepProgram::new(256);
     program.add_buffer(BufferSpec::uniform("count", &[N, 0, 0, 0]));
     program.add_buffer(BufferSpec::array("value", 4, N as u64, Extent::Particles));

@@ -6,7 +6,6 @@
 use super::{Dispatch, Part, ProgramEntry, Repeat, Stage, StepProgram};
 use crate::gpu::binding::{BindingError, Reflection};
 use crate::gpu::compute::{BoundPass, ComputeKernel};
-use crate::gpu::Workgroups;
 use crate::sim::buffers::BufferTable;
 use crate::sim::profile::Stage as ProfiledStage;
 use std::collections::HashMap;
@@ -106,6 +105,11 @@ struct Builder<'a> {
     live: Option<wgpu::Buffer>,
 }
 
+/// `live_dispatch` in a program with open flow, which its passes over the particles read.
+fn live_buffer(table: &BufferTable, open_flow: bool) -> Option<wgpu::Buffer> {
+    open_flow.then(|| table.buffer(crate::sim::flow::LIVE_DISPATCH).clone())
+}
+
 /// Where in `live_dispatch` (src/sim/flow.rs) the counts for passes of `size` invocations are:
 /// the particle passes' size first, then the sort's literal 256.
 fn live_offset(size: u32, workgroup_size: u32, label: &str) -> Result<u64, ProgramError> {
@@ -168,26 +172,28 @@ impl Builder<'_> {
             Repeat::Until(convergence) => {
                 let mut passes = Vec::new();
                 let mut body = Vec::new();
-                let mut live_sizes = Vec::new();
+                // Each dispatch's full size, with its workgroup size where it runs over the particles.
+                let mut sizes = Vec::new();
                 for (index, stage) in entry.stages.iter().enumerate() {
                     let stage = convergence.alias_body(stage.clone());
                     let kernel = self.kernel(entry, &stage)?;
                     let group = self.group(&kernel, &stage)?;
-                    body.push((stage.dispatch.workgroups(kernel.workgroup_size()), kernel.workgroup_size()));
+                    let (size, workgroup) =
+                        (stage.dispatch.workgroups(kernel.workgroup_size()), kernel.workgroup_size());
+                    body.push((size, workgroup));
                     let per_particle = matches!(stage.dispatch, Dispatch::Particles(_));
-                    live_sizes.push(if per_particle { kernel.workgroup_size() } else { 0 });
+                    sizes.push((size, if per_particle { workgroup } else { 0 }));
                     passes.push(IndirectPass { kernel, group, offset: 12 * index as u64 });
                 }
                 convergence.check_body(&body, self.workgroup_size).map_err(ProgramError)?;
-                let sizes: Vec<(Workgroups, u32)> =
-                    body.iter().zip(&live_sizes).map(|(&(size, _), &live)| (size, live)).collect();
                 let control = convergence.control(&sizes);
                 self.queue.write_buffer(
                     self.table.buffer(&convergence.control_buffer()),
                     0,
                     bytemuck::bytes_of(&control),
                 );
-                let [begin, check] = <[Stage; 2]>::try_from(convergence.control_stages()).expect("two control stages");
+                let control_stages = convergence.control_stages(self.live.is_some());
+                let [begin, check] = <[Stage; 2]>::try_from(control_stages).expect("two control stages");
                 Ok(Body::Loop(Box::new(LoopBody {
                     begin: self.bound(entry, &begin)?,
                     passes,
@@ -221,13 +227,12 @@ impl CompiledProgram {
         program: &StepProgram,
         table: &BufferTable,
     ) -> Result<Self, ProgramError> {
-        let live = program.open_flow.then(|| table.buffer(crate::sim::flow::LIVE_DISPATCH).clone());
+        let live = live_buffer(table, program.open_flow);
         let mut builder =
             Builder { device, queue, table, workgroup_size: program.workgroup_size, modules: HashMap::new(), live };
-        let live_flow = program.open_flow;
         let entries = program.entries.iter().map(|e| builder.entry(e)).collect::<Result<_, _>>()?;
         let readouts = program.readouts.iter().map(|e| builder.entry(e)).collect::<Result<_, _>>()?;
-        Ok(Self { entries, readouts, workgroup_size: program.workgroup_size, open_flow: live_flow })
+        Ok(Self { entries, readouts, workgroup_size: program.workgroup_size, open_flow: program.open_flow })
     }
 
     /// Switches the switchable entry `name` on or off, building it the first time it goes on.
@@ -240,7 +245,7 @@ impl CompiledProgram {
         on: bool,
     ) -> Result<(), ProgramError> {
         let workgroup_size = self.workgroup_size;
-        let live = self.open_flow.then(|| table.buffer(crate::sim::flow::LIVE_DISPATCH).clone());
+        let live = live_buffer(table, self.open_flow);
         let entry = self
             .entries
             .iter_mut()

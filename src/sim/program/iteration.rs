@@ -16,8 +16,9 @@
 //! The loop's buffers: `{name}_control` (the uniform above, written when the program is built),
 //! `{name}_state`, `{name}_dispatch` (indirect arguments) and `{name}_error` (the partial sums).
 //!
-//! With open flow (`live`), `begin_loop` sizes the body's particle stages to the live particles
-//! and `end_iteration` takes the mean over them (shaders/core/iteration.wgsl, OPEN_FLOW).
+//! With open flow (`StepProgram::open_flow`), `begin_loop` sizes the body's particle stages to
+//! the live particles and `end_iteration` takes the mean over them (shaders/core/iteration.wgsl,
+//! OPEN_FLOW).
 
 use super::{Dispatch, Stage};
 use crate::gpu::shader::{compose, Flags};
@@ -39,10 +40,6 @@ pub struct Convergence {
     pub tolerance: f32,
     /// The mean error is the body's reported sum divided by this many items.
     pub error_items: u32,
-    /// The program has open flow (`StepProgram::dispatch_over_live_particles` sets it): the
-    /// body's particle stages run over the live particles and the mean is over them, both read
-    /// on the GPU from the population.
-    pub live: bool,
 }
 
 /// Host mirror of `LoopControl` in shaders/core/iteration.wgsl.
@@ -165,12 +162,14 @@ impl Convergence {
         Ok(())
     }
 
-    /// `begin_loop` and `end_iteration`, bound to this loop's buffers.
-    pub fn control_stages(&self) -> Vec<Stage> {
-        // With open flow the live count comes from the population, which core/common declares.
+    /// `begin_loop` and `end_iteration`, bound to this loop's buffers. In a program with open
+    /// flow (`StepProgram::open_flow`) they size the body's particle stages to the live
+    /// particles and take the mean over them, reading the population.
+    pub fn control_stages(&self, open_flow: bool) -> Vec<Stage> {
+        // The population is declared by core/common.
         let mut flags = Flags::new();
-        let modules: &[&str] = if self.live { &["core/common", "core/iteration"] } else { &["core/iteration"] };
-        crate::sim::flow::closed(&mut flags).set("OPEN_FLOW", self.live);
+        let modules: &[&str] = if open_flow { &["core/common", "core/iteration"] } else { &["core/iteration"] };
+        crate::sim::flow::closed(&mut flags).set("OPEN_FLOW", open_flow);
         let source = compose(modules, &flags).expect("core/iteration composes on its own");
         let bind = |stage: Stage| {
             stage
@@ -223,7 +222,6 @@ mod tests {
             min_iterations: 2,
             tolerance: 0.5,
             error_items: 1000,
-            live: false,
         };
         let control = loop_.control(&[(Workgroups { x: 4, y: 1 }, 256), (Workgroups { x: 3, y: 2 }, 0)]);
         assert_eq!(control.sizes[..3], [[4, 1, 1, 256], [3, 2, 1, 0], [0; 4]]);

@@ -140,23 +140,13 @@ pub struct StepProgram {
     pub workgroup_size: u32,
     /// The particle passes run over the live particles, a count the GPU keeps (emitters and
     /// drains, src/sim/flow.rs): `Dispatch::Particles` stages and the iteration loops' bodies
-    /// are dispatched indirectly, from `live_dispatch`.
+    /// are dispatched indirectly, from `live_dispatch`, and the loops' means are over them.
     pub open_flow: bool,
 }
 
 impl StepProgram {
     pub fn new(workgroup_size: u32) -> Self {
         Self { entries: Vec::new(), readouts: Vec::new(), buffers: Vec::new(), workgroup_size, open_flow: false }
-    }
-
-    /// Makes the particle passes run over the live particles (see `open_flow`).
-    pub fn dispatch_over_live_particles(&mut self) {
-        self.open_flow = true;
-        for entry in self.entries.iter_mut().chain(&mut self.readouts) {
-            if let Repeat::Until(convergence) = &mut entry.repeat {
-                convergence.live = true;
-            }
-        }
     }
 
     pub fn add_buffer(&mut self, spec: BufferSpec) {
@@ -199,7 +189,7 @@ impl StepProgram {
         for entry in self.entries.iter().chain(&self.readouts) {
             stages.extend(entry.stages.iter().map(|stage| (entry, loop_aliases(entry, stage.clone()))));
             if let Repeat::Until(convergence) = &entry.repeat {
-                stages.extend(convergence.control_stages().into_iter().map(|stage| (entry, stage)));
+                stages.extend(convergence.control_stages(self.open_flow).into_iter().map(|stage| (entry, stage)));
             }
         }
         stages
@@ -238,7 +228,7 @@ impl StepProgram {
                 body.push((stage.dispatch.workgroups(size), size));
             }
             if let Repeat::Until(convergence) = &entry.repeat {
-                for stage in convergence.control_stages() {
+                for stage in convergence.control_stages(self.open_flow) {
                     self.check_stage(entry, &stage)?;
                 }
                 convergence.check_body(&body, self.workgroup_size).map_err(BindingError)?;

@@ -152,9 +152,7 @@ impl StepProgram {
         let statistics = Stage::new("statistics", statistics, "main", each);
         program.add_readout(ProgramEntry::once("statistics", Part::Readout, vec![statistics]));
         crate::sim::measure::add_to(&mut program, &composer, scene, particles)?;
-        if scene.flow.is_open() {
-            program.dispatch_over_live_particles();
-        }
+        program.open_flow = scene.flow.is_open();
         Ok(program)
     }
 }

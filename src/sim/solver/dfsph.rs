@@ -95,7 +95,6 @@ impl Dfsph {
             min_iterations: self.solve.min_iterations,
             tolerance: tolerance as f32,
             error_items: particles,
-            live: false,
         }
     }
 }

@@ -184,7 +184,6 @@ impl PressureSolver for Pbf {
             min_iterations: self.solve.min_iterations,
             tolerance: self.solve.tolerance as f32,
             error_items: particles,
-            live: false,
         };
         let constraint_stage = || Stage::new("constraint", constraint.clone(), "main", each);
         // The first constraint pass is outside the loop; its error sums land where the loop's
