@@ -391,34 +391,31 @@ impl World {
             loops.push((convergence.name.clone(), bytemuck::pod_read_unaligned(&bytes[offset..offset + loop_bytes])));
             offset += loop_bytes;
         }
-        // The workgroups the readout ran: over the live particles with open flow; the others'
-        // partials are older.
-        let workgroups = match self.scene.flow.is_open() {
-            true => population.groups as usize,
-            false => self.particle_count.div_ceil(self.workgroup_size) as usize,
-        };
+        // The workgroups the readout ran (over the live particles: with open flow, the others'
+        // partials are older).
         let partials: Vec<f32> = bytemuck::pod_collect_to_vec(&bytes[offset..]);
-        let partials = &partials[..workgroups * PARTIAL_STRIDE];
+        let partials = &partials[..population.groups as usize * PARTIAL_STRIDE];
         let open = self.scene.flow.is_open().then_some(&population);
         let stats = FrameStats::from_gpu(&state, self.last_stats.as_ref(), partials, population.alive, &loops, open);
         self.last_stats = Some(stats.clone());
         stats
     }
 
-    /// The live particles' values of the per-particle buffer `name`.
-    fn read<T: bytemuck::Pod>(&self, name: &str) -> Vec<T> {
-        read_pod(&self.device, &self.queue, self.buffers.buffer(name), self.population().alive as usize)
+    /// The first `count` values of the per-particle buffer `name`.
+    fn read<T: bytemuck::Pod>(&self, name: &str, count: u32) -> Vec<T> {
+        read_pod(&self.device, &self.queue, self.buffers.buffer(name), count as usize)
     }
 
-    /// Every particle's id, position, velocity, density and pressure, waiting for the GPU.
+    /// Every live particle's id, position, velocity, density and pressure, waiting for the GPU.
     pub fn read_particles(&self) -> ParticleSnapshot {
+        let alive = self.population().alive;
         ParticleSnapshot {
             time: self.read_state().time(),
-            id: self.read("particle_id"),
-            position: self.read("position"),
-            velocity: self.read("velocity"),
-            density: self.read("density"),
-            pressure: self.read("pressure"),
+            id: self.read("particle_id", alive),
+            position: self.read("position", alive),
+            velocity: self.read("velocity", alive),
+            density: self.read("density", alive),
+            pressure: self.read("pressure", alive),
             origin: self.scene.origin,
         }
     }
@@ -550,12 +547,10 @@ impl World {
         } else {
             self.run_readout::<[f32; 4]>(measure::SOLID_LOADS, "solid_load_partials")
         };
-        // With open flow only the live particles' workgroups wrote partials this step.
-        let blocks = match self.scene.flow.is_open() {
-            true => self.population().groups as usize * measure::loads_per_workgroup(),
-            false => partials.len(),
-        };
-        measure::decode_loads(&partials[..blocks.min(partials.len())], self.scene.solids.len())
+        // The workgroups of the last pass over the (live) particles wrote them; with open flow
+        // the others' are older.
+        let blocks = self.population().groups as usize * measure::loads_per_workgroup();
+        measure::decode_loads(&partials[..blocks], self.scene.solids.len())
     }
 
     /// Starts, moves or (with `None`) lets go of the grab on a body (a scene without bodies has
@@ -659,13 +654,14 @@ impl World {
     /// integration) and returns their inputs and outputs: what tests compare with the CPU reference.
     pub fn evaluate(&self) -> GpuEvaluation {
         self.evaluate_in_place();
+        let alive = self.population().alive;
         GpuEvaluation {
-            id: self.read("sorted_id"),
-            position: self.read("sorted_position"),
-            velocity: self.read("sorted_velocity"),
-            density: self.read("density"),
-            pressure: self.read("pressure"),
-            acceleration: self.read("acceleration"),
+            id: self.read("sorted_id", alive),
+            position: self.read("sorted_position", alive),
+            velocity: self.read("sorted_velocity", alive),
+            density: self.read("density", alive),
+            pressure: self.read("pressure", alive),
+            acceleration: self.read("acceleration", alive),
         }
     }
 }
