@@ -38,6 +38,9 @@ var<workgroup> layer_span: vec2<u32>;
 var<workgroup> placement: vec3<u32>;
 var<private> candidate: vec3<f32>;
 var<private> crowded: bool;
+// bit c: this invocation's point of chunk c of the layer is clear (clear_points found it; a
+// layer has at most 1024 points, 4 chunks), so place_layer does not walk the grid again
+var<private> clear_chunks: u32;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn drive(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -81,14 +84,19 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
     crowded = crowded || dot(d, d) < flow.clearance2;
 }
 
-// Whether point `index` of nozzle n's layer, `shift` along the jet, is emitted (and `candidate`
-// is where): a point of the layer, inside the domain, clear of the fluid.
+// Point `index` of nozzle n's layer, `shift` along the jet.
+fn layer_point(n: Nozzle, index: u32, shift: f32) -> vec3<f32> {
+    let o = nozzle_points[n.first_point + index];
+    return n.centre + o.x * n.u + o.y * n.v + shift * n.direction;
+}
+
+// Whether point `index` of nozzle n's layer, `shift` along the jet, is emitted: a point of the
+// layer, inside the domain, clear of the fluid.
 fn is_clear(n: Nozzle, index: u32, shift: f32) -> bool {
     if (index >= n.point_count) {
         return false;
     }
-    let o = nozzle_points[n.first_point + index];
-    candidate = n.centre + o.x * n.u + o.y * n.v + shift * n.direction;
+    candidate = layer_point(n, index, shift);
     if (any(candidate < params.domain_min) || any(candidate > params.domain_max)) {
         return false;
     }
@@ -112,27 +120,31 @@ fn prefix_sum(lid: u32, flag: u32) -> u32 {
     return scan[lid];
 }
 
-// How many points of the layer `shift` along nozzle n's jet are clear (the same on every thread).
+// How many points of the layer `shift` along nozzle n's jet are clear (the same on every
+// thread); each invocation keeps which of its own are in clear_chunks.
 fn clear_points(n: Nozzle, shift: f32, lid: u32) -> u32 {
     var total = 0u;
+    clear_chunks = 0u;
     let chunks = (n.point_count + EMIT_THREADS - 1u) / EMIT_THREADS;
     for (var c = 0u; c < chunks; c++) {
-        prefix_sum(lid, select(0u, 1u, is_clear(n, c * EMIT_THREADS + lid, shift)));
+        let clear = is_clear(n, c * EMIT_THREADS + lid, shift);
+        clear_chunks |= select(0u, 1u << c, clear);
+        prefix_sum(lid, select(0u, 1u, clear));
         total += scan[EMIT_THREADS - 1u];
     }
     return total;
 }
 
-// Appends the clear points of the layer at slots first.., ids from `id`.
+// Appends the points clear_points found clear at slots first.., ids from `id`.
 fn place_layer(n: Nozzle, shift: f32, lid: u32, first: u32, id: u32) {
     var base = first;
     let chunks = (n.point_count + EMIT_THREADS - 1u) / EMIT_THREADS;
     for (var c = 0u; c < chunks; c++) {
-        let clear = is_clear(n, c * EMIT_THREADS + lid, shift);
+        let clear = ((clear_chunks >> c) & 1u) == 1u;
         let rank = prefix_sum(lid, select(0u, 1u, clear));
         if (clear) {
             let slot = base + rank - 1u;
-            position[slot] = vec4<f32>(candidate, 1.0);
+            position[slot] = vec4<f32>(layer_point(n, c * EMIT_THREADS + lid, shift), 1.0);
             velocity[slot] = vec4<f32>(n.speed * n.direction, 0.0);
             particle_id[slot] = id + (slot - first);
 #if FLOW_WARM_START
