@@ -59,6 +59,8 @@ fn a_nozzle_emits_layers_at_the_spacing_on_time() {
     world.advance_to(0.11);
     let population = world.population();
     assert_eq!(population.layers[0], 6, "{population:?}");
+    // The f64 statement of the rule agrees: the layers due at the last step's start, after 0.1 s.
+    assert_eq!(emitter.layers_due(0.1, SPACING), population.layers[0] as u64);
     assert_eq!((population.emitted, population.alive, population.blocked, population.refused), (78, 78, 0, 0));
     assert_unique_ids(&world, 78);
     let stats = world.statistics();
