@@ -623,6 +623,16 @@ impl Checker<'_> {
 
     /// A 3-vector whose every component is finite and inside `range` (the TOML key is reported;
     /// the message says which component).
+    /// The unit vector along `value`, which must be finite and non-zero; `what` says what the
+    /// direction is for (`": the jet leaves along it"`), or is empty.
+    fn direction(&self, key: &str, value: Vec3, what: &str) -> Result<DVec3, SceneError> {
+        let vector = self.vec3(key, value, Range::Finite, "")?;
+        if vector.length() < 1e-9 || !vector.length().is_finite() {
+            return Err(self.error(key, format!("{key} must be a non-zero vector{what}")));
+        }
+        Ok(vector.normalize())
+    }
+
     fn vec3(&self, key: &str, value: Vec3, range: Range, unit: &str) -> Result<DVec3, SceneError> {
         for (axis, &component) in ["x", "y", "z"].iter().zip(&value) {
             let label = format!("{key}.{axis}");
@@ -1281,14 +1291,8 @@ impl Checker<'_> {
                     "every shape but a plane (its normal points into the fluid)",
                 )?;
                 let normal = self.require(&key("normal"), normal, &reason)?;
-                let normal = self.vec3(&key("normal"), normal, Range::Finite, "")?;
-                if normal.length() < 1e-9 || !normal.length().is_finite() {
-                    return Err(self.error(
-                        &key("normal"),
-                        format!("{} must be a non-zero vector: it points into the fluid", key("normal")),
-                    ));
-                }
-                glam::DQuat::from_rotation_arc(DVec3::Y, normal.normalize())
+                let normal = self.direction(&key("normal"), normal, ": it points into the fluid")?;
+                glam::DQuat::from_rotation_arc(DVec3::Y, normal)
             }
             (_, rotation, normal) => {
                 self.forbid(&key("normal"), &normal, &reason, "shape = \"plane\"")?;
@@ -1437,17 +1441,14 @@ impl Checker<'_> {
             }
             (Some(_), None) => angular_velocity.normalize_or_zero(),
             (None, Some(axis)) => {
-                let axis = self.vec3(&key("axis"), axis, Range::Finite, "")?;
-                if axis.length() < 1e-9 || !axis.length().is_finite() {
-                    return Err(self.error(&key("axis"), format!("{} must be a non-zero vector", key("axis"))));
-                }
+                let axis = self.direction(&key("axis"), axis, "")?;
                 if !turns_by_angle {
                     return Err(self.error(
                         &key("axis"),
                         format!("{} turns nothing: give {} or keyframes' `angle`", key("axis"), key("angle_amplitude")),
                     ));
                 }
-                axis.normalize()
+                axis
             }
             (None, None) if turns_by_angle => {
                 return Err(self.error(
@@ -1659,13 +1660,7 @@ impl Checker<'_> {
     fn emitter(&self, index: usize, raw: &RawEmitter, scene: &Scene, drains: &[Drain]) -> Result<Emitter, SceneError> {
         let key = |name: &str| format!("flow.emitters[{index}].{name}");
         let position = self.vec3(&key("position"), raw.position, Range::Finite, "m")?;
-        let direction = self.vec3(&key("direction"), raw.direction, Range::Finite, "")?;
-        if direction.length() <= 1e-9 || !direction.length().is_finite() {
-            return Err(self.error(
-                &key("direction"),
-                format!("{} must be a non-zero vector: the jet leaves along it", key("direction")),
-            ));
-        }
+        let direction = self.direction(&key("direction"), raw.direction, ": the jet leaves along it")?;
         let spacing = scene.fluid.spacing;
         let diagonal = scene.domain.size().length();
         let radius = self.number(&key("radius"), raw.radius, Range::AboveUpTo(0.0, diagonal), "m")?;
@@ -1694,7 +1689,7 @@ impl Checker<'_> {
             Some(stop) => self.number(&key("stop"), stop, Range::AboveUpTo(start, 1e6), "s")?,
             None => f64::INFINITY,
         };
-        let emitter = Emitter { position, direction: direction.normalize(), radius, rate, start, stop };
+        let emitter = Emitter { position, direction, radius, rate, start, stop };
         let points = emitter.layer_points(spacing);
         if points.len() > MAX_LAYER_POINTS {
             return Err(self.error(
