@@ -1,17 +1,24 @@
 // The bodies pass (src/boundary/solids/body.rs has the equations; src/sim/bodies.rs places it),
 // one workgroup, once a step after the loads pass and before integration: for each body, the
 // fluid's force and torque summed over the loads' workgroup partials (in a fixed order), then
-//   v' = v + dt (F / M + g),  x' = x + dt v',
-//   w' = w + dt I^-1 (tau - w x I w),  q' = normalize(q + dt/2 (w', 0) q),   I = R I_body R^T,
-// the old pose kept as the previous one (the particles' correction meets the body between the
+//   a' = (F / M + g + beta a) / (1 + beta),                v' = v + dt a',  x' = x + dt v',
+//   alpha' = (I^-1 (tau - w x I w) + beta alpha) / (1 + beta),   w' = w + dt alpha',
+//   q' = normalize(q + dt/2 (w', 0) q),   I = R I_body R^T,
+// a, alpha the last step's, beta the coupling's added-mass relaxation (the body
+// answers as if the fluid within h of it moved with it, rho0 S h = beta M; without it a body as
+// light as the fluid it moves is unstable: src/boundary/solids/body.rs) and the velocity it holds
+// in transit summed (fluid and body keep their momentum with it), the old pose kept as the
+// previous one (the particles' correction meets the body between the
 // two); then the contacts: each body's contact points against every wall plane (a box's
 // corners, a capsule's or cylinder's ends, a sphere's lowest point) and each pair's
 // bounding spheres, an overlap removed along its normal and the velocity into it reflected with
 // the walls' restitution and the sliding stopped by Coulomb friction (impulses at the contact
 // point, so a box tips); along a periodic axis
 // the body wraps. A step with dt = 0 (a reached target, a fault) leaves the bodies where they are.
+// Before all that, the impulses the last step's particle collisions gave it (boundary/
+// body_impulses.wgsl) change its velocities at once.
 // in:  params, state.dt, solids, body_params, solid_load_partials, body_grab
-// in/out: body_state
+// in/out: body_state, body_impulses
 
 @group(0) @binding(auto) var<storage, read> solid_load_partials: array<vec4<f32>>;
 
@@ -61,6 +68,11 @@ fn inertia_times(k: u32, q: vec4<f32>, w: vec3<f32>) -> vec3<f32> {
 
 fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
     var body = body_state[k];
+    // The last step's collisions with particles, at once (even in a step of dt = 0).
+    let collisions = take_body_impulse(k);
+    body.velocity = vec4<f32>(body.velocity.xyz + collisions[0] * body_params.bodies[k].inverse_inertia.w, 0.0);
+    let spin = inverse_inertia_times(k, body.rotation, collisions[1]);
+    body.angular_velocity = vec4<f32>(body.angular_velocity.xyz + spin, 0.0);
     let grab = grab_on(k, body);
     let force = fluid_force + grab[0];
     let torque = fluid_torque + cross(grab[1], grab[0]);
@@ -68,22 +80,24 @@ fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
     body.previous_rotation = body.rotation;
     let dt = state.dt;
     if (dt <= 0.0) {
-        body.acceleration = vec4<f32>(0.0);
-        body.angular_acceleration = vec4<f32>(0.0);
         body_state[k] = body;
         return;
     }
     let q = body.rotation;
-    let a = force * body_params.bodies[k].inverse_inertia.w + params.gravity;
+    let beta = body_params.bodies[k].reach.w;
+    let unrelaxed = force * body_params.bodies[k].inverse_inertia.w + params.gravity;
+    let a = (unrelaxed + beta * body.acceleration.xyz) / (1.0 + beta);
     let v = body.velocity.xyz + dt * a;
     let w = body.angular_velocity.xyz;
-    let alpha = inverse_inertia_times(k, q, torque - cross(w, inertia_times(k, q, w)));
+    let turning = inverse_inertia_times(k, q, torque - cross(w, inertia_times(k, q, w)));
+    let alpha = (turning + beta * body.angular_acceleration.xyz) / (1.0 + beta);
     let w_next = w + dt * alpha;
     body.position = vec4<f32>(body.position.xyz + dt * v, 0.0);
     body.rotation = normalize(q + 0.5 * dt * quaternion_product(vec4<f32>(w_next, 0.0), q));
     body.velocity = vec4<f32>(v, 0.0);
     body.angular_velocity = vec4<f32>(w_next, 0.0);
     body.acceleration = vec4<f32>(a, 0.0);
+    body.transit = vec4<f32>(body.transit.xyz + dt * (unrelaxed - a), 0.0);
     body.angular_acceleration = vec4<f32>(alpha, 0.0);
     body_state[k] = body;
 }

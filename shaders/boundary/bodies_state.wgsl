@@ -11,12 +11,15 @@ struct BodyParams {
     // xyz: 1 / the principal moments in the body's frame (1/(kg m^2)); w: 1 / its mass (1/kg)
     inverse_inertia: vec4<f32>,
     // x: the body's reach from its centre, for the time step and the contacts (m); y: 1 for a
-    // body; z: its Coulomb friction coefficient in contacts
+    // body; z: its Coulomb friction coefficient in contacts; w: the coupling's added-mass ratio
+    // beta (boundary/bodies.wgsl)
     reach: vec4<f32>,
 }
 
 struct Bodies {
     bodies: array<BodyParams, 8>,
+    // x: the unit of the corrections' impulses (N s; boundary/body_impulses.wgsl)
+    impulse_unit: vec4<f32>,
 }
 
 struct BodyState {
@@ -27,9 +30,12 @@ struct BodyState {
     angular_velocity: vec4<f32>,
     previous_position: vec4<f32>,
     previous_rotation: vec4<f32>,
-    // the last step's velocity changes over dt: the wall's acceleration in the extrapolation
+    // the last step's velocity changes over dt (before the contacts): the wall's acceleration in
+    // the extrapolation, and what the coupling's relaxation carries
     acceleration: vec4<f32>,
     angular_acceleration: vec4<f32>,
+    // xyz: the velocity the relaxation holds in transit, sum dt (F / M + g - a') (boundary/bodies.wgsl)
+    transit: vec4<f32>,
 }
 
 @group(0) @binding(auto) var<uniform> body_params: Bodies;

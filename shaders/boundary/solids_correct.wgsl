@@ -7,7 +7,8 @@
 // seconds up to state.time (the step's dt at integration, 0 within a projection), the bisection
 // tests each point of it against the solid's pose at that point's time, a particle put back is
 // carried with the solid from the entry to the end, and the velocity is reflected relative to
-// the wall's.
+// the wall's. A body takes the particle's change of momentum, reversed (DYNAMIC_BODIES:
+// boundary/body_impulses.wgsl).
 // The integration hook (boundary_correct); returns whether the particle had to be put back.
 // in:  params, state.time, solids (boundary/solids_params.wgsl)
 
@@ -71,6 +72,9 @@ fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: p
         } else {
             *x += (SOLID_CLEARANCE * params.h - surface.x) * normal;
         }
+#if DYNAMIC_BODIES
+        let before = *v;
+#endif
 #if MOVING_SOLIDS
         // Where the displacement ends.
         let wall = point_velocity(solid_moving(k, state.time), *x);
@@ -81,6 +85,12 @@ fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: p
         *v = tangential + select(normal_speed, -solids.restitution * normal_speed, normal_speed < 0.0) * normal;
 #if MOVING_SOLIDS
         *v += wall;
+#endif
+#if DYNAMIC_BODIES
+        // The body takes what the particle's velocity lost (boundary/body_impulses.wgsl).
+        if (is_body(k)) {
+            add_body_impulse(k, params.mass * (before - *v), *x);
+        }
 #endif
     }
     return corrected;

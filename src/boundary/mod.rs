@@ -175,6 +175,10 @@ pub struct DomainBoundary {
     pub solids: Vec<Solid>,
     /// The forces pass's factor on the pressure acceleration (`Scene::gradient_calibration`).
     pub gradient_calibration: f64,
+    /// ρ0 (kg/m³): the fluid a body moves (its coupling's added mass).
+    pub rest_density: f64,
+    /// A particle's mass (kg): the scale of the impulses its collisions give a body.
+    pub particle_mass: f64,
 }
 
 /// Every flag a model can declare (`BoundaryModel::flags`): declared off in a scene without it.
@@ -346,6 +350,8 @@ mod tests {
             no_slip,
             solids: Vec::new(),
             gradient_calibration: 1.0,
+            rest_density: 1000.0,
+            particle_mass: 0.125,
         }
     }
 

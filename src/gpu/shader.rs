@@ -65,6 +65,7 @@ const MODULES: &[(&str, &str)] = &[
     ("boundary/solids", include_str!("../../shaders/boundary/solids.wgsl")),
     ("boundary/solids_params", include_str!("../../shaders/boundary/solids_params.wgsl")),
     ("boundary/solids_correct", include_str!("../../shaders/boundary/solids_correct.wgsl")),
+    ("boundary/body_impulses", include_str!("../../shaders/boundary/body_impulses.wgsl")),
     ("boundary/solids_drag", include_str!("../../shaders/boundary/solids_drag.wgsl")),
     ("boundary/wall_table", include_str!("../../shaders/boundary/wall_table.wgsl")),
     ("boundary/box_walls_correct", include_str!("../../shaders/boundary/box_walls_correct.wgsl")),

@@ -253,22 +253,32 @@ fn targets(report: &Report) -> String {
         if records.is_empty() {
             continue;
         }
+        let resolution = case.plan(Mode::Quick).resolutions.last().copied();
+        let cfl = case.plan(report.mode).cfls.last().copied();
+        // One row per solver: its finest run's `value` against `bound`, shown by `shown`.
+        let mut rows =
+            |statement: &str, bound: f64, value: &dyn Fn(&RunRecord) -> f64, shown: &dyn Fn(f64) -> String| {
+                for solver in SolverMethod::NAMES {
+                    let run = records
+                        .iter()
+                        .find(|r| r.solver.name() == solver && Some(r.resolution) == resolution && Some(r.cfl) == cfl);
+                    let (measured, met) = match run {
+                        Some(r) if value(r).is_finite() => {
+                            (format!("{} at n = {}", shown(value(r)), r.resolution), yes_no(value(r) <= bound))
+                        }
+                        Some(r) => (status(r), "no"),
+                        None => ("not run".into(), "–"),
+                    };
+                    let _ = writeln!(out, "| {statement} | {solver} | {measured} | {met} |");
+                }
+            };
         if let Some(target) = case.target() {
-            let resolution = case.plan(Mode::Quick).resolutions.last().copied();
-            let cfl = case.plan(report.mode).cfls.last().copied();
-            for solver in SolverMethod::NAMES {
-                let run = records
-                    .iter()
-                    .find(|r| r.solver.name() == solver && Some(r.resolution) == resolution && Some(r.cfl) == cfl);
-                let (measured, met) = match run {
-                    Some(r) if r.error().is_finite() => {
-                        (format!("{} at n = {}", percent(r.error()), r.resolution), yes_no(r.error() <= target.bound))
-                    }
-                    Some(r) => (status(r), "no"),
-                    None => ("not run".into(), "–"),
-                };
-                let _ = writeln!(out, "| {} | {solver} | {measured} | {met} |", target.statement);
-            }
+            rows(target.statement, target.bound, &|r| r.error(), &percent);
+        }
+        for target in case.metric_targets() {
+            rows(target.statement, target.bound, &|r| r.metric(target.metric), &|v| {
+                format!("{} = {v:.3}", target.metric)
+            });
         }
         for label in series_labels(&records) {
             let errors: Vec<f64> = records.iter().filter(|r| r.series_label() == label).map(|r| r.error()).collect();

@@ -82,7 +82,8 @@ pub fn add_to(
     program.add_buffer(crate::sim::buffers::BufferSpec::uniform(BODY_GRAB, &GrabParams::default()));
     program.add_entry(ProgramEntry::once(BODY_LOADS, Part::Advance, vec![loads_stage(composer, scene, particles)?]));
     let writes = composer.with_flag("BODIES_PASS", true);
-    let source = writes.compose(&[&["core/common"], SHAPE_MODULES, &["boundary/bodies"]].concat())?;
+    let source =
+        writes.compose(&[&["core/common"], SHAPE_MODULES, &["boundary/body_impulses", "boundary/bodies"]].concat())?;
     let stage = Stage::new("bodies", source, "main", Dispatch::Workgroups(1));
     program.add_entry(ProgramEntry::once("bodies", Part::Advance, vec![stage]));
     Ok(())
@@ -104,10 +105,10 @@ mod tests {
             .set("DYNAMIC_BODIES", true)
             .set("BODIES_PASS", true)
             .set("AFTER_TIME_STEP", false);
-        let modules = [&["core/common"], SHAPE_MODULES, &["boundary/bodies"]].concat();
+        let modules = [&["core/common"], SHAPE_MODULES, &["boundary/body_impulses", "boundary/bodies"]].concat();
         assert_layout_with(&modules, &flags, "BodyGrab", host_layout!(GrabParams { goal, anchor, gains }));
         assert_layout_with(&modules, &flags, "BodyParams", host_layout!(BodyParamsGpu { inverse_inertia, reach }));
-        assert_layout_with(&modules, &flags, "Bodies", host_layout!(BodiesGpu { bodies }));
+        assert_layout_with(&modules, &flags, "Bodies", host_layout!(BodiesGpu { bodies, impulse_unit }));
         let state = host_layout!(BodyStateGpu {
             position,
             rotation,
@@ -116,7 +117,8 @@ mod tests {
             previous_position,
             previous_rotation,
             acceleration,
-            angular_acceleration
+            angular_acceleration,
+            transit
         });
         assert_layout_with(&modules, &flags, "BodyState", state);
     }

@@ -40,6 +40,7 @@ pub fn is_saved(spec: &BufferSpec, loop_states: &[String]) -> bool {
         || spec.name == crate::sim::flow::POPULATION
         || spec.name == crate::sim::flow::LIVE_DISPATCH
         || spec.name == crate::boundary::solids::BODY_STATE
+        || spec.name == crate::boundary::solids::BODY_IMPULSES
         || loop_states.contains(&spec.name)
 }
 

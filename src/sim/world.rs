@@ -19,7 +19,10 @@ use super::profile::{time_stages, PassTimings};
 use super::program::{CompiledProgram, Convergence, LoopState, Part, Repeat, StepProgram};
 use super::stats::{FrameStats, PARTIAL_STRIDE};
 use super::stir::{StirForce, StirParams};
-use crate::boundary::solids::{any_body, BodyState, BodyStateGpu, SolidLoad, BODY_STATE};
+use crate::boundary::solids::{
+    any_body, BodyState, BodyStateGpu, SolidLoad, BODY_IMPULSES, BODY_IMPULSE_COUNTS, BODY_IMPULSE_RESOLUTION,
+    BODY_STATE,
+};
 use crate::gpu::binding::NamedBuffer;
 use crate::gpu::readback::{read_buffer, read_pod, AsyncReadback};
 use crate::gpu::GpuContext;
@@ -583,7 +586,15 @@ impl World {
             return Vec::new();
         }
         let states: Vec<BodyStateGpu> = self.read_whole(BODY_STATE);
-        states.iter().take(self.scene.solids.len()).map(|s| s.state()).collect()
+        let impulses: Vec<i32> = self.read_whole(BODY_IMPULSES);
+        let unit = self.scene.particle_mass() * BODY_IMPULSE_RESOLUTION;
+        let sum = |counts: &[i32]| glam::DVec3::new(counts[0] as f64, counts[1] as f64, counts[2] as f64) * unit;
+        states
+            .iter()
+            .zip(impulses.chunks(BODY_IMPULSE_COUNTS))
+            .take(self.scene.solids.len())
+            .map(|(s, counts)| BodyState { impulse: sum(&counts[..3]), impulse_moment: sum(&counts[3..]), ..s.state() })
+            .collect()
     }
 
     /// The diagnostic of the fault `state` records, if any (`state` as `advance_to` or

@@ -4,12 +4,35 @@
 //! (shaders/boundary/bodies.wgsl) integrates it, semi-implicitly as the particles are:
 //!
 //! ```text
-//! v' = v + dt (F / M + g),              x' = x + dt v'
-//! ω' = ω + dt I⁻¹ (τ − ω × I ω),        q' = normalize(q + (dt/2) (ω', 0) q)
+//! a' = (F / M + g + β a) / (1 + β),           v' = v + dt a',   x' = x + dt v'
+//! α' = (I⁻¹ (τ − ω × I ω) + β α) / (1 + β),   ω' = ω + dt α',   q' = normalize(q + (dt/2) (ω', 0) q)
 //! ```
 //!
 //! with I = R I_body Rᵀ the inertia of the body's shape about its centre (its `position`, the
-//! centre of mass of a uniform body) turned with it. Then it keeps the bodies in the domain and
+//! centre of mass of a uniform body) turned with it, and a, α the last step's accelerations. The β
+//! terms are the coupling's relaxation, against the added-mass instability of an
+//! explicit coupling: the loads of a step answer the body's motion of the step before, and part of
+//! them is the fluid the body must push aside, F = F' − M_f a (M_f the fluid mass that moves with
+//! it). Without them (β = 0) an error in a grows by M_f / M a step, so a body lighter than the
+//! fluid it moves, or as heavy (a neutrally buoyant sphere's load swung every step between
+//! −1.7 and +3.8 times its weight), is unstable. With them the body answers as if it had an added
+//! mass M_a = β M on both sides, (M + M_a) a' = F + M g + M_a a: the growth is (M_a − M_f) / (M + M_a),
+//! below one in size for any M_f < M + 2 M_a. β = ρ0 S h / M (`added_mass_ratio`), M_a the fluid
+//! within one support radius of the surface S, the most the boundary's push reaches in one step.
+//! At rest and at constant acceleration the β terms cancel. The body's velocity changes by
+//! dt a' where the loads gave dt (F / M + g); the difference is summed as the velocity in transit
+//! T' = T + dt (F / M + g − a') (= β dt a at a constant step), and fluid and body keep the momentum
+//! P_fluid + M (v + T) together exactly (`BodyState::momentum`). The relaxation is of the rate, not
+//! of the impulse: relaxing β dt a over the next step's dt would release it all as one huge
+//! acceleration in a step shortened to land on a time, which the boundary's extrapolation
+//! (g − a_wall) turns into a pressure spike (measured: 195 N on a sphere weighing 1.1 N).
+//!
+//! A particle that the correction after a step puts back out of a body (shaders/boundary/
+//! solids_correct.wgsl) changes its momentum by m Δv; the body takes −m Δv at that point
+//! (summed in integer atomics, shaders/boundary/body_impulses.wgsl), applied to its velocities
+//! at the start of the next step. Between the two, `BodyState::impulse` holds it.
+//!
+//! Then the pass keeps the bodies in the domain and
 //! apart: a box's corners, a capsule's or a cylinder's ends and a sphere's lowest point against
 //! each wall plane (eight sweeps of sequential impulses), and two bodies' bounding spheres
 //! against each other; an overlap is removed along its normal (the lighter body moving more), the
@@ -44,6 +67,37 @@ pub struct BodyState {
     pub rotation: DQuat,
     pub velocity: DVec3,
     pub angular_velocity: DVec3,
+    /// The last step's accelerations a and α (before the contacts).
+    pub acceleration: DVec3,
+    pub angular_acceleration: DVec3,
+    /// The velocity the coupling's relaxation holds in transit, T (the module's doc).
+    pub transit: DVec3,
+    /// The impulse (N s) and its moment about the centre (N m s) that the last step's particle
+    /// collisions gave the body, which the next step applies first (the module's doc).
+    pub impulse: DVec3,
+    pub impulse_moment: DVec3,
+}
+
+impl BodyState {
+    /// At rest at the origin, unturned.
+    pub const REST: Self = Self {
+        position: DVec3::ZERO,
+        rotation: DQuat::IDENTITY,
+        velocity: DVec3::ZERO,
+        angular_velocity: DVec3::ZERO,
+        acceleration: DVec3::ZERO,
+        angular_acceleration: DVec3::ZERO,
+        transit: DVec3::ZERO,
+        impulse: DVec3::ZERO,
+        impulse_moment: DVec3::ZERO,
+    };
+
+    /// The momentum the body holds in the coupling, M (v + T) + J: with the relaxation's velocity
+    /// in transit and the collisions' impulse not yet applied, what fluid and body together
+    /// conserve (the module's doc).
+    pub fn momentum(&self, mass: f64) -> DVec3 {
+        mass * (self.velocity + self.transit) + self.impulse
+    }
 }
 
 impl SolidShape {
@@ -57,6 +111,18 @@ impl SolidShape {
             SolidShape::Capsule { radius, half_height } => {
                 Some(pi * radius * radius * (2.0 * half_height + 4.0 / 3.0 * radius))
             }
+            SolidShape::Plane | SolidShape::Mesh(_) => None,
+        }
+    }
+
+    /// The shape's surface area (m²), for a shape a body may have.
+    pub fn area(&self) -> Option<f64> {
+        let pi = std::f64::consts::PI;
+        match *self {
+            SolidShape::Box { half_size: e } => Some(8.0 * (e.x * e.y + e.y * e.z + e.z * e.x)),
+            SolidShape::Sphere { radius } => Some(4.0 * pi * radius * radius),
+            SolidShape::Cylinder { radius, half_height } => Some(2.0 * pi * radius * (radius + 2.0 * half_height)),
+            SolidShape::Capsule { radius, half_height } => Some(4.0 * pi * radius * (radius + half_height)),
             SolidShape::Plane | SolidShape::Mesh(_) => None,
         }
     }
@@ -97,16 +163,56 @@ pub fn world_inertia(rotation: DQuat, inertia: DVec3) -> DMat3 {
     r * DMat3::from_diagonal(inertia) * r.transpose()
 }
 
-/// One step of a body under the fluid's force and torque and gravity, before the pass keeps it
-/// in the domain (the pass's integration, in f64).
-pub fn integrate(state: &BodyState, body: &Body, force: DVec3, torque: DVec3, gravity: DVec3, dt: f64) -> BodyState {
-    let velocity = state.velocity + (force / body.mass + gravity) * dt;
+/// β = ρ0 S h / M: the coupling's added mass, the fluid within one support radius `h` of the
+/// surface of `shape`, over the body's mass (the module's doc).
+pub fn added_mass_ratio(shape: &SolidShape, body: &Body, rest_density: f64, h: f64) -> f64 {
+    shape.area().map_or(0.0, |area| rest_density * area * h / body.mass)
+}
+
+/// One step of a body: the last step's collision impulse applied, then the fluid's force and
+/// torque and gravity with the coupling's relaxation `added_mass_ratio` β, before the pass keeps
+/// it in the domain (the pass's integration, in f64). A step of dt = 0 applies the impulse only.
+pub fn integrate(
+    state: &BodyState,
+    body: &Body,
+    added_mass_ratio: f64,
+    force: DVec3,
+    torque: DVec3,
+    gravity: DVec3,
+    dt: f64,
+) -> BodyState {
     let inertia = world_inertia(state.rotation, body.inertia);
+    let state = &BodyState {
+        velocity: state.velocity + state.impulse / body.mass,
+        angular_velocity: state.angular_velocity + inertia.inverse() * state.impulse_moment,
+        impulse: DVec3::ZERO,
+        impulse_moment: DVec3::ZERO,
+        ..*state
+    };
+    if dt <= 0.0 {
+        return *state;
+    }
+    let beta = added_mass_ratio;
+    let unrelaxed = force / body.mass + gravity;
+    let acceleration = (unrelaxed + beta * state.acceleration) / (1.0 + beta);
+    let velocity = state.velocity + acceleration * dt;
     let w = state.angular_velocity;
-    let angular_velocity = w + inertia.inverse() * (torque - w.cross(inertia * w)) * dt;
+    let turning = inertia.inverse() * (torque - w.cross(inertia * w));
+    let angular_acceleration = (turning + beta * state.angular_acceleration) / (1.0 + beta);
+    let angular_velocity = w + angular_acceleration * dt;
     let spin = DQuat::from_xyzw(angular_velocity.x, angular_velocity.y, angular_velocity.z, 0.0) * state.rotation;
     let rotation = state.rotation + spin * (0.5 * dt);
-    BodyState { position: state.position + velocity * dt, rotation: rotation.normalize(), velocity, angular_velocity }
+    BodyState {
+        position: state.position + velocity * dt,
+        rotation: rotation.normalize(),
+        velocity,
+        angular_velocity,
+        acceleration,
+        angular_acceleration,
+        transit: state.transit + (unrelaxed - acceleration) * dt,
+        impulse: DVec3::ZERO,
+        impulse_moment: DVec3::ZERO,
+    }
 }
 
 #[cfg(test)]
@@ -148,6 +254,73 @@ mod tests {
         }
     }
 
+    fn ball(mass: f64) -> Body {
+        Body { mass, inertia: DVec3::splat(0.1), velocity: DVec3::ZERO, angular_velocity: DVec3::ZERO, friction: 0.0 }
+    }
+
+    /// An explicit coupling's model: a body in fluid whose load answers the body's acceleration of
+    /// the step before, F = F0 − M_f a (M_f = 2 M: a body lighter than the fluid it moves). Plain
+    /// integration (β = 0) doubles an error in a each step; with β = 1.5 (M + 2 M_a = 4 M > M_f)
+    /// the body settles on the right answer a = (F0 + M g) / (M + M_f), which β does not change.
+    #[test]
+    fn the_relaxation_stabilises_a_light_body_and_keeps_its_answer() {
+        let (mass, fluid_mass, dt) = (1.0, 2.0, 1e-3);
+        let (gravity, lift) = (DVec3::new(0.0, -9.81, 0.0), DVec3::new(0.0, 12.0, 0.0));
+        let exact = (lift + mass * gravity) / (mass + fluid_mass);
+        let run = |beta: f64| {
+            let mut state = BodyState::REST;
+            for _ in 0..60 {
+                let force = lift - fluid_mass * state.acceleration;
+                state = integrate(&state, &ball(mass), beta, force, DVec3::ZERO, gravity, dt);
+            }
+            state.acceleration
+        };
+        let plain = run(0.0);
+        assert!((plain - exact).length() > 1e6 * exact.length(), "plain coupling grew only to {plain}");
+        let relaxed = run(1.5);
+        assert!((relaxed - exact).length() < 1e-9 * exact.length(), "{relaxed} against {exact}");
+    }
+
+    /// Whatever the loads and the steps, what the fluid gives (−Σ dt F) and the body's momentum
+    /// with the velocity in transit and a pending collision impulse add up to what they started
+    /// with.
+    #[test]
+    fn fluid_and_relaxed_body_keep_their_momentum() {
+        let body = ball(0.7);
+        let beta = 2.3;
+        // A collision's impulse pending from the step before, too.
+        let mut state =
+            BodyState { velocity: DVec3::new(0.2, 0.1, 0.0), impulse: DVec3::new(0.01, 0.0, -0.02), ..BodyState::REST };
+        let start = state.momentum(body.mass);
+        let mut fluid = DVec3::ZERO;
+        for k in 0..200 {
+            let t = k as f64;
+            let force = DVec3::new(t.sin(), (0.3 * t).cos(), 0.1 * t.sin() * t.cos());
+            let dt = 1e-3 * (1.0 + 0.5 * (0.7 * t).sin());
+            fluid -= dt * force;
+            state = integrate(&state, &body, beta, force, DVec3::ZERO, DVec3::ZERO, dt);
+        }
+        let total = fluid + state.momentum(body.mass);
+        assert!((total - start).length() < 1e-14, "{total} against {start}");
+        assert!((state.velocity * body.mass - start).length() > 1e-3, "the loads moved the body");
+    }
+
+    #[test]
+    fn areas_are_the_shapes_own() {
+        let pi = std::f64::consts::PI;
+        let area = |shape: SolidShape| shape.area().unwrap();
+        assert!((area(SolidShape::Box { half_size: DVec3::new(1.0, 2.0, 3.0) }) - 88.0).abs() < 1e-12);
+        assert!((area(SolidShape::Sphere { radius: 2.0 }) - 16.0 * pi).abs() < 1e-12);
+        // r = 1, height 4: the side 8 pi and two discs.
+        assert!((area(SolidShape::Cylinder { radius: 1.0, half_height: 2.0 }) - 10.0 * pi).abs() < 1e-12);
+        // r = 1, height 4: the side 8 pi and a sphere.
+        assert!((area(SolidShape::Capsule { radius: 1.0, half_height: 2.0 }) - 12.0 * pi).abs() < 1e-12);
+        let body = ball(2.0);
+        let sphere = SolidShape::Sphere { radius: 0.1 };
+        let ratio = added_mass_ratio(&sphere, &body, 1000.0, 0.02);
+        assert!((ratio - 1000.0 * 0.04 * pi * 0.02 / 2.0).abs() < 1e-12);
+    }
+
     /// A free body spinning about a principal axis keeps spinning about it; a torque-free tumbling
     /// body keeps its angular momentum to first order in dt.
     #[test]
@@ -159,17 +332,13 @@ mod tests {
             angular_velocity: DVec3::ZERO,
             friction: 0.0,
         };
-        let mut state = BodyState {
-            position: DVec3::ZERO,
-            rotation: DQuat::IDENTITY,
-            velocity: DVec3::X,
-            angular_velocity: DVec3::new(0.3, 2.0, 0.1),
-        };
+        let mut state =
+            BodyState { velocity: DVec3::X, angular_velocity: DVec3::new(0.3, 2.0, 0.1), ..BodyState::REST };
         let momentum = |s: &BodyState| world_inertia(s.rotation, body.inertia) * s.angular_velocity;
         let start = momentum(&state);
         let dt = 1e-4;
         for _ in 0..1000 {
-            state = integrate(&state, &body, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, dt);
+            state = integrate(&state, &body, 0.0, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, dt);
         }
         assert!((momentum(&state) - start).length() < 1e-2 * start.length(), "{} against {start}", momentum(&state));
         assert!((state.position - DVec3::new(0.1, 0.0, 0.0)).length() < 1e-12);

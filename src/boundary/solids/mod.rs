@@ -47,6 +47,13 @@ pub const MAX_SOLIDS: usize = 8;
 
 /// The bodies' state buffer: written by the step, so a checkpoint holds it.
 pub const BODY_STATE: &str = "body_state";
+/// The impulses the particles' corrections give the bodies, applied in the next step
+/// (shaders/boundary/body_impulses.wgsl): a checkpoint holds them too.
+pub const BODY_IMPULSES: &str = "body_impulses";
+/// The fixed-point unit of `BODY_IMPULSES`, per particle mass (m/s).
+pub const BODY_IMPULSE_RESOLUTION: f64 = 1e-5;
+/// Counts per body in `BODY_IMPULSES`: the impulse and its moment.
+pub const BODY_IMPULSE_COUNTS: usize = 6;
 
 /// The WGSL every solids site needs: the meshes' grids (under SOLID_MESHES), the shapes, the
 /// scripts (under MOVING_SOLIDS) and the parameter block.
@@ -230,6 +237,8 @@ pub struct BodyParamsGpu {
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct BodiesGpu {
     pub bodies: [BodyParamsGpu; MAX_SOLIDS],
+    /// x: the unit of `BODY_IMPULSES` (N s).
+    pub impulse_unit: [f32; 4],
 }
 
 /// Host mirror of `BodyState` in shaders/boundary/bodies_state.wgsl (`body_state`, one per solid).
@@ -244,6 +253,7 @@ pub struct BodyStateGpu {
     pub previous_rotation: [f32; 4],
     pub acceleration: [f32; 4],
     pub angular_acceleration: [f32; 4],
+    pub transit: [f32; 4],
 }
 
 impl BodyStateGpu {
@@ -272,16 +282,23 @@ impl BodyStateGpu {
             rotation: glam::DQuat::from_xyzw(r[0], r[1], r[2], r[3]),
             velocity: v(self.velocity),
             angular_velocity: v(self.angular_velocity),
+            acceleration: v(self.acceleration),
+            angular_acceleration: v(self.angular_acceleration),
+            transit: v(self.transit),
+            impulse: DVec3::ZERO,
+            impulse_moment: DVec3::ZERO,
         }
     }
 }
 
-/// The bodies' constants and initial states of `solids`; `None` without a body.
-fn bodies_gpu(solids: &[Solid]) -> Option<(BodiesGpu, Vec<BodyStateGpu>)> {
+/// The bodies' constants and initial states of the domain's solids; `None` without a body.
+fn bodies_gpu(domain: &DomainBoundary) -> Option<(BodiesGpu, Vec<BodyStateGpu>)> {
+    let solids = &domain.solids;
     if !any_body(solids) {
         return None;
     }
-    let mut params = BodiesGpu { bodies: [BodyParamsGpu::default(); MAX_SOLIDS] };
+    let unit = (domain.particle_mass * BODY_IMPULSE_RESOLUTION) as f32;
+    let mut params = BodiesGpu { bodies: [BodyParamsGpu::default(); MAX_SOLIDS], impulse_unit: [unit, 0.0, 0.0, 0.0] };
     let mut states = vec![BodyStateGpu::default(); MAX_SOLIDS];
     for (k, solid) in solids.iter().enumerate().take(MAX_SOLIDS) {
         states[k] = BodyStateGpu::initial(solid);
@@ -289,7 +306,12 @@ fn bodies_gpu(solids: &[Solid]) -> Option<(BodiesGpu, Vec<BodyStateGpu>)> {
             let inverse = body.inertia.recip().as_vec3();
             params.bodies[k] = BodyParamsGpu {
                 inverse_inertia: [inverse.x, inverse.y, inverse.z, (1.0 / body.mass) as f32],
-                reach: [solid.shape.bounding_radius() as f32, 1.0, body.friction as f32, 0.0],
+                reach: [
+                    solid.shape.bounding_radius() as f32,
+                    1.0,
+                    body.friction as f32,
+                    body::added_mass_ratio(&solid.shape, &body, domain.rest_density, domain.h) as f32,
+                ],
             };
         }
     }
@@ -318,7 +340,7 @@ impl Solids {
             no_slip: domain.no_slip,
             mesh_grids,
             motions: SolidMotions::new(&domain.solids),
-            bodies: bodies_gpu(&domain.solids),
+            bodies: bodies_gpu(domain),
         }
     }
 }
@@ -342,7 +364,7 @@ impl BoundaryModel for Solids {
             HookSite::Density => terms,
             HookSite::Forces if self.no_slip => [&terms[..], &["boundary/solids_drag"]].concat(),
             HookSite::Forces => terms,
-            HookSite::Integrate => [SHAPE_MODULES, &["boundary/solids_correct"]].concat(),
+            HookSite::Integrate => [SHAPE_MODULES, &["boundary/body_impulses", "boundary/solids_correct"]].concat(),
         }
     }
 
@@ -390,6 +412,12 @@ impl BoundaryModel for Solids {
                 kind: BufferKind::Storage,
                 layout: DataLayout::Array { stride: std::mem::size_of::<BodyStateGpu>() as u32 },
                 contents: bytemuck::cast_slice(states).to_vec(),
+            });
+            tables.push(BoundaryTable {
+                name: BODY_IMPULSES,
+                kind: BufferKind::Storage,
+                layout: DataLayout::Array { stride: 4 },
+                contents: vec![0; 4 * BODY_IMPULSE_COUNTS * MAX_SOLIDS],
             });
         }
         tables

@@ -1,6 +1,7 @@
 //! The validation cases, one file each, behind one trait; each is a scene under
 //! assets/scenes/validation/ that the report respaces per resolution and runs with each solver.
 
+mod bodies;
 mod cylinder_array;
 mod dam_break;
 mod energy;
@@ -25,6 +26,14 @@ pub struct Plan {
 
 /// A bound the case's error should meet at the finest resolution of the quick plan.
 pub struct Target {
+    pub bound: f64,
+    pub statement: &'static str,
+}
+
+/// A bound one of the case's metrics should meet at the finest resolution of the quick plan,
+/// beside the headline error's.
+pub struct MetricTarget {
+    pub metric: &'static str,
     pub bound: f64,
     pub statement: &'static str,
 }
@@ -70,6 +79,10 @@ pub trait Case {
     /// How the headline error is defined.
     fn error_definition(&self) -> &'static str;
     fn target(&self) -> Option<Target>;
+    /// Bounds on named metrics, listed with the target.
+    fn metric_targets(&self) -> Vec<MetricTarget> {
+        Vec::new()
+    }
     fn plan(&self, mode: Mode) -> Plan;
     /// The length the resolution divides into the particle spacing.
     fn length(&self, base: &Scene) -> f64;
@@ -90,6 +103,7 @@ pub fn all() -> Vec<Box<dyn Case>> {
     vec![
         Box::new(hydrostatic::Hydrostatic),
         Box::new(submerged_box::SubmergedBox),
+        Box::new(bodies::Bodies),
         Box::new(dam_break::DamBreak),
         Box::new(poiseuille::Poiseuille),
         Box::new(pipe::Pipe),

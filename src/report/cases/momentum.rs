@@ -1,18 +1,32 @@
-//! Momentum conservation: colliding blocks in a box periodic along every axis, with no gravity,
-//! so no external force acts and Σ m v must keep its initial value.
+//! Momentum conservation: colliding blocks and a thrown body in a box periodic along every axis,
+//! with no gravity, so no external force acts and Σ m v of the fluid plus every body's M (v + T)
+//! (T the coupling's velocity in transit, src/boundary/solids/body.rs) must keep its initial value.
 
 use super::{draw, linear, metric, Case, Curve, Measurement, Plan};
 use crate::report::plot::{Chart, Marker};
 use crate::report::run::Run;
+use crate::report::run::Snapshot;
 use crate::report::{Mode, RunRecord};
 use crate::scene::Scene;
 use anyhow::Result;
+use glam::DVec3;
 use std::path::{Path, PathBuf};
 
 pub struct Momentum;
 
 /// Samples per run.
 const SAMPLES: usize = 10;
+
+/// Each solid's mass, 0 for one that is not a body.
+fn body_masses(scene: &Scene) -> impl Iterator<Item = f64> + '_ {
+    scene.solids.iter().map(|s| s.body.map_or(0.0, |b| b.mass))
+}
+
+/// The fluid's momentum in `snapshot` and the bodies' now.
+fn total_momentum(run: &Run, snapshot: &Snapshot) -> DVec3 {
+    let bodies: DVec3 = body_masses(run.scene()).zip(run.world.read_bodies()).map(|(m, b)| b.momentum(m)).sum();
+    snapshot.momentum(run.scene().particle_mass()) + bodies
+}
 
 impl Case for Momentum {
     fn id(&self) -> &'static str {
@@ -28,7 +42,8 @@ impl Case for Momentum {
     }
 
     fn error_definition(&self) -> &'static str {
-        "max over the run of |Σ m v(t) − Σ m v(0)| / Σ m |v(0)|, sampled at 10 times"
+        "max over the run of |P(t) − P(0)| / (Σ m |v(0)| + Σ M |V(0)|), P = Σ m v + Σ M (V + T) of the fluid and \
+         the bodies, sampled at 10 times"
     }
 
     fn target(&self) -> Option<super::Target> {
@@ -50,18 +65,25 @@ impl Case for Momentum {
         let scene = run.scene().clone();
         let mass = scene.particle_mass();
         let start = run.snapshot();
-        let initial = start.momentum(mass);
-        let scale = mass * start.velocity.iter().map(|v| v.length()).sum::<f64>();
+        let initial = total_momentum(run, &start);
+        let bodies_start = run.world.read_bodies();
+        let bodies_speed: f64 = body_masses(&scene).zip(&bodies_start).map(|(m, b)| m * b.velocity.length()).sum();
+        let scale = mass * start.velocity.iter().map(|v| v.length()).sum::<f64>() + bodies_speed;
         let mut drift = vec![(0.0, 0.0)];
         for k in 1..=SAMPLES {
             let t = scene.end_time * k as f64 / SAMPLES as f64;
             run.advance_to(t)?;
-            drift.push((t, (run.snapshot().momentum(mass) - initial).length() / scale));
+            drift.push((t, (total_momentum(run, &run.snapshot()) - initial).length() / scale));
         }
         let error = drift.iter().map(|p| p.1).fold(0.0, f64::max);
+        // How much momentum the bodies traded with the fluid: the coupling had something to keep.
+        let traded: DVec3 = body_masses(&scene)
+            .zip(run.world.read_bodies().iter().zip(&bodies_start))
+            .map(|(m, (now, then))| m * (now.velocity - then.velocity))
+            .sum();
         Ok(Measurement {
             error,
-            metrics: vec![metric("momentum_drift", error)],
+            metrics: vec![metric("momentum_drift", error), metric("body_momentum_traded", traded.length() / scale)],
             curves: vec![Curve { name: "drift".into(), points: drift }],
         })
     }

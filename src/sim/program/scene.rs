@@ -42,6 +42,8 @@ pub fn domain_boundary(scene: &Scene) -> DomainBoundary {
         no_slip: scene.domain.no_slip && scene.viscosity.kinematic > 0.0,
         solids: scene.solids.clone(),
         gradient_calibration: scene.gradient_calibration(),
+        rest_density: scene.fluid.rest_density,
+        particle_mass: scene.particle_mass(),
     }
 }
 

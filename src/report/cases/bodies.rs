@@ -1,0 +1,191 @@
+//! Dynamic bodies in a tank of water at rest (assets/scenes/validation/bodies.toml), against three
+//! known answers, sampled every 0.05 s:
+//! - the raft, a flat box of half water's density, floats with half its height under water
+//!   (Archimedes). The headline error is |d / height − 1/2| / (1/2), d its mean depth under the
+//!   surface over the last 0.5 s; the surface is where the water's volume (the lattice's, N s³)
+//!   and the bodies' under it fill the tank to, the raft level;
+//! - the ball, a sphere of water's density at mid-depth, stays where it is: `ball_drift_spacings`,
+//!   its largest distance from its start over the run, in spacings (target: at most one);
+//! - the sinker, a box of twice water's density, sinks and rests on the floor:
+//!   `sinker_gap_spacings`, its lowest corner's height above the floor at the end, in spacings, and
+//!   `sinker_wander_mm`, how far its centre moves over the last 0.5 s.
+
+use super::{draw, linear, metric, Case, Curve, Measurement, MetricTarget, Plan, Target};
+use crate::boundary::solids::BodyState;
+use crate::report::plot::{Chart, Marker};
+use crate::report::run::Run;
+use crate::report::{Mode, RunRecord};
+use crate::scene::{Scene, SolidShape};
+use anyhow::{anyhow, bail, Result};
+use glam::DVec3;
+use std::path::{Path, PathBuf};
+
+pub struct Bodies;
+
+/// Simulated seconds between samples.
+const SAMPLE: f64 = 0.05;
+/// The raft's depth and the sinker's rest are judged over this last stretch of the run (s): about
+/// one period of the raft's bobbing.
+const SETTLED: f64 = 0.5;
+
+/// The index of the body named `name`.
+fn body_index(scene: &Scene, name: &str) -> Result<usize> {
+    scene
+        .solids
+        .iter()
+        .position(|s| s.name == name && s.body.is_some())
+        .ok_or_else(|| anyhow!("the bodies scene needs a body named `{name}`"))
+}
+
+/// The half sizes of the box body `k`.
+fn box_half_size(scene: &Scene, k: usize) -> Result<DVec3> {
+    match scene.solids[k].shape {
+        SolidShape::Box { half_size } => Ok(half_size),
+        _ => bail!("the bodies scene's `{}` must be a box", scene.solids[k].name),
+    }
+}
+
+/// The height of the lowest corner of a box of `half_size` at `state`'s pose.
+fn lowest_corner(state: &BodyState, half_size: DVec3) -> f64 {
+    (0..8)
+        .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - DVec3::ONE)
+        .map(|c| (state.rotation * (c * half_size) + state.position).y)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// What a run samples: the ball's distance from its start (in spacings), the raft's submerged
+/// fraction and the sinker's centre, each with its time.
+struct Samples {
+    drift: Vec<(f64, f64)>,
+    submerged: Vec<(f64, f64)>,
+    sinker: Vec<(f64, DVec3)>,
+    last: Vec<BodyState>,
+}
+
+impl Case for Bodies {
+    fn id(&self) -> &'static str {
+        "bodies"
+    }
+
+    fn title(&self) -> &'static str {
+        "Floating, sinking and neutral bodies"
+    }
+
+    fn resolution_meaning(&self) -> &'static str {
+        "particles per water depth H"
+    }
+
+    fn error_definition(&self) -> &'static str {
+        "relative error of the raft's (ρ0/2) submerged fraction against 1/2, its mean over the last 0.5 s \
+         (ball_drift_spacings: the largest distance of the sphere of ρ0 from its start; sinker_gap_spacings: \
+         the lowest corner of the box of 2ρ0 above the floor at the end)"
+    }
+
+    fn target(&self) -> Option<Target> {
+        Some(Target { bound: 0.05, statement: "a box of ρ0/2 floats half submerged (depth within 5 %)" })
+    }
+
+    fn metric_targets(&self) -> Vec<MetricTarget> {
+        vec![
+            MetricTarget {
+                metric: "ball_drift_spacings",
+                bound: 1.0,
+                statement: "a sphere of ρ0 stays within one spacing of its start over 2 s",
+            },
+            MetricTarget {
+                metric: "sinker_gap_spacings",
+                bound: 0.5,
+                statement: "a box of 2ρ0 sinks and rests on the floor (within half a spacing)",
+            },
+        ]
+    }
+
+    fn plan(&self, mode: Mode) -> Plan {
+        match mode {
+            Mode::Quick => Plan { resolutions: &[10, 15, 20], cfls: &[0.4] },
+            Mode::Full => Plan { resolutions: &[20, 30, 40], cfls: &[0.4] },
+        }
+    }
+
+    fn length(&self, base: &Scene) -> f64 {
+        base.fluid.blocks[0].shape.bounding_box().1.y - base.domain.min.y
+    }
+
+    fn measure(&self, run: &mut Run) -> Result<Measurement> {
+        let scene = run.scene().clone();
+        let (raft, ball, sinker) =
+            (body_index(&scene, "raft")?, body_index(&scene, "ball")?, body_index(&scene, "sinker")?);
+        let (raft_half, sinker_half) = (box_half_size(&scene, raft)?, box_half_size(&scene, sinker)?);
+        let samples = sample(run, &scene, [raft, ball, sinker], raft_half)?;
+        let spacing = scene.fluid.spacing;
+        let settled = |t: f64| t > scene.end_time - SETTLED + 1e-9;
+        let fractions: Vec<f64> = samples.submerged.iter().filter(|p| settled(p.0)).map(|p| p.1).collect();
+        let fraction = fractions.iter().sum::<f64>() / fractions.len().max(1) as f64;
+        let swing = fractions.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - fractions.iter().copied().fold(f64::INFINITY, f64::min);
+        let rest: Vec<DVec3> = samples.sinker.iter().filter(|p| settled(p.0)).map(|p| p.1).collect();
+        let wander = rest.iter().map(|c| c.distance(rest[0])).fold(0.0, f64::max);
+        let gap = lowest_corner(&samples.last[sinker], sinker_half) - scene.domain.min.y;
+        let drift = samples.drift.iter().map(|p| p.1).fold(0.0, f64::max);
+        let error = (fraction - 0.5).abs() / 0.5;
+        Ok(Measurement {
+            error,
+            metrics: vec![
+                metric("raft_submerged", fraction),
+                metric("raft_error", error),
+                metric("raft_swing_mm", 1e3 * swing * 2.0 * raft_half.y),
+                metric("ball_drift_spacings", drift),
+                metric("ball_end_drift_mm", 1e3 * samples.drift.last().map_or(0.0, |p| p.1) * spacing),
+                metric("sinker_gap_spacings", gap / spacing),
+                metric("sinker_wander_mm", 1e3 * wander),
+            ],
+            curves: vec![
+                Curve { name: "ball_drift".into(), points: samples.drift },
+                Curve { name: "raft_submerged".into(), points: samples.submerged },
+            ],
+        })
+    }
+
+    fn plots(&self, finest: &[&RunRecord], dir: &Path) -> Result<Vec<PathBuf>> {
+        let drift = Chart {
+            title: "Sphere of water's density at mid-depth: distance from its start (finest runs)".into(),
+            x: linear("t (s)"),
+            y: linear("distance (spacings)"),
+            series: super::finest_curves(finest, "ball_drift", Marker::LineAndPoints),
+        };
+        let raft = Chart {
+            title: "Raft of half water's density: submerged fraction of its height (finest runs)".into(),
+            x: linear("t (s)"),
+            y: linear("submerged fraction"),
+            series: super::finest_curves(finest, "raft_submerged", Marker::LineAndPoints),
+        };
+        Ok(vec![draw(&drift, dir, "bodies_ball_drift.png")?, draw(&raft, dir, "bodies_raft_submerged.png")?])
+    }
+}
+
+/// Runs to the end, sampling every `SAMPLE` seconds.
+fn sample(run: &mut Run, scene: &Scene, [raft, ball, sinker]: [usize; 3], raft_half: DVec3) -> Result<Samples> {
+    let spacing = scene.fluid.spacing;
+    let size = scene.domain.size();
+    let (tank_area, raft_area) = (size.x * size.z, 4.0 * raft_half.x * raft_half.z);
+    // Under the surface: the water and every body but the raft, whole.
+    let under: f64 = run.world.particle_count() as f64 * spacing.powi(3)
+        + [ball, sinker].iter().filter_map(|&k| scene.solids[k].shape.volume()).sum::<f64>();
+    let start = run.world.read_bodies()[ball].position;
+    let mut samples = Samples { drift: vec![(0.0, 0.0)], submerged: Vec::new(), sinker: Vec::new(), last: Vec::new() };
+    let count = (scene.end_time / SAMPLE).round().max(1.0) as usize;
+    for k in 1..=count {
+        let t = scene.end_time * k as f64 / count as f64;
+        run.advance_to(t)?;
+        let bodies = run.world.read_bodies();
+        samples.drift.push((t, (bodies[ball].position - start).length() / spacing));
+        // The raft level, partly under: the surface H fills the tank with `under` and the raft's
+        // (H − bottom) raft_area below it.
+        let bottom = bodies[raft].position.y - raft_half.y;
+        let surface = (under - raft_area * bottom) / (tank_area - raft_area);
+        samples.submerged.push((t, ((surface - bottom) / (2.0 * raft_half.y)).clamp(0.0, 1.0)));
+        samples.sinker.push((t, bodies[sinker].position));
+        samples.last = bodies;
+    }
+    Ok(samples)
+}
