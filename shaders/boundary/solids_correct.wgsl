@@ -87,8 +87,10 @@ fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: p
         *v += wall;
 #endif
 #if DYNAMIC_BODIES
-        // The body takes what the particle's velocity lost (boundary/body_impulses.wgsl).
-        if (is_body(k)) {
+        // The body takes what the particle's velocity lost (boundary/body_impulses.wgsl); within
+        // a projection (span 0: PBF) the velocity is not the particle's, which follows its
+        // positions, so nothing is given.
+        if (is_body(k) && span > 0.0) {
             add_body_impulse(k, params.mass * (before - *v), *x);
         }
 #endif
