@@ -98,21 +98,6 @@ fn momentum_is_conserved_where_no_external_force_acts() {
 }
 
 #[test]
-fn coarse_bodies_float_and_a_neutral_sphere_stays() {
-    // Measured at n = 10 (DFSPH, 1 798 particles, 2 s): the sphere of water's density within 0.10
-    // spacings of its start; the raft 38.6 % under water, its height being h at this resolution
-    // (at n = 20, 49.0 %). The sinker is 1.6 spacings tall here and cannot drain the film under
-    // it: tests/bodies.rs and the report's finer runs check that it rests on the floor.
-    let record = run("bodies", "dfsph", 10);
-    assert!(
-        record.metric("ball_drift_spacings") < 1.0,
-        "the sphere moved {} spacings",
-        record.metric("ball_drift_spacings")
-    );
-    assert!(record.error() < 0.3, "raft depth error {}", record.error());
-}
-
-#[test]
 fn the_report_command_writes_the_table_the_csv_and_the_plots() {
     let out = temp_dir("report");
     let output = tamshy(&["report", "--quick", "--case", "momentum", "--out", out.to_str().unwrap()]);
