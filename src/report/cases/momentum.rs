@@ -3,6 +3,7 @@
 //! (T the coupling's velocity in transit, src/boundary/solids/body.rs) must keep its initial value.
 
 use super::{draw, linear, metric, Case, Curve, Measurement, Plan};
+use crate::boundary::solids::BodyState;
 use crate::report::plot::{Chart, Marker};
 use crate::report::run::Run;
 use crate::report::run::Snapshot;
@@ -22,10 +23,10 @@ fn body_masses(scene: &Scene) -> impl Iterator<Item = f64> + '_ {
     scene.solids.iter().map(|s| s.body.map_or(0.0, |b| b.mass))
 }
 
-/// The fluid's momentum in `snapshot` and the bodies' now.
-fn total_momentum(run: &Run, snapshot: &Snapshot) -> DVec3 {
-    let bodies: DVec3 = body_masses(run.scene()).zip(run.world.read_bodies()).map(|(m, b)| b.momentum(m)).sum();
-    snapshot.momentum(run.scene().particle_mass()) + bodies
+/// The fluid's momentum in `snapshot` and that of `bodies`, read at the same time.
+fn total_momentum(scene: &Scene, snapshot: &Snapshot, bodies: &[BodyState]) -> DVec3 {
+    let held: DVec3 = body_masses(scene).zip(bodies).map(|(m, b)| b.momentum(m)).sum();
+    snapshot.momentum(scene.particle_mass()) + held
 }
 
 impl Case for Momentum {
@@ -65,15 +66,18 @@ impl Case for Momentum {
         let scene = run.scene().clone();
         let mass = scene.particle_mass();
         let start = run.snapshot();
-        let initial = total_momentum(run, &start);
         let bodies_start = run.world.read_bodies();
+        let initial = total_momentum(&scene, &start, &bodies_start);
         let bodies_speed: f64 = body_masses(&scene).zip(&bodies_start).map(|(m, b)| m * b.velocity.length()).sum();
         let scale = mass * start.velocity.iter().map(|v| v.length()).sum::<f64>() + bodies_speed;
         let mut drift = vec![(0.0, 0.0)];
         for k in 1..=SAMPLES {
             let t = scene.end_time * k as f64 / SAMPLES as f64;
             run.advance_to(t)?;
-            drift.push((t, (total_momentum(run, &run.snapshot()) - initial).length() / scale));
+            drift.push((
+                t,
+                (total_momentum(&scene, &run.snapshot(), &run.world.read_bodies()) - initial).length() / scale,
+            ));
         }
         let error = drift.iter().map(|p| p.1).fold(0.0, f64::max);
         // How much momentum the bodies traded with the fluid: the coupling had something to keep.
