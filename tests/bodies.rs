@@ -1,7 +1,7 @@
 //! Dynamic rigid bodies (`[solids.body]`, src/boundary/solids/body.rs): the bodies pass against
 //! its f64 twin, and against known answers: Archimedes (a sphere of half water's density floats
 //! half submerged), a heavy box that sinks comes to rest on the floor, and the momentum of fluid
-//! plus body in a closed periodic box.
+//! plus body in a closed periodic box; and a mesh body against the shape it meshes.
 
 mod common;
 
@@ -21,9 +21,12 @@ const SPACING: f64 = 0.0125;
 /// solved by DFSPH, with a body of `density` whose `shape` entries are given, settled by a
 /// damping field on the fluid.
 fn tank_with(shape: Vec<(&'static str, toml::Value)>, density: f64) -> Scene {
-    let mut solid = shape;
-    solid.push(entry("body", table(vec![entry("density", density)])));
-    SceneText::new()
+    tank_with_bodies(vec![(shape, density)])
+}
+
+/// The same tank with several bodies, each a shape and a density.
+fn tank_with_bodies(bodies: Vec<(Vec<(&'static str, toml::Value)>, f64)>) -> Scene {
+    let text = SceneText::new()
         .set("end_time", 1.5)
         .set("domain.max", [SIDE, 0.3, SIDE])
         .set("fluid.spacing", SPACING)
@@ -34,10 +37,12 @@ fn tank_with(shape: Vec<(&'static str, toml::Value)>, density: f64) -> Scene {
         .set("solver.tolerance", 0.005)
         .set("viscosity.kinematic", 1e-4)
         .set("time.dt_max", 4e-3)
-        .add_field(vec![entry("kind", "damping"), entry("rate", 6.0)])
-        .add_solid(solid)
-        .scene()
-        .unwrap_or_else(|e| panic!("{e}"))
+        .add_field(vec![entry("kind", "damping"), entry("rate", 6.0)]);
+    let text = bodies.into_iter().fold(text, |text, (mut solid, density)| {
+        solid.push(entry("body", table(vec![entry("density", density)])));
+        text.add_solid(solid)
+    });
+    text.scene().unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The fraction of a sphere of radius r at height y below a surface at height `surface`.
@@ -46,38 +51,67 @@ fn sphere_fraction_below(y: f64, r: f64, surface: f64) -> f64 {
     depth * depth * (3.0 * r - depth) / (4.0 * r * r * r)
 }
 
-/// It bobs with a period of about 0.45 s, the oscillation halving each period (measured: 11 mm
-/// from crest to trough from 1 s to 1.5 s); its equilibrium is the mean over that last half second.
+/// Archimedes and the floor, in one tank: a sphere of half water's density dropped onto the
+/// water floats half submerged, and a box of twice water's density dropped tilted beside it sinks
+/// and rests on the floor.
+///
+/// The sphere bobs with a period of about 0.45 s, the oscillation halving each period; its
+/// equilibrium is the mean over the last half second. The fluid under the box resting on the
+/// floor is a film thinner than a spacing, whose pressure the solver resolves poorly: the loads
+/// on the box jump by several times its weight from step to step (measured: -6 to +14 N on
+/// 2.8 N). The contacts hold it on the floor through that, so what is asserted is where it rests,
+/// not how still it sits.
 #[test]
-fn a_sphere_of_half_waters_density_floats_half_submerged() {
+fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
     let r = 0.05;
-    let scene = tank_with(
-        vec![entry("shape", "sphere"), entry("position", [0.125, DEPTH + r + 0.005, 0.125]), entry("radius", r)],
-        500.0,
-    );
+    let sphere = vec![entry("shape", "sphere"), entry("position", [0.16, DEPTH + r + 0.005, 0.16]), entry("radius", r)];
+    let half = DVec3::new(0.03, 0.02, 0.03);
+    let heavy_box = vec![
+        entry("shape", "box"),
+        entry("position", [0.06, 0.17, 0.06]),
+        entry("size", (2.0 * half).to_array()),
+        entry("rotation", [0.0, 0.0, 15.0]),
+    ];
+    let scene = tank_with_bodies(vec![(sphere, 500.0), (heavy_box, 2000.0)]);
     let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
     let started = std::time::Instant::now();
-    world.advance_to(1.0);
-    let heights: Vec<f64> = (1..=10)
-        .map(|k| {
-            world.advance_to(1.0 + 0.05 * k as f64);
-            world.read_bodies()[0].position.y
-        })
+    let corners: Vec<DVec3> = (0..8)
+        .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - DVec3::ONE)
+        .map(|c| c * half)
         .collect();
-    let mean = heights.iter().sum::<f64>() / heights.len() as f64;
-    let swing =
-        heights.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)) - heights.iter().fold(f64::INFINITY, |a, &b| a.min(b));
-    // The water's surface: its volume (the lattice's, at rest density) plus what the sphere displaces.
+    let (mut heights, mut centres) = (Vec::new(), Vec::new());
+    for frame in 0..=10 {
+        let time = 1.0 + 0.05 * frame as f64;
+        world.advance_to(time);
+        let solids = world.solids_now(time);
+        heights.push(solids[0].position.y);
+        let block = &solids[1];
+        let lowest = corners.iter().map(|c| (block.rotation * *c + block.position).y).fold(f64::INFINITY, f64::min);
+        assert!(lowest > -1e-4 && lowest < 0.002, "t = {time}: the box's lowest corner is {lowest} m off the floor");
+        let particles = world.read_particles();
+        for solid in &solids {
+            let inside = to_dvec3(&particles.position).iter().filter(|x| solid.surface(**x).distance < -1e-6).count();
+            assert_eq!(inside, 0, "t = {time}: {inside} particles inside the {}", solid.name);
+        }
+        centres.push(block.position);
+    }
+    let mean = heights[1..].iter().sum::<f64>() / (heights.len() - 1) as f64;
+    let swing = heights[1..].iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b))
+        - heights[1..].iter().fold(f64::INFINITY, |a, &b| a.min(b));
+    // The water's surface: its volume (the lattice's, at rest density) plus what the bodies
+    // displace (the box all of its volume).
     let area = SIDE * SIDE;
-    let water = world.particle_count() as f64 * SPACING.powi(3);
+    let water = world.particle_count() as f64 * SPACING.powi(3) + 8.0 * half.element_product();
     let sphere = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let mut fraction = 0.5;
     for _ in 0..50 {
         fraction = sphere_fraction_below(mean, r, (water + fraction * sphere) / area);
     }
+    let wander = centres.iter().map(|c| c.distance(centres[0])).fold(0.0, f64::max);
     eprintln!(
-        "floating sphere, {} particles, {:.1} s wall: centre at {mean:.4} m on average from 1 s to 1.5 s \
-         ({:.1} mm crest to trough), {:.1} % submerged",
+        "floating sphere and sunk box, {} particles, {:.1} s wall: the sphere's centre at {mean:.4} m on average \
+         from 1 s to 1.5 s ({:.1} mm crest to trough), {:.1} % submerged; the box on the floor, its centre \
+         within {wander:.5} m",
         world.particle_count(),
         started.elapsed().as_secs_f64(),
         1e3 * swing,
@@ -85,43 +119,7 @@ fn a_sphere_of_half_waters_density_floats_half_submerged() {
     );
     assert!((fraction - 0.5).abs() < 0.05 * 0.5, "{:.1} % of the sphere is under water", 100.0 * fraction);
     assert!(swing < 0.3 * r, "still bobbing {swing} m from crest to trough");
-}
-
-/// The fluid under a body resting on the floor is a film thinner than a spacing, whose pressure
-/// the solver resolves poorly: the loads on the box jump by several times its weight from step
-/// to step (measured: -6 to +14 N on 2.8 N). The contacts hold it on the floor through that, so
-/// what is asserted is where it rests, not how still it sits.
-#[test]
-fn a_heavy_box_sinks_and_rests_on_the_floor() {
-    let scene = tank_with(
-        vec![
-            entry("shape", "box"),
-            entry("position", [0.125, 0.17, 0.125]),
-            entry("size", [0.06, 0.04, 0.06]),
-            entry("rotation", [0.0, 0.0, 15.0]),
-        ],
-        2000.0,
-    );
-    let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
-    let corners: Vec<DVec3> = (0..8)
-        .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - DVec3::ONE)
-        .map(|c| c * DVec3::new(0.03, 0.02, 0.03))
-        .collect();
-    let mut centres = Vec::new();
-    for frame in 0..=10 {
-        let time = 1.0 + 0.05 * frame as f64;
-        world.advance_to(time);
-        let solid = &world.solids_now(time)[0];
-        let lowest = corners.iter().map(|c| (solid.rotation * *c + solid.position).y).fold(f64::INFINITY, f64::min);
-        assert!(lowest > -1e-4 && lowest < 0.002, "t = {time}: its lowest corner is {lowest} m off the floor");
-        let particles = world.read_particles();
-        let inside = to_dvec3(&particles.position).iter().filter(|x| solid.surface(**x).distance < -1e-6).count();
-        assert_eq!(inside, 0, "t = {time}: {inside} particles inside the box");
-        centres.push(solid.position);
-    }
-    let wander = centres.iter().map(|c| c.distance(centres[0])).fold(0.0, f64::max);
-    eprintln!("sunk box: rests on the floor from 1 s to 1.5 s, its centre within {wander:.5} m");
-    assert!(wander < SPACING, "its centre wandered {wander} m over the last half second");
+    assert!(wander < SPACING, "the box's centre wandered {wander} m over the last half second");
 }
 
 /// A sphere of water's density at mid-depth: the fluid's load on it answers its motion of the
@@ -274,4 +272,130 @@ fn a_scripted_cursor_grabs_a_body_and_lifts_it() {
     assert_eq!(hook.grabbed(), None, "let go");
     let dropped = world.read_bodies()[0].position.y;
     assert!(dropped < held - 0.03, "released at {held} m, it is at {dropped} m");
+}
+
+/// The OBJ text of a box of half sizes `half`, turned by `turn_degrees` about z and moved by
+/// `shift` in its file: a mesh body's principal frame is then neither the file's origin nor its
+/// axes, which the scene's placement must undo.
+fn turned_box_obj(half: DVec3, turn_degrees: f64, shift: DVec3) -> String {
+    let turn = glam::DQuat::from_rotation_z(turn_degrees.to_radians());
+    let mut text = String::new();
+    for i in 0..8 {
+        let corner = DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - DVec3::ONE;
+        let p = turn * (corner * half) + shift;
+        text.push_str(&format!("v {} {} {}\n", p.x, p.y, p.z));
+    }
+    // Vertex k = 1 + x + 2y + 4z; each face counter-clockwise seen from outside.
+    for f in [[1, 3, 4, 2], [5, 6, 8, 7], [1, 2, 6, 5], [3, 7, 8, 4], [1, 5, 7, 3], [2, 4, 8, 6]] {
+        text.push_str(&format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]));
+    }
+    text
+}
+
+/// The same box body twice, as `shape = "box"` and as a mesh of it whose file turns it by 25°
+/// about z and moves it, placed back by the solid's `position` and `rotation`.
+fn box_and_its_mesh(centre: [f64; 3], size: [f64; 3], tilt_degrees: f64) -> [Vec<(&'static str, toml::Value)>; 2] {
+    let (turn, shift) = (25.0, DVec3::new(0.3, -0.1, 0.2));
+    let half = DVec3::from_array(size) * 0.5;
+    let path = common::temp_dir(&format!("mesh-body-{}", size[0])).join("box.obj");
+    std::fs::write(&path, turned_box_obj(half, turn, shift)).unwrap();
+    // The file's frame turned back by `turn` and then tilted: position = centre - R shift.
+    let rotation = glam::DQuat::from_rotation_z((tilt_degrees - turn).to_radians());
+    let position = DVec3::from_array(centre) - rotation * shift;
+    [
+        vec![
+            entry("shape", "box"),
+            entry("position", centre),
+            entry("size", size),
+            entry("rotation", [0.0, 0.0, tilt_degrees]),
+        ],
+        vec![
+            entry("shape", "mesh"),
+            entry("file", path.display().to_string().as_str()),
+            entry("resolution", 64i64),
+            entry("position", position.to_array()),
+            entry("rotation", [0.0, 0.0, tilt_degrees - turn]),
+        ],
+    ]
+}
+
+/// A mesh body is the body of the shape it meshes: its mass and inertia from its triangles, the
+/// fluid's loads on it through its distance grid. A box body and a mesh of that box, just
+/// submerged (its top at the surface) at 0.7 rho0 and let go, move alike.
+#[test]
+fn a_mesh_body_moves_as_the_box_it_meshes() {
+    let [boxed, meshed] = box_and_its_mesh([0.125, 0.1, 0.125], [0.08, 0.05, 0.06], 10.0);
+    let worlds = [boxed, meshed].map(|shape| {
+        let scene = tank_with(shape, 700.0);
+        let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+        world.advance_to(0.15);
+        (scene, world)
+    });
+    let [(box_scene, box_world), (mesh_scene, mesh_world)] = &worlds;
+    let (a, b) = (box_scene.solids[0].body.unwrap(), mesh_scene.solids[0].body.unwrap());
+    eprintln!("box body: mass {} kg, inertia {}; its mesh: {} kg, {}", a.mass, a.inertia, b.mass, b.inertia);
+    assert!((a.mass - b.mass).abs() < 1e-6 * a.mass, "{} against {}", b.mass, a.mass);
+    let mut moments = [b.inertia.x, b.inertia.y, b.inertia.z];
+    moments.sort_by(f64::total_cmp);
+    let mut expected = [a.inertia.x, a.inertia.y, a.inertia.z];
+    expected.sort_by(f64::total_cmp);
+    for (m, e) in moments.iter().zip(expected) {
+        assert!((m - e).abs() < 1e-5 * e, "moments {moments:?} against {expected:?}");
+    }
+    assert!(mesh_scene.solids[0].position.distance(box_scene.solids[0].position) < 1e-6);
+    let (p, q) = (box_world.read_bodies()[0], mesh_world.read_bodies()[0]);
+    let start = box_scene.solids[0].position;
+    eprintln!(
+        "after 0.15 s: box at {:.5} moving {:.4}, turning {:.3}; mesh at {:.5} moving {:.4}, turning {:.3}",
+        p.position, p.velocity, p.angular_velocity, q.position, q.velocity, q.angular_velocity
+    );
+    let moved = (p.position - start).length();
+    assert!(moved > 0.2 * SPACING, "the box moved {moved} m");
+    assert!((p.position - q.position).length() < 0.1 * moved.max(SPACING), "{} against {}", q.position, p.position);
+    assert!(
+        (p.velocity - q.velocity).length() < 0.1 * p.velocity.length().max(0.01),
+        "{} against {}",
+        q.velocity,
+        p.velocity
+    );
+    // The same turn in the world, whichever principal axes each frame took.
+    let (rp, rq) = (box_world.solids_now(0.15)[0].rotation, mesh_world.solids_now(0.15)[0].rotation);
+    let tilt = |r: glam::DQuat, solid: &tamshy::boundary::Solid| r * solid.rotation.inverse();
+    let (tp, tq) = (tilt(rp, &box_scene.solids[0]), tilt(rq, &mesh_scene.solids[0]));
+    assert!(tp.angle_between(tq) < 0.1 * tp.angle_between(glam::DQuat::IDENTITY).max(0.01), "turns {tp} and {tq}");
+}
+
+/// A mesh meets the walls with its support vertices: a heavy mesh box dropped on its edge onto
+/// the floor of a nearly empty tank comes to rest flat on it, on its corner vertices (the box
+/// shape's landing is the sinking test's).
+#[test]
+fn a_mesh_body_lands_on_its_corners() {
+    let [_, mut meshed] = box_and_its_mesh([0.15, 0.06, 0.125], [0.06, 0.04, 0.06], 30.0);
+    meshed.push(entry("body", table(vec![entry("density", 3000.0)])));
+    let scene = SceneText::new()
+        .set("domain.max", [SIDE, 0.2, SIDE])
+        .set("fluid.spacing", SPACING)
+        .clear_blocks()
+        .add_box([0.0, 0.0, 0.0], [0.05, 0.05, 0.05])
+        .set("solver.method", "dfsph")
+        .remove("solver.sound_speed")
+        .set("solver.max_iterations", 5)
+        .set("time.dt_max", 4e-3)
+        .add_solid(meshed)
+        .scene()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
+    world.advance_to(0.6);
+    let solid = world.solids_now(0.6)[0].clone();
+    let tamshy::boundary::SolidShape::Mesh(mesh) = &solid.shape else { unreachable!() };
+    assert_eq!(mesh.contacts.len(), 8, "a box mesh's support vertices are its corners");
+    let lowest = mesh.contacts.iter().map(|c| (solid.rotation * *c + solid.position).y).fold(f64::INFINITY, f64::min);
+    let body = world.read_bodies()[0];
+    eprintln!(
+        "landed mesh box: at {:.5}, lowest point {lowest:.2e} m, moving {:.2e} m/s",
+        body.position,
+        body.velocity.length()
+    );
+    assert!(lowest > -1e-4 && lowest < 1e-3, "its lowest point is {lowest} m off the floor");
+    assert!((body.position.y - 0.02).abs() < 1e-3, "resting at {}: flat on its 4 cm side", body.position);
 }

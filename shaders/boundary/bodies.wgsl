@@ -13,14 +13,23 @@
 // corners, a capsule's or cylinder's ends, a sphere's lowest point) and each pair's
 // bounding spheres, an overlap removed along its normal and the velocity into it reflected with
 // the walls' restitution and the sliding stopped by Coulomb friction (impulses at the contact
-// point, so a box tips); along a periodic axis
+// point, so a box tips); a mesh meets the walls with its support vertices (under SOLID_MESHES,
+// body_mesh_contacts); along a periodic axis
 // the body wraps. A step with dt = 0 (a reached target, a fault) leaves the bodies where they are.
 // Before all that, the impulses the last step's particle collisions gave it (boundary/
 // body_impulses.wgsl) change its velocities at once.
-// in:  params, state.dt, solids, body_params, solid_load_partials, body_grab
+// in:  params, state.dt, solids, body_params, solid_load_partials, body_grab (body_mesh_contacts
+//      under SOLID_MESHES)
 // in/out: body_state, body_impulses
 
 @group(0) @binding(auto) var<storage, read> solid_load_partials: array<vec4<f32>>;
+
+#if SOLID_MESHES
+// Each mesh body's support vertices in its frame (src/boundary/solids/mesh.rs), MESH_CONTACTS
+// slots per solid: xyz the point, w 1 for a used slot (the used ones come first).
+@group(0) @binding(auto) var<storage, read> body_mesh_contacts: array<vec4<f32>>;
+const MESH_CONTACTS: u32 = 64u;
+#endif
 
 // The mouse's grab (src/sim/bodies.rs `GrabParams`): a spring per unit mass pulling one point of
 // one body to a target.
@@ -103,12 +112,21 @@ fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
 }
 
 // How many points body k meets a wall with: a box its corners, a capsule's and a cylinder's two
-// ends, a sphere one.
+// ends, a sphere one, a mesh its support vertices.
 fn contact_point_count(k: u32) -> u32 {
     switch solids.solids[k].shape {
         case SOLID_BOX: {
             return 8u;
         }
+#if SOLID_MESHES
+        case SOLID_MESH: {
+            var used = 0u;
+            while (used < MESH_CONTACTS && body_mesh_contacts[k * MESH_CONTACTS + used].w > 0.0) {
+                used++;
+            }
+            return used;
+        }
+#endif
         case SOLID_CAPSULE, SOLID_CYLINDER: {
             return 2u;
         }
@@ -119,7 +137,8 @@ fn contact_point_count(k: u32) -> u32 {
 }
 
 // Contact point i of body k (at its current pose) against a wall of normal n: a box's corner i;
-// the lowest point along n of a capsule's or a cylinder's end i; a sphere's lowest point.
+// the lowest point along n of a capsule's or a cylinder's end i; a mesh's support vertex i; a
+// sphere's lowest point.
 fn contact_point(k: u32, i: u32, n: vec3<f32>) -> vec3<f32> {
     let s = solids.solids[k];
     let body = body_state[k];
@@ -141,6 +160,11 @@ fn contact_point(k: u32, i: u32, n: vec3<f32>) -> vec3<f32> {
             let length_across = length(across);
             return select(end, end - size.x * across / length_across, length_across > 1e-6);
         }
+#if SOLID_MESHES
+        case SOLID_MESH: {
+            return c + rotate(q, body_mesh_contacts[k * MESH_CONTACTS + i].xyz);
+        }
+#endif
         default: {
             return c - size.x * n;
         }
@@ -202,8 +226,9 @@ fn keep_in_domain(k: u32) {
         }
         // Each contact point in turn, from the pose and velocity the ones before it left, over
         // several sweeps (sequential impulses: a box flat on the floor stops on all four corners).
+        let points = contact_point_count(k);
         for (var sweep = 0u; sweep < CONTACT_SWEEPS; sweep++) {
-            for (var i = 0u; i < contact_point_count(k); i++) {
+            for (var i = 0u; i < points; i++) {
                 let low = contact_point(k, i, e);
                 if (low[axis] < params.domain_min[axis]) {
                     resolve_contact(k, e, low, params.domain_min[axis] - low[axis]);

@@ -7,7 +7,7 @@
 //! Every number is range-checked with a message that names its key and the allowed range.
 
 use super::model::*;
-use crate::boundary::solids::{Body, Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
+use crate::boundary::solids::{Body, Keyframe, Kinematics, MeshFrame, Motion, MAX_KEYFRAMES};
 use crate::flow::{face_region, FACES, MAX_DRAINS, MAX_EMITTERS, MAX_LAYER_POINTS};
 use crate::kernel::KernelKind;
 use crate::show::{number, rounded};
@@ -1269,7 +1269,9 @@ impl Checker<'_> {
             }
             RawSolidShape::Mesh => {
                 no_dimensions(": a mesh takes its shape from its file (scale it with `scale`)")?;
-                self.mesh(&key, raw, reach)?
+                // A body's grid is in its principal frame, the frame the bodies pass integrates in.
+                let frame = if raw.body.is_some() { MeshFrame::Principal } else { MeshFrame::File };
+                self.mesh(&key, raw, reach, frame)?
             }
             RawSolidShape::Plane => {
                 no_dimensions("")?;
@@ -1306,6 +1308,12 @@ impl Checker<'_> {
                     * glam::DQuat::from_rotation_x(radians.x)
             }
         };
+        // A mesh in its principal frame stands where the file's frame would have put it: a body's
+        // `position` and `rotation` place its file's coordinates, like a solid mesh's.
+        let (position, rotation) = match &shape {
+            SolidShape::Mesh(mesh) => (position + rotation * mesh.placement.0, rotation * mesh.placement.1),
+            _ => (position, rotation),
+        };
         let motion = match &raw.motion {
             Some(motion) => self.motion(&key, motion)?,
             None => Motion::default(),
@@ -1318,8 +1326,6 @@ impl Checker<'_> {
                     Some("a container cannot be a body (the fluid it holds would be outside it)")
                 } else if raw.shape == RawSolidShape::Plane {
                     Some("a plane cannot be a body (it has no volume)")
-                } else if raw.shape == RawSolidShape::Mesh {
-                    Some("a mesh cannot be a body yet (its volume and inertia are not computed from its grid): use a box, sphere, cylinder or capsule")
                 } else {
                     None
                 };
@@ -1525,7 +1531,13 @@ impl Checker<'_> {
     }
 
     /// A mesh solid's grid from its OBJ file, resolved against the scene file's directory.
-    fn mesh(&self, key: &dyn Fn(&str) -> String, raw: &RawSolid, reach: f64) -> Result<SolidShape, SceneError> {
+    fn mesh(
+        &self,
+        key: &dyn Fn(&str) -> String,
+        raw: &RawSolid,
+        reach: f64,
+        frame: MeshFrame,
+    ) -> Result<SolidShape, SceneError> {
         let reason = "shape = \"mesh\"";
         let file = self.require(&key("file"), raw.file.as_ref(), reason)?;
         let scale = self.optional(&key("scale"), raw.scale, 1.0, Range::AboveUpTo(0.0, 1e6), "")?;
@@ -1537,9 +1549,10 @@ impl Checker<'_> {
             ));
         }
         let path = Path::new(self.file).parent().unwrap_or(Path::new("")).join(file);
-        let mesh = crate::boundary::solids::MeshSdf::load(&path, scale, resolution, reach).map_err(|reason| {
-            self.error(&key("file"), format!("{} = {file:?} ({}): {reason}", key("file"), path.display()))
-        })?;
+        let mesh =
+            crate::boundary::solids::MeshSdf::load(&path, scale, resolution, reach, frame).map_err(|reason| {
+                self.error(&key("file"), format!("{} = {file:?} ({}): {reason}", key("file"), path.display()))
+            })?;
         Ok(SolidShape::Mesh(std::sync::Arc::new(mesh)))
     }
 

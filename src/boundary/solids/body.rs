@@ -42,6 +42,7 @@
 //! the f64 twin of the pass's integration; the f64 reference's steps do not move bodies (a body
 //! stands at its scene pose there).
 
+use super::mesh::MeshFrame;
 use super::shape::SolidShape;
 use glam::{DMat3, DQuat, DVec3};
 
@@ -111,7 +112,8 @@ impl SolidShape {
             SolidShape::Capsule { radius, half_height } => {
                 Some(pi * radius * radius * (2.0 * half_height + 4.0 / 3.0 * radius))
             }
-            SolidShape::Plane | SolidShape::Mesh(_) => None,
+            SolidShape::Mesh(ref mesh) => Some(mesh.mass.volume),
+            SolidShape::Plane => None,
         }
     }
 
@@ -123,12 +125,14 @@ impl SolidShape {
             SolidShape::Sphere { radius } => Some(4.0 * pi * radius * radius),
             SolidShape::Cylinder { radius, half_height } => Some(2.0 * pi * radius * (radius + 2.0 * half_height)),
             SolidShape::Capsule { radius, half_height } => Some(4.0 * pi * radius * (radius + half_height)),
-            SolidShape::Plane | SolidShape::Mesh(_) => None,
+            SolidShape::Mesh(ref mesh) => Some(mesh.mass.area),
+            SolidShape::Plane => None,
         }
     }
 
     /// The principal moments of inertia of a uniform body of this shape and mass `mass` about its
-    /// centre, in its own frame (axes as the shape's: a cylinder's and a capsule's along y).
+    /// centre, in its own frame (axes as the shape's: a cylinder's and a capsule's along y; a
+    /// mesh's when its grid is in its principal frame).
     pub fn inertia(&self, mass: f64) -> Option<DVec3> {
         match *self {
             SolidShape::Box { half_size } => {
@@ -151,6 +155,10 @@ impl SolidShape {
                 let along = 0.5 * m_c * r2 + 0.4 * m_s * r2;
                 let across = m_c * (h * h / 12.0 + r2 / 4.0) + m_s * (0.4 * r2 + h * h / 4.0 + 3.0 * h * radius / 8.0);
                 Some(DVec3::new(across, along, across))
+            }
+            // Only in its principal frame are a mesh's moments those along the shape's axes.
+            SolidShape::Mesh(ref mesh) if mesh.frame == MeshFrame::Principal => {
+                Some(mesh.mass.moments * (mass / mesh.mass.volume))
             }
             SolidShape::Plane | SolidShape::Mesh(_) => None,
         }

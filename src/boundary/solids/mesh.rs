@@ -7,8 +7,21 @@
 //! way to it. The grid is exact outside the mesh and near its surface; deep inside (where no
 //! fluid goes) only its sign is certain. The GPU samples the same grid
 //! (shaders/boundary/solid_mesh.wgsl).
+//!
+//! A mesh that is a body also needs its mass properties (`mass_properties`, at unit density):
+//! the triangles and the origin make signed tetrahedra, whose sums give the volume V, the first
+//! moment and the second moment C = ∫ x xᵀ dV (a tetrahedron of edges a, b, c from the origin,
+//! det = a · (b × c), adds det/6, det/24 (a + b + c) and det/120 (a aᵀ + b bᵀ + c cᵀ + s sᵀ),
+//! s = a + b + c). About the centre c = ∫ x dV / V the second moment is C − V c cᵀ and the
+//! inertia tensor tr(C) 1 − C; its eigenvectors (nalgebra's symmetric eigen-solver) are the
+//! principal axes. Such a mesh's grid is built in its principal frame (`MeshFrame::Principal`:
+//! the centre at the origin, the axes along x, y and z), the frame the bodies pass integrates
+//! in, and the scene places that frame where the file's would have put it. Its contact points
+//! against the walls are its support vertices, the farthest along each of `MESH_CONTACTS`
+//! directions spread over the sphere (a box mesh's eight corners; any convex mesh to within
+//! the directions' spread).
 
-use glam::DVec3;
+use glam::{DMat3, DQuat, DVec3};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -21,7 +34,35 @@ const MAX_GRID_POINTS: u32 = 1 << 22;
 /// The grid reaches at least this fraction of the mesh's longest side beyond its bounding box.
 const MARGIN: f64 = 0.15;
 
-/// A mesh's signed distance grid, in the mesh's own frame (its file's coordinates times `scale`).
+/// The directions a mesh body's support vertices are found along, and so the most contact
+/// points it has (shaders/boundary/bodies.wgsl has the same constant).
+pub const MESH_CONTACTS: usize = 64;
+
+/// The frame a mesh's grid is built in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFrame {
+    /// The file's coordinates times `scale` (a solid that stands still or moves by a script).
+    File,
+    /// Its principal frame: centred on its centre of mass, its principal axes along x, y, z (a body).
+    Principal,
+}
+
+/// A closed mesh's mass properties at unit density, in the frame of the vertices they came from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassProperties {
+    /// V (m³).
+    pub volume: f64,
+    /// The surface area (m²).
+    pub area: f64,
+    /// The centre of mass of a uniform body, ∫ x dV / V.
+    pub centre: DVec3,
+    /// The principal frame's turn into this frame (its columns the principal axes, right-handed).
+    pub axes: DQuat,
+    /// The principal moments of inertia about the centre per unit density (m⁵), along the axes.
+    pub moments: DVec3,
+}
+
+/// A mesh's signed distance grid, in the frame `frame` names.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeshSdf {
     /// The OBJ file it came from.
@@ -37,15 +78,21 @@ pub struct MeshSdf {
     pub values: Vec<f32>,
     /// The largest distance of a vertex from the frame's origin.
     pub radius: f64,
-    /// The enclosed volume (m³), by the divergence theorem over the triangles.
-    pub volume: f64,
+    /// The frame the grid is in.
+    pub frame: MeshFrame,
+    /// The mass properties in the grid's frame (in the principal frame: centred and unturned).
+    pub mass: MassProperties,
+    /// Where the grid's frame is in the file's (scaled) coordinates: its origin and its turn.
+    pub placement: (DVec3, DQuat),
+    /// The support vertices in the grid's frame (at most `MESH_CONTACTS`, no two the same).
+    pub contacts: Vec<DVec3>,
 }
 
 impl MeshSdf {
     /// Reads `path`, scales it, checks it is closed and builds its grid of `resolution` points
     /// along its longest side, reaching at least `reach` beyond the mesh (the kernel's support, so
-    /// every particle a solid acts on is inside the grid). The error says what is wrong.
-    pub fn load(path: &Path, scale: f64, resolution: u32, reach: f64) -> Result<Self, String> {
+    /// every particle a solid acts on is inside the grid), in `frame`. The error says what is wrong.
+    pub fn load(path: &Path, scale: f64, resolution: u32, reach: f64, frame: MeshFrame) -> Result<Self, String> {
         let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
         let (models, _) = tobj::load_obj(path, &options).map_err(|e| format!("cannot read it as OBJ: {e}"))?;
         let mut vertices: Vec<DVec3> = Vec::new();
@@ -67,21 +114,37 @@ impl MeshSdf {
         if let Some(v) = vertices.iter().find(|v| !v.is_finite()) {
             return Err(format!("a vertex is not finite: {v}"));
         }
-        let vertices = weld(&vertices, &mut triangles);
+        let mut vertices = weld(&vertices, &mut triangles);
         check_closed(&triangles)?;
-        let volume = triangles
-            .iter()
-            .map(|t| vertices[t[0] as usize].dot(vertices[t[1] as usize].cross(vertices[t[2] as usize])) / 6.0)
-            .sum::<f64>();
-        if volume <= 0.0 {
+        let mut mass = mass_properties(&vertices, &triangles);
+        if mass.volume <= 0.0 {
             return Err(format!(
-                "its faces wind inward (enclosed volume {volume:.3e} m³): turn them so their normals point out"
+                "its faces wind inward (enclosed volume {:.3e} m³): turn them so their normals point out",
+                mass.volume
             ));
         }
-        Ok(Self::grid(path, &vertices, &triangles, resolution, reach, volume))
+        let placement = match frame {
+            MeshFrame::File => (DVec3::ZERO, DQuat::IDENTITY),
+            MeshFrame::Principal => {
+                let placement = (mass.centre, mass.axes);
+                for v in &mut vertices {
+                    *v = placement.1.inverse() * (*v - placement.0);
+                }
+                mass = MassProperties { centre: DVec3::ZERO, axes: DQuat::IDENTITY, ..mass };
+                placement
+            }
+        };
+        Ok(Self { frame, mass, placement, ..Self::grid(path, &vertices, &triangles, resolution, reach, mass) })
     }
 
-    fn grid(path: &Path, vertices: &[DVec3], triangles: &[[u32; 3]], resolution: u32, reach: f64, volume: f64) -> Self {
+    fn grid(
+        path: &Path,
+        vertices: &[DVec3],
+        triangles: &[[u32; 3]],
+        resolution: u32,
+        reach: f64,
+        mass: MassProperties,
+    ) -> Self {
         let (lo, hi) =
             vertices.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), v| {
                 (lo.min(*v), hi.max(*v))
@@ -125,7 +188,10 @@ impl MeshSdf {
             dims: dims.to_array(),
             values,
             radius: vertices.iter().map(|v| v.length()).fold(0.0, f64::max),
-            volume,
+            frame: MeshFrame::File,
+            mass,
+            placement: (DVec3::ZERO, DQuat::IDENTITY),
+            contacts: support_vertices(vertices),
         }
     }
 
@@ -164,6 +230,70 @@ impl MeshSdf {
         let length = gradient.length();
         (d, if length > 0.0 { gradient / length } else { DVec3::Y })
     }
+}
+
+/// The mass properties at unit density of the closed, outward-wound surface `triangles` over
+/// `vertices` (the module's doc: signed tetrahedra from the vertices' mean, which keeps the sums'
+/// round-off at the mesh's own size).
+pub fn mass_properties(vertices: &[DVec3], triangles: &[[u32; 3]]) -> MassProperties {
+    let origin = vertices.iter().copied().sum::<DVec3>() / vertices.len().max(1) as f64;
+    let (mut volume, mut area, mut first, mut second) = (0.0, 0.0, DVec3::ZERO, DMat3::ZERO);
+    let outer = |u: DVec3, w: DVec3| DMat3::from_cols(u * w.x, u * w.y, u * w.z);
+    for t in triangles {
+        let [a, b, c] = t.map(|i| vertices[i as usize] - origin);
+        let det = a.dot(b.cross(c));
+        let s = a + b + c;
+        volume += det / 6.0;
+        area += 0.5 * (b - a).cross(c - a).length();
+        first += s * (det / 24.0);
+        second += (outer(a, a) + outer(b, b) + outer(c, c) + outer(s, s)) * (det / 120.0);
+    }
+    let centre = first / volume;
+    let about_centre = second - outer(centre, centre) * volume;
+    let trace = about_centre.x_axis.x + about_centre.y_axis.y + about_centre.z_axis.z;
+    let mut inertia = DMat3::from_diagonal(DVec3::splat(trace)) - about_centre;
+    // Products of inertia at round-off (a mesh already along its axes, or a cube's equal moments)
+    // are zero: otherwise the solver may return any turn of a degenerate eigenspace.
+    for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+        if inertia.col(i)[j].abs() <= 1e-12 * trace.abs() {
+            inertia.col_mut(i)[j] = 0.0;
+            inertia.col_mut(j)[i] = 0.0;
+        }
+    }
+    let (axes, moments) = principal_axes(&inertia);
+    MassProperties { volume, area, centre: centre + origin, axes, moments }
+}
+
+/// The principal axes of the symmetric tensor `inertia` as the turn whose columns they are (the
+/// third flipped if need be, so that the basis is right-handed), and the moments along them.
+fn principal_axes(inertia: &DMat3) -> (DQuat, DVec3) {
+    let m = nalgebra::Matrix3::from_fn(|i, j| inertia.col(j)[i]);
+    let eigen = m.symmetric_eigen();
+    let column =
+        |k: usize| DVec3::new(eigen.eigenvectors[(0, k)], eigen.eigenvectors[(1, k)], eigen.eigenvectors[(2, k)]);
+    let (x, y) = (column(0).normalize(), column(1).normalize());
+    let z = x.cross(y);
+    let axes = DQuat::from_mat3(&DMat3::from_cols(x, y, z)).normalize();
+    (axes, DVec3::new(eigen.eigenvalues[0], eigen.eigenvalues[1], eigen.eigenvalues[2]))
+}
+
+/// The vertices farthest along each of `MESH_CONTACTS` directions spread evenly over the sphere
+/// (a Fibonacci lattice), each once, in the order first found.
+fn support_vertices(vertices: &[DVec3]) -> Vec<DVec3> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let mut chosen: Vec<usize> = Vec::new();
+    for i in 0..MESH_CONTACTS {
+        let z = 1.0 - (2 * i + 1) as f64 / MESH_CONTACTS as f64;
+        let (sin, cos) = (golden * i as f64).sin_cos();
+        let direction = DVec3::new(cos, sin, 0.0) * (1.0 - z * z).sqrt() + DVec3::Z * z;
+        let farthest = (0..vertices.len())
+            .max_by(|&a, &b| vertices[a].dot(direction).total_cmp(&vertices[b].dot(direction)))
+            .expect("a mesh has vertices");
+        if !chosen.contains(&farthest) {
+            chosen.push(farthest);
+        }
+    }
+    chosen.into_iter().map(|k| vertices[k]).collect()
 }
 
 /// Merges vertices at the same position (OBJ files often repeat them per face), renumbering the
@@ -220,6 +350,7 @@ fn check_closed(triangles: &[[u32; 3]]) -> Result<(), String> {
 
 #[cfg(test)]
 pub(crate) mod tests {
+    use super::super::SolidShape;
     use super::*;
 
     /// A unit cube's OBJ (vertices at ±half, faces wound outward), optionally with a face missing
@@ -258,10 +389,10 @@ pub(crate) mod tests {
     #[test]
     fn a_cube_mesh_is_the_box_shape() {
         let path = write("cube.obj", &cube_obj(0.5, false, false));
-        let mesh = MeshSdf::load(&path, 0.2, 40, 0.2).unwrap();
+        let mesh = MeshSdf::load(&path, 0.2, 40, 0.2, MeshFrame::File).unwrap();
         assert_eq!(mesh.triangles, 12);
-        assert!((mesh.volume - 0.008).abs() < 1e-12, "{}", mesh.volume);
-        let cube = super::super::SolidShape::Box { half_size: DVec3::splat(0.1) };
+        assert!((mesh.mass.volume - 0.008).abs() < 1e-12, "{}", mesh.mass.volume);
+        let cube = SolidShape::Box { half_size: DVec3::splat(0.1) };
         for k in 0..500 {
             let f = |a: f64| ((k as f64 * a).sin() * 43758.5453).fract();
             let p = DVec3::new(f(12.9898), f(78.233), f(37.719)) * 0.25;
@@ -281,13 +412,143 @@ pub(crate) mod tests {
         }
     }
 
+    /// A box of half sizes `half`, turned by `turn` and moved by `shift`, as OBJ text.
+    fn box_obj(half: DVec3, turn: DQuat, shift: DVec3) -> String {
+        let cube = cube_obj(0.5, false, false);
+        cube.lines()
+            .map(|line| match line.strip_prefix("v ") {
+                Some(v) => {
+                    let c: Vec<f64> = v.split(' ').map(|c| c.parse().unwrap()).collect();
+                    let p = turn * (DVec3::new(c[0], c[1], c[2]) * 2.0 * half) + shift;
+                    format!("v {} {} {}\n", p.x, p.y, p.z)
+                }
+                None => format!("{line}\n"),
+            })
+            .collect()
+    }
+
+    fn sorted(v: DVec3) -> [f64; 3] {
+        let mut a = v.to_array();
+        a.sort_by(f64::total_cmp);
+        a
+    }
+
+    #[test]
+    fn a_turned_and_moved_box_mesh_has_the_box_s_mass_properties() {
+        let (half, turn, shift) = (
+            DVec3::new(0.1, 0.2, 0.3),
+            DQuat::from_euler(glam::EulerRot::XYZ, 0.3, -0.7, 1.1),
+            DVec3::new(0.4, -0.2, 0.9),
+        );
+        let path = write("box.obj", &box_obj(half, turn, shift));
+        let mesh = MeshSdf::load(&path, 1.0, 32, 0.05, MeshFrame::File).unwrap();
+        let m = mesh.mass;
+        // tobj reads the vertices as f32: the figures hold to its round-off.
+        assert!((m.volume / (8.0 * half.element_product()) - 1.0).abs() < 1e-6, "{}", m.volume);
+        assert!((m.area / (8.0 * (half.x * half.y + half.y * half.z + half.z * half.x)) - 1.0).abs() < 1e-6);
+        assert!(m.centre.distance(shift) < 1e-7, "{}", m.centre);
+        let boxed = SolidShape::Box { half_size: half }.inertia(m.volume).unwrap();
+        for (a, b) in sorted(m.moments).iter().zip(sorted(boxed)) {
+            assert!((a - b).abs() < 1e-5 * b, "{:?} against {boxed}", m.moments);
+        }
+        // Each principal axis is one of the turned box's, the one of the same moment.
+        for k in 0..3 {
+            let axis = DMat3::from_quat(m.axes).col(k);
+            let matching = (0..3).find(|&j| (boxed[j] - m.moments[k]).abs() < 1e-5 * boxed[j]).unwrap();
+            assert!(axis.dot(DMat3::from_quat(turn).col(matching)).abs() > 1.0 - 1e-6, "axis {k}: {axis}");
+        }
+        // Its eight corners are its contact points.
+        assert_eq!(mesh.contacts.len(), 8, "{:?}", mesh.contacts);
+    }
+
+    #[test]
+    fn a_tetrahedron_s_inertia_is_the_textbook_one() {
+        // The corner tetrahedron of the unit cube: V = 1/6, centre (1/4, 1/4, 1/4), and about it
+        // the moments 1/60 along (1, 1, 1) and 1/96 twice across it (per unit density).
+        let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+        let path = write("tetrahedron.obj", obj);
+        let m = MeshSdf::load(&path, 1.0, 16, 0.1, MeshFrame::File).unwrap().mass;
+        assert!((m.volume - 1.0 / 6.0).abs() < 1e-15);
+        assert!(m.centre.distance(DVec3::splat(0.25)) < 1e-15, "{}", m.centre);
+        let [a, b, c] = sorted(m.moments);
+        assert!((a - 1.0 / 96.0).abs() < 1e-15 && (b - 1.0 / 96.0).abs() < 1e-15 && (c - 1.0 / 60.0).abs() < 1e-15);
+        let along = (0..3).max_by(|&i, &j| m.moments[i].total_cmp(&m.moments[j])).unwrap();
+        let axis = DMat3::from_quat(m.axes).col(along);
+        assert!(axis.dot(DVec3::ONE.normalize()).abs() > 1.0 - 1e-12, "{axis}");
+    }
+
+    #[test]
+    fn a_mesh_in_its_principal_frame_is_placed_where_the_file_has_it() {
+        // The box's grid in its principal frame, placed back by `placement`, is the box where
+        // the file put it: the same distances at the same points of the file's frame.
+        let (half, turn, shift) = (
+            DVec3::new(0.1, 0.15, 0.25),
+            DQuat::from_euler(glam::EulerRot::XYZ, -0.4, 0.2, 0.9),
+            DVec3::new(0.3, 0.1, 0.2),
+        );
+        let path = write("placed.obj", &box_obj(half, turn, shift));
+        let mesh = MeshSdf::load(&path, 1.0, 48, 0.05, MeshFrame::Principal).unwrap();
+        assert!(mesh.mass.centre.length() < 1e-12 && mesh.mass.axes.angle_between(DQuat::IDENTITY) < 1e-12);
+        assert_eq!(
+            SolidShape::Mesh(std::sync::Arc::new(mesh.clone())).inertia(2.0).unwrap(),
+            mesh.mass.moments * (2.0 / mesh.mass.volume)
+        );
+        let (origin, axes) = mesh.placement;
+        assert!(origin.distance(shift) < 1e-7, "{origin}");
+        let exact = SolidShape::Box { half_size: half };
+        for k in 0..300 {
+            let f = |a: f64| ((k as f64 * a).sin() * 43758.5453).fract();
+            let file = shift + (DVec3::new(f(12.9898), f(78.233), f(37.719)) - 0.5) * 0.6;
+            let (d, _) = mesh.distance(axes.inverse() * (file - origin));
+            let (e, _) = exact.distance(turn.inverse() * (file - shift));
+            // Where the grid is exact: outside the box within its reach, and near its surface.
+            if e > -0.02 && e < 0.04 {
+                assert!((d - e).abs() < mesh.cell, "{file}: {d} against {e}");
+            }
+        }
+        // A body's frame: in File it has no principal moments to give.
+        let file_frame = MeshSdf::load(&path, 1.0, 16, 0.05, MeshFrame::File).unwrap();
+        assert!(SolidShape::Mesh(std::sync::Arc::new(file_frame)).inertia(1.0).is_none());
+    }
+
+    #[test]
+    fn the_shipped_ring_has_a_torus_s_mass_properties() {
+        // A solid torus of radii R about y and r round its tube: V = 2 pi^2 R r^2, and per unit
+        // mass (R^2 + 3 r^2 / 4) about its axis, (R^2 / 2 + 5 r^2 / 8) across it. The 48 x 24
+        // polygon's inscribed faces fall short of it by about 1.4 % in volume.
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/meshes/ring.obj");
+        let (big, small) = (0.1, 0.03);
+        let mesh = MeshSdf::load(&path, 0.1, 48, 0.05, MeshFrame::Principal).unwrap();
+        let m = mesh.mass;
+        let pi = std::f64::consts::PI;
+        let volume = 2.0 * pi * pi * big * small * small;
+        assert!((m.volume / volume - 1.0).abs() < 0.02, "{} against {volume}", m.volume);
+        let per_mass = m.moments / m.volume;
+        let (along, across) = (big * big + 0.75 * small * small, 0.5 * big * big + 0.625 * small * small);
+        let axis = (0..3).max_by(|&i, &j| per_mass[i].total_cmp(&per_mass[j])).unwrap();
+        for k in 0..3 {
+            let expected = if k == axis { along } else { across };
+            assert!((per_mass[k] / expected - 1.0).abs() < 0.02, "{per_mass} against {along}, {across}");
+        }
+        assert!(DMat3::from_quat(mesh.placement.1).col(axis).y.abs() > 1.0 - 1e-6, "its axis is the file's y");
+        assert!(mesh.placement.0.length() < 1e-6, "centred on the file's origin: {}", mesh.placement.0);
+        // Its hole is no fluid's concern but its own: the grid is outside there.
+        assert!(mesh.distance(DVec3::ZERO).0 > 0.05);
+    }
+
+    #[test]
+    fn the_wgsl_has_the_contacts_per_body() {
+        let wgsl = include_str!("../../../shaders/boundary/bodies.wgsl");
+        assert!(wgsl.contains(&format!("const MESH_CONTACTS: u32 = {MESH_CONTACTS}u;")));
+    }
+
     #[test]
     fn open_or_inconsistent_meshes_are_refused_with_the_reason() {
         let open = write("open.obj", &cube_obj(0.5, true, false));
-        let e = MeshSdf::load(&open, 1.0, 16, 0.1).unwrap_err();
+        let e = MeshSdf::load(&open, 1.0, 16, 0.1, MeshFrame::File).unwrap_err();
         assert!(e.contains("not closed") && e.contains("borders only one triangle"), "{e}");
         let flipped = write("flipped.obj", &cube_obj(0.5, false, true));
-        let e = MeshSdf::load(&flipped, 1.0, 16, 0.1).unwrap_err();
+        let e = MeshSdf::load(&flipped, 1.0, 16, 0.1, MeshFrame::File).unwrap_err();
         assert!(e.contains("consistently oriented"), "{e}");
         let inward = write(
             "inward.obj",
@@ -299,11 +560,11 @@ pub(crate) mod tests {
                 .replace("f 1 5 7 3", "f 3 7 5 1")
                 .replace("f 2 4 8 6", "f 6 8 4 2"),
         );
-        let e = MeshSdf::load(&inward, 1.0, 16, 0.1).unwrap_err();
+        let e = MeshSdf::load(&inward, 1.0, 16, 0.1, MeshFrame::File).unwrap_err();
         assert!(e.contains("wind inward"), "{e}");
         let empty = write("empty.obj", "v 0 0 0\n");
-        assert!(MeshSdf::load(&empty, 1.0, 16, 0.1).unwrap_err().contains("no faces"));
+        assert!(MeshSdf::load(&empty, 1.0, 16, 0.1, MeshFrame::File).unwrap_err().contains("no faces"));
         let missing = std::env::temp_dir().join("tamshy-no-such-mesh.obj");
-        assert!(MeshSdf::load(&missing, 1.0, 16, 0.1).unwrap_err().contains("cannot read it"));
+        assert!(MeshSdf::load(&missing, 1.0, 16, 0.1, MeshFrame::File).unwrap_err().contains("cannot read it"));
     }
 }

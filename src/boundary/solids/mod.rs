@@ -32,7 +32,7 @@ pub mod motion;
 pub mod shape;
 
 pub use body::{Body, BodyState};
-pub use mesh::MeshSdf;
+pub use mesh::{MeshFrame, MeshSdf, MESH_CONTACTS};
 pub use motion::{Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
 pub use shape::{Solid, SolidShape, Surface};
 
@@ -329,6 +329,23 @@ pub struct Solids {
     motions: Option<SolidMotions>,
     /// The bodies' constants and initial states, when a solid is a body.
     bodies: Option<(BodiesGpu, Vec<BodyStateGpu>)>,
+    /// The mesh bodies' support vertices, `MESH_CONTACTS` slots per solid (w = 1 where used),
+    /// when the scene has bodies and meshes.
+    mesh_contacts: Option<Vec<[f32; 4]>>,
+}
+
+/// `body_mesh_contacts` (shaders/boundary/bodies.wgsl): each mesh body's support vertices in its
+/// frame, `MESH_CONTACTS` slots per solid.
+fn mesh_contacts_gpu(solids: &[Solid]) -> Vec<[f32; 4]> {
+    let mut slots = vec![[0.0; 4]; MAX_SOLIDS * MESH_CONTACTS];
+    for (k, solid) in solids.iter().enumerate().take(MAX_SOLIDS) {
+        if let (SolidShape::Mesh(mesh), Some(_)) = (&solid.shape, solid.body) {
+            for (slot, point) in slots[k * MESH_CONTACTS..].iter_mut().zip(&mesh.contacts) {
+                *slot = point.as_vec3().extend(1.0).to_array();
+            }
+        }
+    }
+    slots
 }
 
 impl Solids {
@@ -338,9 +355,11 @@ impl Solids {
             table: WallTable::new(domain.kernel, domain.h, domain.spacing),
             params: SolidsParams::new(domain, &gpu),
             no_slip: domain.no_slip,
-            mesh_grids,
             motions: SolidMotions::new(&domain.solids),
             bodies: bodies_gpu(domain),
+            mesh_contacts: (any_body(&domain.solids) && !mesh_grids.is_empty())
+                .then(|| mesh_contacts_gpu(&domain.solids)),
+            mesh_grids,
         }
     }
 }
@@ -418,6 +437,14 @@ impl BoundaryModel for Solids {
                 kind: BufferKind::Storage,
                 layout: DataLayout::Array { stride: 4 },
                 contents: vec![0; 4 * BODY_IMPULSE_COUNTS * MAX_SOLIDS],
+            });
+        }
+        if let Some(contacts) = &self.mesh_contacts {
+            tables.push(BoundaryTable {
+                name: "body_mesh_contacts",
+                kind: BufferKind::Storage,
+                layout: DataLayout::Array { stride: 16 },
+                contents: bytemuck::cast_slice(contacts).to_vec(),
             });
         }
         tables
