@@ -7,8 +7,8 @@ use crate::scene::text::entry;
 use crate::scene::{InitialParticles, Scene, SceneText};
 use glam::DVec3;
 
-/// A stir held for the whole run: the strongest the scene allows, swirling, along the view ray
-/// through the centre of the default camera.
+/// A stir held for the whole run: the strongest the scene allows, swirling, along the default
+/// camera's view direction through the middle of the settled water (src/stress/mod.rs `stir_ray`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaxStir;
 
@@ -257,7 +257,7 @@ pub fn all() -> Vec<Case> {
             "viscous_dt_dominates",
             "nu = 1 m^2/s: the viscous bound 0.125 (h/2)^2 / nu sets dt",
             base().remove("viscosity.artificial").set("viscosity.kinematic", 1.0),
-            0.1,
+            0.02,
             Expect::Stable,
         ),
         // Blocks of one and two lattice points at the column's top, falling 2a onto the floor:

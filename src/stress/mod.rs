@@ -8,7 +8,7 @@ pub mod cases;
 
 use crate::gpu::GpuContext;
 use crate::interaction::StirSettings;
-use crate::render::camera_for;
+use crate::render::{camera_for, Ray};
 use crate::scene::Scene;
 use crate::sim::stats::FlowCounts;
 use crate::sim::{DtLimit, FrameStats, World};
@@ -164,9 +164,7 @@ pub fn run_case(ctx: &GpuContext, case: &Case) -> Outcome {
     if case.stir.is_some() {
         let mut stir = StirSettings::for_scene(&scene);
         stir.set_speed(stir.max_speed());
-        let camera = camera_for(&scene, None, None);
-        let viewport = glam::Vec2::new(640.0, 480.0);
-        world.set_stir(Some(&stir.along(camera.ray_through_pixel(0.5 * viewport, viewport)).force()));
+        world.set_stir(Some(&stir.along(stir_ray(&scene, world.particle_count())).force()));
     }
     let first = world.statistics();
     // With emitters or drains, alive + drained − emitted must stay the count the run started with.
@@ -204,6 +202,21 @@ pub fn run_case(ctx: &GpuContext, case: &Case) -> Outcome {
     }
     outcome.wall_seconds = started.elapsed().as_secs_f64();
     outcome
+}
+
+/// The stir's line: the default camera's view direction, through the middle of the water as it
+/// lies once settled (the floor's centre, half the still depth up). Through the box's centre, as
+/// the view ray is, it passed above the collapsed column's 5 cm of water, farther than the stir's
+/// radius: the case stirred nothing but splashes.
+fn stir_ray(scene: &Scene, particles: u32) -> Ray {
+    let viewport = glam::Vec2::new(640.0, 480.0);
+    let view = camera_for(scene, None, None).ray_through_pixel(0.5 * viewport, viewport);
+    let extent = scene.domain.max - scene.domain.min;
+    let depth = particles as f64 * scene.fluid.spacing.powi(3) / (extent.x * extent.z);
+    let middle = scene.domain.min + 0.5 * extent;
+    let target = glam::DVec3::new(middle.x, scene.domain.min.y + 0.5 * depth.min(extent.y), middle.z).as_vec3();
+    let nearest = view.at((target - view.origin).dot(view.direction));
+    Ray { origin: view.origin + (target - nearest), direction: view.direction }
 }
 
 /// What makes a frame a failure: particles lost without a fault, or an unbounded density error.
