@@ -8,7 +8,7 @@ mod common;
 use common::gpu;
 use common::incompressible::to_dvec3;
 use glam::DVec3;
-use tamshy::boundary::solids::body;
+use tamshy::boundary::solids::{body, box_corners};
 use tamshy::scene::text::{entry, table};
 use tamshy::scene::{Scene, SceneText};
 use tamshy::sim::World;
@@ -79,10 +79,7 @@ fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
     let scene = tank_with_bodies(vec![(sphere, 500.0), (heavy_box, 2000.0)]);
     let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
     let started = std::time::Instant::now();
-    let corners: Vec<DVec3> = (0..8)
-        .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - DVec3::ONE)
-        .map(|c| c * half)
-        .collect();
+    let corners = box_corners(half);
     let (mut heights, mut centres) = (Vec::new(), Vec::new());
     for frame in 0..=10 {
         let time = 1.0 + 0.05 * frame as f64;
@@ -289,9 +286,8 @@ fn a_scripted_cursor_grabs_a_body_and_lifts_it() {
 fn turned_box_obj(half: DVec3, turn_degrees: f64, shift: DVec3) -> String {
     let turn = glam::DQuat::from_rotation_z(turn_degrees.to_radians());
     let mut text = String::new();
-    for i in 0..8 {
-        let corner = DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - DVec3::ONE;
-        let p = turn * (corner * half) + shift;
+    for corner in box_corners(half) {
+        let p = turn * corner + shift;
         text.push_str(&format!("v {} {} {}\n", p.x, p.y, p.z));
     }
     // Vertex k = 1 + x + 2y + 4z; each face counter-clockwise seen from outside.

@@ -134,65 +134,20 @@ impl MeshSdf {
                 placement
             }
         };
-        Ok(Self { frame, mass, placement, ..Self::grid(path, &vertices, &triangles, resolution, reach, mass) })
-    }
-
-    fn grid(
-        path: &Path,
-        vertices: &[DVec3],
-        triangles: &[[u32; 3]],
-        resolution: u32,
-        reach: f64,
-        mass: MassProperties,
-    ) -> Self {
-        let (lo, hi) =
-            vertices.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), v| {
-                (lo.min(*v), hi.max(*v))
-            });
-        let longest = (hi - lo).max_element();
-        let cell = longest / (resolution.max(2) - 1) as f64;
-        let margin = (MARGIN * longest).max(reach) + cell;
-        let mut cell = cell;
-        let mut dims = ((hi - lo + 2.0 * margin) / cell).ceil().as_uvec3() + 1;
-        let points = dims.as_dvec3().element_product();
-        if points > MAX_GRID_POINTS as f64 {
-            // A reach much larger than the mesh: coarser points, the same box.
-            cell *= (points / MAX_GRID_POINTS as f64).cbrt();
-            dims = ((hi - lo + 2.0 * margin) / cell).ceil().as_uvec3() + 1;
-        }
-        // Off the mesh's symmetry planes by irrational fractions of a cell: a grid point on one
-        // (a cube's centre) casts its sign rays exactly along triangle edges, which miscounts.
-        let origin = lo - DVec3::splat(margin) + DVec3::new(0.0137, 0.0291, 0.0419) * cell;
-        let points: Vec<[f32; 3]> = vertices.iter().map(|v| v.as_vec3().to_array()).collect();
-        let indices: Vec<u32> = triangles.iter().flatten().copied().collect();
-        // mesh_to_sdf's grid takes cell boxes: its cell centres are our grid points.
-        let half = DVec3::splat(0.5 * cell);
-        let counts = [dims.x as usize, dims.y as usize, dims.z as usize];
-        let last = origin + (dims - 1).as_dvec3() * cell;
-        let grid = mesh_to_sdf::Grid::from_bounding_box(
-            &(origin - half).as_vec3().to_array(),
-            &(last + half).as_vec3().to_array(),
-            counts,
-        );
-        let values = mesh_to_sdf::generate_grid_sdf(
-            &points,
-            mesh_to_sdf::Topology::TriangleList(Some(&indices)),
-            &grid,
-            mesh_to_sdf::SignMethod::Raycast,
-        );
-        Self {
+        let (origin, cell, dims, values) = distance_grid(&vertices, &triangles, resolution, reach);
+        Ok(Self {
             file: path.to_owned(),
             triangles: triangles.len(),
             origin,
             cell,
-            dims: dims.to_array(),
+            dims,
             values,
             radius: vertices.iter().map(|v| v.length()).fold(0.0, f64::max),
-            frame: MeshFrame::File,
+            frame,
             mass,
-            placement: (DVec3::ZERO, DQuat::IDENTITY),
-            contacts: support_vertices(vertices),
-        }
+            placement,
+            contacts: support_vertices(&vertices),
+        })
     }
 
     fn value(&self, i: [u32; 3]) -> f64 {
@@ -230,6 +185,52 @@ impl MeshSdf {
         let length = gradient.length();
         (d, if length > 0.0 { gradient / length } else { DVec3::Y })
     }
+}
+
+/// The signed distance grid of the closed surface `triangles` over `vertices` (the module's doc):
+/// `resolution` points along its longest side, reaching at least `reach` past it. Its first point,
+/// spacing, points per axis and values (x slowest, z fastest).
+fn distance_grid(
+    vertices: &[DVec3],
+    triangles: &[[u32; 3]],
+    resolution: u32,
+    reach: f64,
+) -> (DVec3, f64, [u32; 3], Vec<f32>) {
+    let (lo, hi) = vertices
+        .iter()
+        .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+    let longest = (hi - lo).max_element();
+    let cell = longest / (resolution.max(2) - 1) as f64;
+    let margin = (MARGIN * longest).max(reach) + cell;
+    let mut cell = cell;
+    let mut dims = ((hi - lo + 2.0 * margin) / cell).ceil().as_uvec3() + 1;
+    let points = dims.as_dvec3().element_product();
+    if points > MAX_GRID_POINTS as f64 {
+        // A reach much larger than the mesh: coarser points, the same box.
+        cell *= (points / MAX_GRID_POINTS as f64).cbrt();
+        dims = ((hi - lo + 2.0 * margin) / cell).ceil().as_uvec3() + 1;
+    }
+    // Off the mesh's symmetry planes by irrational fractions of a cell: a grid point on one
+    // (a cube's centre) casts its sign rays exactly along triangle edges, which miscounts.
+    let origin = lo - DVec3::splat(margin) + DVec3::new(0.0137, 0.0291, 0.0419) * cell;
+    let points: Vec<[f32; 3]> = vertices.iter().map(|v| v.as_vec3().to_array()).collect();
+    let indices: Vec<u32> = triangles.iter().flatten().copied().collect();
+    // mesh_to_sdf's grid takes cell boxes: its cell centres are our grid points.
+    let half = DVec3::splat(0.5 * cell);
+    let counts = [dims.x as usize, dims.y as usize, dims.z as usize];
+    let last = origin + (dims - 1).as_dvec3() * cell;
+    let grid = mesh_to_sdf::Grid::from_bounding_box(
+        &(origin - half).as_vec3().to_array(),
+        &(last + half).as_vec3().to_array(),
+        counts,
+    );
+    let values = mesh_to_sdf::generate_grid_sdf(
+        &points,
+        mesh_to_sdf::Topology::TriangleList(Some(&indices)),
+        &grid,
+        mesh_to_sdf::SignMethod::Raycast,
+    );
+    (origin, cell, dims.to_array(), values)
 }
 
 /// The mass properties at unit density of the closed, outward-wound surface `triangles` over

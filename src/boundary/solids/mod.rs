@@ -34,7 +34,7 @@ pub mod shape;
 pub use body::{Body, BodyState};
 pub use mesh::{MeshFrame, MeshSdf, MESH_CONTACTS};
 pub use motion::{Keyframe, Kinematics, Motion, MAX_KEYFRAMES};
-pub use shape::{Solid, SolidShape, Surface};
+pub use shape::{box_corners, Solid, SolidShape, Surface};
 
 use super::{BoundaryModel, BoundaryTable, DomainBoundary, Hook, HookSite, WallTable};
 use crate::gpu::binding::{BufferKind, DataLayout};

@@ -50,6 +50,14 @@ pub const SHAPE_CAPSULE: u32 = 3;
 pub const SHAPE_PLANE: u32 = 4;
 pub const SHAPE_MESH: u32 = 5;
 
+/// The eight corners of the box [−half_size, half_size], corner k at the signs of k's bits x, y,
+/// z (bit 0 for x: the order of the bodies pass's contact points, shaders/boundary/bodies.wgsl).
+pub fn box_corners(half_size: DVec3) -> [DVec3; 8] {
+    std::array::from_fn(|k| {
+        (DVec3::new((k & 1) as f64, ((k >> 1) & 1) as f64, ((k >> 2) & 1) as f64) * 2.0 - DVec3::ONE) * half_size
+    })
+}
+
 /// 1 with the sign of `x`, +1 at 0 (so a gradient is never zero).
 fn sign(x: f64) -> f64 {
     if x < 0.0 {

@@ -11,7 +11,7 @@
 //!   `sinker_wander_mm`, how far its centre moves over the last 0.5 s.
 
 use super::{draw, linear, metric, Case, Curve, Measurement, MetricTarget, Plan, Target};
-use crate::boundary::solids::BodyState;
+use crate::boundary::solids::{box_corners, BodyState};
 use crate::report::plot::{Chart, Marker};
 use crate::report::run::Run;
 use crate::report::{Mode, RunRecord};
@@ -47,10 +47,7 @@ fn box_half_size(scene: &Scene, k: usize) -> Result<DVec3> {
 
 /// The height of the lowest corner of a box of `half_size` at `state`'s pose.
 fn lowest_corner(state: &BodyState, half_size: DVec3) -> f64 {
-    (0..8)
-        .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - DVec3::ONE)
-        .map(|c| (state.rotation * (c * half_size) + state.position).y)
-        .fold(f64::INFINITY, f64::min)
+    box_corners(half_size).iter().map(|c| (state.rotation * *c + state.position).y).fold(f64::INFINITY, f64::min)
 }
 
 /// What a run samples: the ball's distance from its start (in spacings), the raft's submerged

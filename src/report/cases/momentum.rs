@@ -71,18 +71,17 @@ impl Case for Momentum {
         let bodies_speed: f64 = body_masses(&scene).zip(&bodies_start).map(|(m, b)| m * b.velocity.length()).sum();
         let scale = mass * start.velocity.iter().map(|v| v.length()).sum::<f64>() + bodies_speed;
         let mut drift = vec![(0.0, 0.0)];
+        let mut bodies_end = bodies_start.clone();
         for k in 1..=SAMPLES {
             let t = scene.end_time * k as f64 / SAMPLES as f64;
             run.advance_to(t)?;
-            drift.push((
-                t,
-                (total_momentum(&scene, &run.snapshot(), &run.world.read_bodies()) - initial).length() / scale,
-            ));
+            bodies_end = run.world.read_bodies();
+            drift.push((t, (total_momentum(&scene, &run.snapshot(), &bodies_end) - initial).length() / scale));
         }
         let error = drift.iter().map(|p| p.1).fold(0.0, f64::max);
         // How much momentum the bodies traded with the fluid: the coupling had something to keep.
         let traded: DVec3 = body_masses(&scene)
-            .zip(run.world.read_bodies().iter().zip(&bodies_start))
+            .zip(bodies_end.iter().zip(&bodies_start))
             .map(|(m, (now, then))| m * (now.velocity - then.velocity))
             .sum();
         Ok(Measurement {
