@@ -78,10 +78,13 @@ pub struct ReportArgs {
     /// Directory for report.md, results.csv and the plots (created if missing).
     #[arg(long)]
     pub out: PathBuf,
-    /// Run only the cases whose name contains this text (hydrostatic, submerged_box, dam_break,
-    /// poiseuille, pipe, cylinder_array, momentum, energy).
+    /// Run only the cases whose name contains this text (hydrostatic, submerged_box, bodies,
+    /// dam_break, poiseuille, pipe, cylinder_array, momentum, energy).
     #[arg(long)]
     pub case: Option<String>,
+    /// Run only this solver's runs (to refresh one solver's figures after a change to it).
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(crate::scene::SolverMethod::NAMES))]
+    pub solver: Option<String>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -386,7 +389,7 @@ fn report(gpu: &GpuArgs, args: &ReportArgs) -> Result<()> {
     crate::output::prepare_directory(&args.out, "--out", None, false)?;
     let ctx = GpuContext::headless(&gpu.choice())?;
     println!("validation report ({}) on {}", mode.name(), ctx.describe());
-    let report = run_report(&ctx, mode, args.case.as_deref(), |r| {
+    let report = run_report(&ctx, mode, args.case.as_deref(), args.solver.as_deref(), |r| {
         let outcome = match &r.outcome {
             Ok(m) => format!("error {:.4e}", m.error),
             Err(message) => format!("FAILED: {message}"),

@@ -60,7 +60,10 @@ fn sphere_fraction_below(y: f64, r: f64, surface: f64) -> f64 {
 /// and rests on the floor.
 ///
 /// The sphere bobs with a period of about 0.45 s, the oscillation halving each period; its
-/// equilibrium is the mean over the last half second. The fluid under the box resting on the
+/// equilibrium is the mean over the last half second. The target is the equilibrium depth: its
+/// draft (how deep its lowest point is under the surface) within 5 % of r, which is half its
+/// volume under water; the surface is where the water's volume (the lattice's, N s^3) and the
+/// bodies' under it fill the tank to. The fluid under the box resting on the
 /// floor is a film thinner than a spacing, whose pressure the solver resolves poorly: the loads
 /// on the box jump by several times its weight from step to step (measured: -6 to +14 N on
 /// 2.8 N). The contacts hold it on the floor through that, so what is asserted is where it rests,
@@ -108,17 +111,22 @@ fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
     for _ in 0..50 {
         fraction = sphere_fraction_below(mean, r, (water + fraction * sphere) / area);
     }
+    let surface = (water + fraction * sphere) / area;
+    let draft = surface - (mean - r);
     let wander = centres.iter().map(|c| c.distance(centres[0])).fold(0.0, f64::max);
     eprintln!(
         "floating sphere and sunk box, {} particles, {:.1} s wall: the sphere's centre at {mean:.4} m on average \
-         from 1 s to 1.5 s ({:.1} mm crest to trough), {:.1} % submerged; the box on the floor, its centre \
-         within {wander:.5} m",
+         from 1 s to 1.5 s ({:.1} mm crest to trough), its draft {:.2} mm against r = {:.0} mm ({:+.1} %), {:.1} % \
+         of it submerged; the box on the floor, its centre within {wander:.5} m",
         world.particle_count(),
         started.elapsed().as_secs_f64(),
         1e3 * swing,
+        1e3 * draft,
+        1e3 * r,
+        100.0 * (draft / r - 1.0),
         100.0 * fraction,
     );
-    assert!((fraction - 0.5).abs() < 0.05 * 0.5, "{:.1} % of the sphere is under water", 100.0 * fraction);
+    assert!((draft / r - 1.0).abs() < 0.05, "the sphere's draft is {draft} m against r = {r} m");
     assert!(swing < 0.3 * r, "still bobbing {swing} m from crest to trough");
     assert!(wander < SPACING, "the box's centre wandered {wander} m over the last half second");
 }
@@ -126,8 +134,8 @@ fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
 /// A sphere of water's density at mid-depth: the fluid's load on it answers its motion of the
 /// step before, and the fluid it moves outweighs it. Without the coupling's relaxation the load
 /// changed by up to 6.1 N from step to step over these 16 steps (from -1.9 to +4.2 N and back,
-/// on a weight of 1.1 N; DFSPH, dt 4 ms); with it, the steps' loads stay near the weight (measured from 0.3 s: 0.66 to
-/// 1.53 N, the largest jump 0.87 N: the solve's noise at its tolerance).
+/// on a weight of 1.1 N; DFSPH, dt 4 ms); with it, the steps' loads stay near the weight (measured from 0.3 s: 0.60 to
+/// 1.49 N, the largest jump 0.89 N: the solve's noise at its tolerance).
 #[test]
 fn a_neutral_sphere_feels_no_step_to_step_flip_in_its_load() {
     let r = 0.03;
@@ -170,7 +178,8 @@ fn the_bodies_pass_integrates_as_its_f64_twin() {
     let beta =
         body::added_mass_ratio(&scene.solids[0].shape, &body, scene.fluid.rest_density, scene.smoothing_length());
     assert!(before.acceleration.length() > 0.0, "the relaxation has a last step to carry");
-    let expected = body::integrate(&before, &body, beta, loads.force(), loads.torque, scene.forces.gravity, dt);
+    let step = body::BodyStep::whole(dt);
+    let expected = body::integrate(&before, &body, beta, loads.force(), loads.torque, scene.forces.gravity, step);
     assert!(loads.force().length() > 1.0, "the fluid holds it up: {}", loads.force());
     let scale = before.velocity.length().max(dt * 9.81);
     assert!(

@@ -98,6 +98,16 @@ fn momentum_is_conserved_where_no_external_force_acts() {
 }
 
 #[test]
+fn a_neutrally_buoyant_sphere_stays_within_a_spacing_of_its_start() {
+    // The bodies case at n = 10 (1 798 particles, SESPH, 2 s): its sphere of water's density at
+    // mid-depth (r = 0.05 m, two spacings) moved at most 0.13 spacings from its start (DFSPH 0.10;
+    // at n = 20, four spacings, 0.26-0.27). The target is one spacing.
+    let record = run("bodies", "sesph", 10);
+    let drift = record.metric("ball_drift_spacings");
+    assert!(drift < 1.0, "the neutral sphere moved {drift} spacings from its start");
+}
+
+#[test]
 fn the_report_command_writes_the_table_the_csv_and_the_plots() {
     let out = temp_dir("report");
     let output = tamshy(&["report", "--quick", "--case", "momentum", "--out", out.to_str().unwrap()]);
@@ -112,6 +122,12 @@ fn the_report_command_writes_the_table_the_csv_and_the_plots() {
     assert_eq!(rows.len(), 1 + solvers * 3, "{solvers} solvers at three resolutions:\n{csv}");
     // Column 11 is the status; the metrics after it are numbers, so the row splits on commas.
     assert!(rows[1..].iter().all(|r| r.starts_with("momentum,") && r.split(',').nth(10) == Some("ok")), "{csv}");
+    // DFSPH's bodies take the exact reaction of its solves, so it keeps the momentum as the state
+    // equations do (measured: 1.9-2.5e-8; with the reported pressure's reaction it was 3e-4 to 1.7e-3).
+    for row in rows[1..].iter().filter(|r| r.starts_with("momentum,dfsph,")) {
+        let drift: f64 = row.split(',').nth(9).unwrap().parse().unwrap();
+        assert!(drift < 1e-6, "DFSPH's momentum drift {drift:e}: {row}");
+    }
     let markdown = std::fs::read_to_string(out.join("report.md")).unwrap();
     for needle in ["## Targets", "## Momentum in a periodic box", "Convergence order", "![error_vs_time_momentum.png]"]
     {
@@ -130,7 +146,21 @@ fn the_report_refuses_an_unknown_case_and_needs_an_output_directory() {
     let out = temp_dir("report-none");
     let output = tamshy(&["report", "--case", "no_such_case", "--out", out.to_str().unwrap()]);
     common::assert_clean_failure(&output, &["no validation case matches `no_such_case`"]);
+    let output = tamshy(&["report", "--solver", "sph", "--out", out.to_str().unwrap()]);
+    common::assert_clean_failure(&output, &["sph", "sesph", "wcsph", "dfsph", "pbf"]);
     let output = tamshy(&["report"]);
     assert!(!output.status.success());
     assert!(common::stderr(&output).contains("--out"), "{}", common::stderr(&output));
+}
+
+#[test]
+fn the_report_runs_one_solver_when_asked() {
+    let out = temp_dir("report-pbf");
+    let output =
+        tamshy(&["report", "--quick", "--case", "momentum", "--solver", "pbf", "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", common::stderr(&output));
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 3, "PBF's three resolutions:\n{csv}");
+    assert!(rows.iter().all(|r| r.starts_with("momentum,pbf,")), "{csv}");
 }

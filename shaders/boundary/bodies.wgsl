@@ -17,7 +17,8 @@
 // body_mesh_contacts); along a periodic axis
 // the body wraps. A step with dt = 0 (a reached target, a fault) leaves the bodies where they are.
 // Before all that, the impulses the last step's particle collisions gave it (boundary/
-// body_impulses.wgsl) change its velocities at once.
+// body_impulses.wgsl) change its velocities at once. Under DIVERGENCE_FREE (DFSPH) a step
+// shortened to land on a time holds its loads for the next whole step (integrate_body).
 // in:  params, state.dt, solids, body_params, solid_load_partials, body_grab (body_mesh_contacts
 //      under SOLID_MESHES)
 // in/out: body_state, body_impulses
@@ -94,19 +95,44 @@ fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
     }
     let q = body.rotation;
     let beta = body_params.bodies[k].reach.w;
-    let unrelaxed = force * body_params.bodies[k].inverse_inertia.w + params.gravity;
-    let a = (unrelaxed + beta * body.acceleration.xyz) / (1.0 + beta);
-    let v = body.velocity.xyz + dt * a;
+    var unrelaxed = force * body_params.bodies[k].inverse_inertia.w + params.gravity;
     let w = body.angular_velocity.xyz;
-    let turning = inverse_inertia_times(k, q, torque - cross(w, inertia_times(k, q, w)));
-    let alpha = (turning + beta * body.angular_acceleration.xyz) / (1.0 + beta);
+    var turning = inverse_inertia_times(k, q, torque - cross(w, inertia_times(k, q, w)));
+#if DIVERGENCE_FREE
+    // DFSPH's solves push with velocity changes: in a step shortened to land on a time their
+    // loads are that step's share of a whole step's impulse over a fraction of its dt, a rate
+    // the relaxation would carry on into the next step many times over. Such a step moves the
+    // body with its last accelerations and holds what its loads would have added to them; the
+    // next whole step gives it (fluid and body keep their momentum, with the held velocity).
+    let holds = dt < state.last_step_dt;
+    if (!holds) {
+        unrelaxed += body.held.xyz / dt;
+        turning += body.held_spin.xyz / dt;
+        body.held = vec4<f32>(0.0);
+        body.held_spin = vec4<f32>(0.0);
+    }
+#endif
+    var a = (unrelaxed + beta * body.acceleration.xyz) / (1.0 + beta);
+    var alpha = (turning + beta * body.angular_acceleration.xyz) / (1.0 + beta);
+#if DIVERGENCE_FREE
+    if (holds) {
+        a = body.acceleration.xyz;
+        alpha = body.angular_acceleration.xyz;
+        body.held = vec4<f32>(body.held.xyz + dt * (unrelaxed - a), 0.0);
+        body.held_spin = vec4<f32>(body.held_spin.xyz + dt * (turning - alpha), 0.0);
+    } else {
+        body.transit = vec4<f32>(body.transit.xyz + dt * (unrelaxed - a), 0.0);
+    }
+#else
+    body.transit = vec4<f32>(body.transit.xyz + dt * (unrelaxed - a), 0.0);
+#endif
+    let v = body.velocity.xyz + dt * a;
     let w_next = w + dt * alpha;
     body.position = vec4<f32>(body.position.xyz + dt * v, 0.0);
     body.rotation = normalize(q + 0.5 * dt * quaternion_product(vec4<f32>(w_next, 0.0), q));
     body.velocity = vec4<f32>(v, 0.0);
     body.angular_velocity = vec4<f32>(w_next, 0.0);
     body.acceleration = vec4<f32>(a, 0.0);
-    body.transit = vec4<f32>(body.transit.xyz + dt * (unrelaxed - a), 0.0);
     body.angular_acceleration = vec4<f32>(alpha, 0.0);
     body_state[k] = body;
 }

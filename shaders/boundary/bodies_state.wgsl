@@ -36,6 +36,10 @@ struct BodyState {
     angular_acceleration: vec4<f32>,
     // xyz: the velocity the relaxation holds in transit, sum dt (F / M + g - a') (boundary/bodies.wgsl)
     transit: vec4<f32>,
+    // xyz: the velocity and the spin that steps shortened to land on a time held back of their
+    // loads, given in the next whole step (DIVERGENCE_FREE: boundary/bodies.wgsl)
+    held: vec4<f32>,
+    held_spin: vec4<f32>,
 }
 
 @group(0) @binding(auto) var<uniform> body_params: Bodies;

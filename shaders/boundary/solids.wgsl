@@ -91,7 +91,13 @@ fn solids_coverage(x: vec3<f32>) -> f32 {
 // The pressure push of terms on a particle of pressure p and density rho, the fluid's pressure
 // at it being p_wall: the mirrored particles at rho with p_b = p_wall + rho g . (x_b - x).
 fn solid_push(terms: SolidTerms, p: f32, p_wall: f32, rho: f32) -> vec3<f32> {
-    return ((p + p_wall) / rho) * terms.push + terms.hydrostatic;
+    return solid_push_by(terms, (p + p_wall) / rho);
+}
+
+// The push of terms whose pressure gradient factor is `stiffness`: (p + p_wall) / rho for a
+// state equation, DFSPH's kappa_i + kappa_bar_i (its solves' own form of the same term).
+fn solid_push_by(terms: SolidTerms, stiffness: f32) -> vec3<f32> {
+    return stiffness * terms.push + terms.hydrostatic;
 }
 
 // The solids' kernel gradient at x, the factor of (p + p_wall) / rho in their push.

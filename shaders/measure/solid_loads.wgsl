@@ -13,12 +13,19 @@
 //   viscous force   F_v += m (mu / rho_i) Lambda_s (v_i - u_s) c / (1 - Phi_s)  (BOUNDARY_DRAG: no-slip;
 //                   u_s a moving solid's wall velocity)
 //   torque          T   += (x_i - d n - centre_s) x (F_p + F_v)  (at the particle's foot on the surface)
-// from the state the last step's forces were computed on (the sorted order, its density and
+// Under DIVERGENCE_FREE (DFSPH) a dynamic body's pressure force is instead the exact reaction
+// of the step's solves: a_s = K_i + K_bar_i with K = kappa_density + kappa_divergence / dt their
+// stiffness totals (dfsph_stiffness; the divergence total is stored times dt) and K_bar their
+// Shepard mean, as solver/dfsph/apply.wgsl pushed (the mean is linear, so the iterations' sum is
+// the mean of the totals), so that fluid and bodies keep their momentum to round-off. The
+// reported pressure weighs kappa by rho_hat and is the warm start in a step shortened to land on
+// a time, which is what a static solid's load reads (a smooth reading at the target time).
+// From the state the last step's forces were computed on (the sorted order, its density and
 // pressure; a moving solid where that step saw it, AFTER_TIME_STEP), so they are the loads
 // that step applied. Partial sums per workgroup and solid, in
 // the fixed tree order of core/statistics.wgsl; the host sums the workgroups in f64.
-// in:  params, forces, solids, wall_table, sorted_position, sorted_velocity, cell_start,
-//      density, pressure, the boundary models' tables
+// in:  params, state.dt, forces, solids, wall_table, sorted_position, sorted_velocity, cell_start,
+//      density, pressure, dfsph_stiffness (DIVERGENCE_FREE with bodies), the boundary models' tables
 // out: solid_load_partials[3 (MAX_SOLIDS workgroup + s) + k], k: 0 pressure force, 1 viscous
 //      force, 2 torque (xyz)
 
@@ -26,30 +33,53 @@
 @group(0) @binding(auto) var<storage, read> density: array<f32>;
 @group(0) @binding(auto) var<storage, read> pressure: array<f32>;
 @group(0) @binding(auto) var<storage, read_write> solid_load_partials: array<vec4<f32>>;
+#if DIVERGENCE_FREE
+#if DYNAMIC_BODIES
+@group(0) @binding(auto) var<storage, read> dfsph_stiffness: array<vec2<f32>>;
+
+// K_j, the stiffness particle j's solves pushed with over the step (m^2/s^2).
+fn solved_stiffness(j: u32) -> f32 {
+    let totals = dfsph_stiffness[j];
+    return totals.x + select(0.0, totals.y / state.dt, state.dt > 0.0);
+}
+
+var<private> stiffness_sum: f32;
+var<private> stiffness_weight: f32;
+#endif
+#endif
 
 var<workgroup> loads: array<array<vec3<f32>, 3>, WORKGROUP_SIZE>;
 
 // The forces pass's pairs: those closer than 1e-6 h (i itself) are left out.
 fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
     if (!is_coincident(r2)) {
-        shepard_add(kernel_w(sqrt(r2) * params.inv_h), density[j], pressure[j]);
+        let w_ij = kernel_w(sqrt(r2) * params.inv_h);
+        shepard_add(w_ij, density[j], pressure[j]);
+#if DIVERGENCE_FREE
+#if DYNAMIC_BODIES
+        let weight = w_ij / density[j];
+        stiffness_sum += weight * solved_stiffness(j);
+        stiffness_weight += weight;
+#endif
+#endif
     }
 }
 
-// Solid k's load from particle i at x, given what the boundaries leave of its kernel.
-fn particle_load(k: u32, i: u32, x: vec3<f32>, left: f32, p_wall: f32) -> array<vec3<f32>, 3> {
+// Solid k's load from particle i at x, given what the boundaries leave of its kernel and the
+// pressure gradient factors of its push: x for a static solid, y for a body (solid_push_by).
+fn particle_load(k: u32, i: u32, x: vec3<f32>, left: f32, stiffness: vec2<f32>) -> array<vec3<f32>, 3> {
     let s = solid_at(k);
     let terms = solid_terms(k, x);
     let share = left / (1.0 - terms.missing);
     let rho = density[i];
     let surface = solid_surface(s, x);
     let n = surface.yzw;
-    let push = solid_push(terms, pressure[i], p_wall, rho);
+    let push = solid_push_by(terms, stiffness.x);
     var reaction = dot(push, n) * n;
 #if DYNAMIC_BODIES
     // A body takes the whole reaction, so fluid and bodies together keep their momentum.
     if (is_body(k)) {
-        reaction = push;
+        reaction = solid_push_by(terms, stiffness.y);
     }
 #endif
     let force = -params.mass * solids.gradient_calibration * share * reaction;
@@ -67,15 +97,28 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     let i = global_index(wid, nwg, lid);
     var near = false;
     var x = vec3<f32>(0.0);
-    var p_wall = 0.0;
+    var stiffness = vec2<f32>(0.0);
     var left = 1.0;
     if (i < live_count()) {
         x = sorted_position[i].xyz;
         near = solids_coverage(x) > 0.0;
         if (near) {
-            shepard_start(density[i], pressure[i]);
+            let rho = density[i];
+            shepard_start(rho, pressure[i]);
+#if DIVERGENCE_FREE
+#if DYNAMIC_BODIES
+            let k_i = solved_stiffness(i);
+            stiffness_weight = kernel_w(0.0) / rho;
+            stiffness_sum = stiffness_weight * k_i;
+#endif
+#endif
             visit_neighbours(i, x);
-            p_wall = shepard_pressure_at();
+            stiffness = vec2<f32>((pressure[i] + shepard_pressure_at()) / rho);
+#if DIVERGENCE_FREE
+#if DYNAMIC_BODIES
+            stiffness.y = k_i + stiffness_sum / stiffness_weight;
+#endif
+#endif
             left = 1.0 - boundary_coverage(x);
         }
     }
@@ -83,7 +126,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     for (var k = 0u; k < solids.count; k++) {
         var load = array<vec3<f32>, 3>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
         if (near) {
-            load = particle_load(k, i, x, left, p_wall);
+            load = particle_load(k, i, x, left, stiffness);
         }
         workgroupBarrier();
         loads[lid] = load;

@@ -90,22 +90,25 @@ pub struct Report {
     pub wall_seconds: f64,
 }
 
-/// Runs every case whose id contains `filter` (all when None), calling `progress` after each run.
 /// The validation cases' ids, in report order (what `--case` filters on).
 pub fn case_ids() -> Vec<&'static str> {
     cases::all().iter().map(|c| c.id()).collect()
 }
 
+/// Runs every case whose id contains `filter` (all when None), only `solver`'s runs when one is
+/// named, calling `progress` after each run.
 pub fn run_report(
     ctx: &GpuContext,
     mode: Mode,
     filter: Option<&str>,
+    solver: Option<&str>,
     mut progress: impl FnMut(&RunRecord),
 ) -> Result<Report> {
     let start = Instant::now();
     let mut records = Vec::new();
     for case in cases::all().iter().filter(|c| filter.is_none_or(|f| c.id().contains(f))) {
-        for run in planned_runs(case.as_ref(), mode)? {
+        let runs = planned_runs(case.as_ref(), mode)?;
+        for run in runs.into_iter().filter(|r| solver.is_none_or(|s| r.scene.solver.method.name() == s)) {
             let record = run_one(ctx, case.as_ref(), run.scene, run.resolution, run.cfl);
             progress(&record);
             records.push(record);

@@ -104,6 +104,7 @@ mod tests {
             .set("MOVING_SOLIDS", true)
             .set("DYNAMIC_BODIES", true)
             .set("BODIES_PASS", true)
+            .set("DIVERGENCE_FREE", true)
             .set("AFTER_TIME_STEP", false);
         let modules = [&["core/common"], SHAPE_MODULES, &["boundary/body_impulses", "boundary/bodies"]].concat();
         assert_layout_with(&modules, &flags, "BodyGrab", host_layout!(GrabParams { goal, anchor, gains }));
@@ -118,7 +119,9 @@ mod tests {
             previous_rotation,
             acceleration,
             angular_acceleration,
-            transit
+            transit,
+            held,
+            held_spin
         });
         assert_layout_with(&modules, &flags, "BodyState", state);
     }

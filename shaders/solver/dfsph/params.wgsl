@@ -5,7 +5,8 @@
 //   dfsph_factor     1 / S_i, the Jacobi diagonal's inverse (0: nothing to push against)
 //   dfsph_boundary   (P_i, 1 - Phi_i): the walls' and solids' push and the kernel they leave
 //   dfsph_kappa      the stiffness each particle applies next (m^2/s^2)
-//   dfsph_stiffness  this step's totals so far (density solve, divergence solve)
+//   dfsph_stiffness  this step's totals so far (density solve, divergence solve; a dynamic body's
+//                    loads are their reaction: measure/solid_loads.wgsl)
 //   dfsph_carried    the last totals in the order the next step starts from: its warm start
 //   dfsph_warm       that warm start, gathered into this step's order
 

@@ -27,6 +27,14 @@
 //! acceleration in a step shortened to land on a time, which the boundary's extrapolation
 //! (g − a_wall) turns into a pressure spike (measured: 195 N on a sphere weighing 1.1 N).
 //!
+//! Under DFSPH the loads are the exact reaction of its solves (their stiffness totals,
+//! shaders/measure/solid_loads.wgsl), and those push with velocity changes: in a step shortened to
+//! land on a target time they are a share of a whole step's impulse given over a fraction of its
+//! dt, a rate that the relaxation's a would carry into the next, whole step many times over. Such
+//! a step moves the body with its last accelerations (a' = a, α' = α) and holds the rest,
+//! H' = H + dt (F / M + g − a) (and the spin likewise); the next whole step adds H / dt to its
+//! F / M + g. The momentum M (v + T + H) counts it.
+//!
 //! A particle that the correction after a step puts back out of a body (shaders/boundary/
 //! solids_correct.wgsl) changes its momentum by m Δv; the body takes −m Δv at that point
 //! (summed in integer atomics, shaders/boundary/body_impulses.wgsl), applied to its velocities
@@ -77,6 +85,10 @@ pub struct BodyState {
     /// collisions gave the body, which the next step applies first (the module's doc).
     pub impulse: DVec3,
     pub impulse_moment: DVec3,
+    /// The velocity and spin that steps shortened to land on a time held back of their loads
+    /// (DFSPH: the module's doc), which the next whole step gives.
+    pub held: DVec3,
+    pub held_spin: DVec3,
 }
 
 impl BodyState {
@@ -91,13 +103,15 @@ impl BodyState {
         transit: DVec3::ZERO,
         impulse: DVec3::ZERO,
         impulse_moment: DVec3::ZERO,
+        held: DVec3::ZERO,
+        held_spin: DVec3::ZERO,
     };
 
-    /// The momentum the body holds in the coupling, M (v + T) + J: with the relaxation's velocity
-    /// in transit and the collisions' impulse not yet applied, what fluid and body together
-    /// conserve (the module's doc).
+    /// The momentum the body holds in the coupling, M (v + T + H) + J: with the relaxation's
+    /// velocity in transit, the velocity held for the next whole step and the collisions' impulse
+    /// not yet applied, what fluid and body together conserve (the module's doc).
     pub fn momentum(&self, mass: f64) -> DVec3 {
-        mass * (self.velocity + self.transit) + self.impulse
+        mass * (self.velocity + self.transit + self.held) + self.impulse
     }
 }
 
@@ -177,9 +191,27 @@ pub fn added_mass_ratio(shape: &SolidShape, body: &Body, rest_density: f64, h: f
     shape.area().map_or(0.0, |area| rest_density * area * h / body.mass)
 }
 
+/// The step a body is integrated over.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyStep {
+    pub dt: f64,
+    /// Whether the step holds its loads for the next whole step (DFSPH's step shortened to land
+    /// on a time: the module's doc).
+    pub holds: bool,
+}
+
+impl BodyStep {
+    /// A step that gives the body its loads.
+    pub fn whole(dt: f64) -> Self {
+        Self { dt, holds: false }
+    }
+}
+
 /// One step of a body: the last step's collision impulse applied, then the fluid's force and
 /// torque and gravity with the coupling's relaxation `added_mass_ratio` β, before the pass keeps
-/// it in the domain (the pass's integration, in f64). A step of dt = 0 applies the impulse only.
+/// it in the domain (the pass's integration, in f64). A step of dt = 0 applies the impulse only;
+/// a step that holds moves the body with its last accelerations and holds the rest of its loads,
+/// which the next whole step adds to its own.
 pub fn integrate(
     state: &BodyState,
     body: &Body,
@@ -187,8 +219,9 @@ pub fn integrate(
     force: DVec3,
     torque: DVec3,
     gravity: DVec3,
-    dt: f64,
+    step: BodyStep,
 ) -> BodyState {
+    let dt = step.dt;
     let inertia = world_inertia(state.rotation, body.inertia);
     let state = &BodyState {
         velocity: state.velocity + state.impulse / body.mass,
@@ -201,12 +234,26 @@ pub fn integrate(
         return *state;
     }
     let beta = added_mass_ratio;
-    let unrelaxed = force / body.mass + gravity;
-    let acceleration = (unrelaxed + beta * state.acceleration) / (1.0 + beta);
-    let velocity = state.velocity + acceleration * dt;
     let w = state.angular_velocity;
-    let turning = inertia.inverse() * (torque - w.cross(inertia * w));
-    let angular_acceleration = (turning + beta * state.angular_acceleration) / (1.0 + beta);
+    let mut unrelaxed = force / body.mass + gravity;
+    let mut turning = inertia.inverse() * (torque - w.cross(inertia * w));
+    let (mut held, mut held_spin) = (state.held, state.held_spin);
+    if !step.holds {
+        unrelaxed += held / dt;
+        turning += held_spin / dt;
+        (held, held_spin) = (DVec3::ZERO, DVec3::ZERO);
+    }
+    let mut acceleration = (unrelaxed + beta * state.acceleration) / (1.0 + beta);
+    let mut angular_acceleration = (turning + beta * state.angular_acceleration) / (1.0 + beta);
+    let mut transit = state.transit;
+    if step.holds {
+        (acceleration, angular_acceleration) = (state.acceleration, state.angular_acceleration);
+        held += (unrelaxed - acceleration) * dt;
+        held_spin += (turning - angular_acceleration) * dt;
+    } else {
+        transit += (unrelaxed - acceleration) * dt;
+    }
+    let velocity = state.velocity + acceleration * dt;
     let angular_velocity = w + angular_acceleration * dt;
     let spin = DQuat::from_xyzw(angular_velocity.x, angular_velocity.y, angular_velocity.z, 0.0) * state.rotation;
     let rotation = state.rotation + spin * (0.5 * dt);
@@ -217,9 +264,11 @@ pub fn integrate(
         angular_velocity,
         acceleration,
         angular_acceleration,
-        transit: state.transit + (unrelaxed - acceleration) * dt,
+        transit,
         impulse: DVec3::ZERO,
         impulse_moment: DVec3::ZERO,
+        held,
+        held_spin,
     }
 }
 
@@ -279,7 +328,7 @@ mod tests {
             let mut state = BodyState::REST;
             for _ in 0..60 {
                 let force = lift - fluid_mass * state.acceleration;
-                state = integrate(&state, &ball(mass), beta, force, DVec3::ZERO, gravity, dt);
+                state = integrate(&state, &ball(mass), beta, force, DVec3::ZERO, gravity, BodyStep::whole(dt));
             }
             state.acceleration
         };
@@ -290,8 +339,8 @@ mod tests {
     }
 
     /// Whatever the loads and the steps, what the fluid gives (−Σ dt F) and the body's momentum
-    /// with the velocity in transit and a pending collision impulse add up to what they started
-    /// with.
+    /// with the velocity in transit, the velocity held and a pending collision impulse add up to
+    /// what they started with.
     #[test]
     fn fluid_and_relaxed_body_keep_their_momentum() {
         let body = ball(0.7);
@@ -305,8 +354,11 @@ mod tests {
             let t = k as f64;
             let force = DVec3::new(t.sin(), (0.3 * t).cos(), 0.1 * t.sin() * t.cos());
             let dt = 1e-3 * (1.0 + 0.5 * (0.7 * t).sin());
+            // Every seventh step is one shortened to land on a time, with a solve's impulse-like load.
+            let holds = k % 7 == 3;
+            let (dt, force) = if holds { (0.03 * dt, 20.0 * force) } else { (dt, force) };
             fluid -= dt * force;
-            state = integrate(&state, &body, beta, force, DVec3::ZERO, DVec3::ZERO, dt);
+            state = integrate(&state, &body, beta, force, DVec3::ZERO, DVec3::ZERO, BodyStep { dt, holds });
         }
         let total = fluid + state.momentum(body.mass);
         assert!((total - start).length() < 1e-14, "{total} against {start}");
@@ -346,7 +398,7 @@ mod tests {
         let start = momentum(&state);
         let dt = 1e-4;
         for _ in 0..1000 {
-            state = integrate(&state, &body, 0.0, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, dt);
+            state = integrate(&state, &body, 0.0, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, BodyStep::whole(dt));
         }
         assert!((momentum(&state) - start).length() < 1e-2 * start.length(), "{} against {start}", momentum(&state));
         assert!((state.position - DVec3::new(0.1, 0.0, 0.0)).length() < 1e-12);

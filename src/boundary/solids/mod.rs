@@ -254,6 +254,8 @@ pub struct BodyStateGpu {
     pub acceleration: [f32; 4],
     pub angular_acceleration: [f32; 4],
     pub transit: [f32; 4],
+    pub held: [f32; 4],
+    pub held_spin: [f32; 4],
 }
 
 impl BodyStateGpu {
@@ -287,6 +289,8 @@ impl BodyStateGpu {
             transit: v(self.transit),
             impulse: DVec3::ZERO,
             impulse_moment: DVec3::ZERO,
+            held: v(self.held),
+            held_spin: v(self.held_spin),
         }
     }
 }

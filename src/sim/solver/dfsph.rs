@@ -131,6 +131,7 @@ impl PressureSolver for Dfsph {
             .set("CLAMP_NEGATIVE_PRESSURE", false)
             .set("SOLVED_PRESSURE", true)
             .set("POSITION_BASED", false)
+            .set("DIVERGENCE_FREE", true)
             .set("VORTICITY_CONFINEMENT", false);
     }
 

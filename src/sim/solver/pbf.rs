@@ -133,6 +133,7 @@ impl PressureSolver for Pbf {
             .set("CLAMP_NEGATIVE_PRESSURE", false)
             .set("SOLVED_PRESSURE", true)
             .set("POSITION_BASED", true)
+            .set("DIVERGENCE_FREE", false)
             .set("PBF_TENSILE", self.solve.tensile_strength > 0.0)
             .set("PBF_XSPH", self.xsph())
             .set("VORTICITY_CONFINEMENT", self.confinement());

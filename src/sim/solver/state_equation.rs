@@ -61,6 +61,7 @@ impl PressureSolver for StateEquation {
             .set("CLAMP_NEGATIVE_PRESSURE", self.clamp_negative_pressure)
             .set("SOLVED_PRESSURE", false)
             .set("POSITION_BASED", false)
+            .set("DIVERGENCE_FREE", false)
             .set("VORTICITY_CONFINEMENT", false);
     }
 
