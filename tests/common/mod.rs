@@ -9,15 +9,34 @@ use tamshy::gpu::{AdapterChoice, GpuContext};
 use tamshy::scene::{Scene, SceneText};
 
 /// One device for all tests of a binary: device creation on lavapipe costs ~100 ms.
+///
+/// wgpu's GL backend serves every thread through one context behind a lock with a timeout, so
+/// the harness's parallel tests sharing this device panic inside wgpu-hal ("Could not lock
+/// adapter context"). On a GL adapter the tests therefore run only one at a time, and say so
+/// otherwise.
 pub fn gpu() -> &'static GpuContext {
     static CONTEXT: OnceLock<GpuContext> = OnceLock::new();
     CONTEXT.get_or_init(|| match GpuContext::headless(&AdapterChoice::default()) {
+        Ok(ctx) if ctx.info.backend == wgpu::Backend::Gl && !one_test_at_a_time() => panic!(
+            "the adapter is a GL one ({}), whose single context the tests running in parallel time out on: \
+             install a Vulkan driver (Debian: mesa-vulkan-drivers, Mesa's lavapipe) or run the tests one at a time \
+             (RUST_TEST_THREADS=1 cargo test --release)",
+            ctx.describe()
+        ),
         Ok(ctx) => {
             eprintln!("adapter: {}", ctx.describe());
             ctx
         }
         Err(e) => panic!("GPU tests need an adapter: {e}"),
     })
+}
+
+/// Whether the harness runs one test at a time (`--test-threads 1` or `RUST_TEST_THREADS=1`).
+fn one_test_at_a_time() -> bool {
+    let args: Vec<String> = std::env::args().collect();
+    let flag = args.iter().any(|a| a == "--test-threads=1")
+        || args.windows(2).any(|w| w[0] == "--test-threads" && w[1] == "1");
+    flag || std::env::var("RUST_TEST_THREADS").is_ok_and(|n| n.trim() == "1")
 }
 
 pub fn scene_path(name: &str) -> std::path::PathBuf {
