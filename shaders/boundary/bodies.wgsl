@@ -98,13 +98,14 @@ fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
     var unrelaxed = force * body_params.bodies[k].inverse_inertia.w + params.gravity;
     let w = body.angular_velocity.xyz;
     var turning = inverse_inertia_times(k, q, torque - cross(w, inertia_times(k, q, w)));
+    var holds = false;
 #if DIVERGENCE_FREE
     // DFSPH's solves push with velocity changes: in a step shortened to land on a time their
     // loads are that step's share of a whole step's impulse over a fraction of its dt, a rate
     // the relaxation would carry on into the next step many times over. Such a step moves the
     // body with its last accelerations and holds what its loads would have added to them; the
     // next whole step gives it (fluid and body keep their momentum, with the held velocity).
-    let holds = dt < state.last_step_dt;
+    holds = dt < state.last_step_dt;
     if (!holds) {
         unrelaxed += body.held.xyz / dt;
         turning += body.held_spin.xyz / dt;
@@ -114,7 +115,6 @@ fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
 #endif
     var a = (unrelaxed + beta * body.acceleration.xyz) / (1.0 + beta);
     var alpha = (turning + beta * body.angular_acceleration.xyz) / (1.0 + beta);
-#if DIVERGENCE_FREE
     if (holds) {
         a = body.acceleration.xyz;
         alpha = body.angular_acceleration.xyz;
@@ -123,9 +123,6 @@ fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
     } else {
         body.transit = vec4<f32>(body.transit.xyz + dt * (unrelaxed - a), 0.0);
     }
-#else
-    body.transit = vec4<f32>(body.transit.xyz + dt * (unrelaxed - a), 0.0);
-#endif
     let v = body.velocity.xyz + dt * a;
     let w_next = w + dt * alpha;
     body.position = vec4<f32>(body.position.xyz + dt * v, 0.0);

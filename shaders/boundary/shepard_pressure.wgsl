@@ -3,7 +3,8 @@
 // cancels), i itself included. The forces pass accumulates it in its neighbour loop, the solids'
 // loads readout in its own.
 //   shepard_start(rho_i, p_i): the sums with i's own term; shepard_add(w_ij, rho_j, p_j) per
-//   neighbour; shepard_pressure_at() the result.
+//   neighbour; shepard_pressure_at() the result; shepard_mean(sum) another quantity's with the
+//   same weights.
 
 #if BOUNDARY_PRESSURE
 var<private> shepard_pressure: f32;
@@ -22,5 +23,11 @@ fn shepard_add(w_ij: f32, rho_j: f32, p_j: f32) {
 
 fn shepard_pressure_at() -> f32 {
     return shepard_pressure / shepard_weight;
+}
+
+// The Shepard mean of another quantity whose sum with the same weights (W_ij / rho_j, i's own
+// included) is `weighted_sum`.
+fn shepard_mean(weighted_sum: f32) -> f32 {
+    return weighted_sum / shepard_weight;
 }
 #endif

@@ -43,8 +43,8 @@ fn solved_stiffness(j: u32) -> f32 {
     return totals.x + select(0.0, totals.y / state.dt, state.dt > 0.0);
 }
 
+// sum_j K_j W_ij / rho_j (i included), whose Shepard mean is K_bar_i.
 var<private> stiffness_sum: f32;
-var<private> stiffness_weight: f32;
 #endif
 #endif
 
@@ -57,9 +57,7 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
         shepard_add(w_ij, density[j], pressure[j]);
 #if DIVERGENCE_FREE
 #if DYNAMIC_BODIES
-        let weight = w_ij / density[j];
-        stiffness_sum += weight * solved_stiffness(j);
-        stiffness_weight += weight;
+        stiffness_sum += w_ij / density[j] * solved_stiffness(j);
 #endif
 #endif
     }
@@ -108,15 +106,14 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
 #if DIVERGENCE_FREE
 #if DYNAMIC_BODIES
             let k_i = solved_stiffness(i);
-            stiffness_weight = kernel_w(0.0) / rho;
-            stiffness_sum = stiffness_weight * k_i;
+            stiffness_sum = kernel_w(0.0) / rho * k_i;
 #endif
 #endif
             visit_neighbours(i, x);
             stiffness = vec2<f32>((pressure[i] + shepard_pressure_at()) / rho);
 #if DIVERGENCE_FREE
 #if DYNAMIC_BODIES
-            stiffness.y = k_i + stiffness_sum / stiffness_weight;
+            stiffness.y = k_i + shepard_mean(stiffness_sum);
 #endif
 #endif
             left = 1.0 - boundary_coverage(x);
