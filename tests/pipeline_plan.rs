@@ -215,6 +215,9 @@ fn the_projection_is_in_the_step_only_for_pbf() {
     assert!(pbf.buffers.iter().all(|b| !b.name.starts_with("dfsph")), "no DFSPH buffers");
     assert!(pbf.buffer("pbf_velocity").is_some() && pbf.buffer("pbf_boundary").is_some());
     assert!(pbf.buffer("vorticity").is_none() && !source(&pbf, "accelerations").contains("confinement_acceleration()"));
+    assert!(pbf.buffer("pbf_body_kick").is_none(), "no bodies, no kicks to sum");
+    assert!(!stage_source(&pbf, "project").contains("kick_bodies(i"));
+    assert!(!source(&pbf, "accelerations").contains("bodies_hydrostatic(x_i"));
     scene.solver.method = SolverMethod::Pbf(PositionBased {
         xsph: 0.0,
         tensile_strength: 0.1,
@@ -228,6 +231,30 @@ fn the_projection_is_in_the_step_only_for_pbf() {
     assert!(stage_source(&plain, "project").contains("tensile_scale * ratio2"));
     assert!(plain.entries.iter().any(|e| e.name == "vorticity") && plain.buffer("vorticity").is_some());
     assert!(source(&plain, "accelerations").contains("confinement_acceleration()"));
+}
+
+/// PBF with dynamic bodies: the projection sums each body's share of every particle's push
+/// (`pbf_body_kick`, a slot per solid), the loads pass takes their reaction, a correction out of a
+/// body in the projection gives it the reaction too, and the accelerations add the bodies' push
+/// at zero pressure.
+#[test]
+fn pbf_sums_the_pushes_its_bodies_give() {
+    let mut scene = common::load_scene("floating_bodies.toml");
+    scene.solver.method = SolverMethod::Pbf(PositionBased::default());
+    let pbf = program(&scene);
+    let kicks = pbf.buffer("pbf_body_kick").expect("the kicks' buffer");
+    assert_eq!(kicks.elements, scene.particle_count() as u64 * scene.solids.len() as u64);
+    assert!(stage_source(&pbf, "project").contains("kick_bodies(i"));
+    assert!(stage_source(&pbf, "begin").contains("pbf_body_kick[body_kick_slot(i, k)] = vec4<f32>(0.0)"));
+    assert!(stage_source(&pbf, "displace").contains("(uncorrected - *x) / projection_dt()"));
+    assert!(source(&pbf, "body loads").contains("pbf_body_kick[body_kick_slot(i, k)].xyz"));
+    assert!(source(&pbf, "accelerations").contains("bodies_hydrostatic(x_i"));
+    // DFSPH's bodies take the reaction of its own totals, and none of this.
+    let dfsph = program(&common::load_scene("floating_bodies.toml"));
+    assert!(dfsph.buffer("pbf_body_kick").is_none());
+    let loads = source(&dfsph, "body loads");
+    assert!(!loads.contains("pbf_body_kick[body_kick_slot") && loads.contains("dfsph_stiffness[j]"));
+    assert!(!source(&dfsph, "integrate").contains("/ projection_dt()"), "no projection's reaction at integration");
 }
 
 #[test]

@@ -34,6 +34,22 @@ fn render_writes_one_png_per_frame_time() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A scene with dynamic bodies renders with its bodies drawn where they are (the solids overlay
+/// composes the bodies' state without the step's solver or solids blocks: a helper of the step's
+/// placed there broke every body scene's render).
+#[test]
+fn a_scene_with_bodies_renders_them() {
+    let dir = temp_dir("bodies");
+    let out = dir.to_str().unwrap();
+    let args =
+        ["render", "floating_bodies", "--particles", "1500", "--time", "0.05", "--fps", "20", "--size", "160x90"];
+    let output = tamshy(&[&args[..], &["--out", out]].concat());
+    assert!(output.status.success(), "render failed: {}", stderr(&output));
+    let (_, _, pixels) = tamshy::render::read_png(&dir.join("frame_00001.png")).unwrap();
+    assert!(common::solid_share(&pixels) > 0.002, "the bodies are drawn: {}", common::solid_share(&pixels));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn bad_render_arguments_are_refused_clearly() {
     let out = temp_dir("bad");

@@ -122,11 +122,16 @@ fn the_report_command_writes_the_table_the_csv_and_the_plots() {
     assert_eq!(rows.len(), 1 + solvers * 3, "{solvers} solvers at three resolutions:\n{csv}");
     // Column 11 is the status; the metrics after it are numbers, so the row splits on commas.
     assert!(rows[1..].iter().all(|r| r.starts_with("momentum,") && r.split(',').nth(10) == Some("ok")), "{csv}");
-    // DFSPH's bodies take the exact reaction of its solves, so it keeps the momentum as the state
-    // equations do (measured: 1.9-2.5e-8; with the reported pressure's reaction it was 3e-4 to 1.7e-3).
-    for row in rows[1..].iter().filter(|r| r.starts_with("momentum,dfsph,")) {
-        let drift: f64 = row.split(',').nth(9).unwrap().parse().unwrap();
-        assert!(drift < 1e-6, "DFSPH's momentum drift {drift:e}: {row}");
+    // DFSPH's and PBF's bodies take the exact reaction of their solves, so DFSPH keeps the momentum
+    // as the state equations do (measured: 1.1-1.5e-8; with the reported pressure's reaction it
+    // was 3e-4 to 1.7e-3), and PBF to the rounding of the positions its velocities are taken from
+    // (measured 1.1-3.1e-6, and 1.1-1.3e-6 with no body in the box; with the reported pressure's
+    // reaction 5.7e-3 to 1.2e-2).
+    for (solver, bound) in [("dfsph", 1e-6), ("pbf", 1e-5)] {
+        for row in rows[1..].iter().filter(|r| r.starts_with(&format!("momentum,{solver},"))) {
+            let drift: f64 = row.split(',').nth(9).unwrap().parse().unwrap();
+            assert!(drift < bound, "{solver}'s momentum drift {drift:e}: {row}");
+        }
     }
     let markdown = std::fs::read_to_string(out.join("report.md")).unwrap();
     for needle in ["## Targets", "## Momentum in a periodic box", "Convergence order", "![error_vs_time_momentum.png]"]

@@ -17,8 +17,9 @@
 // body_mesh_contacts); along a periodic axis
 // the body wraps. A step with dt = 0 (a reached target, a fault) leaves the bodies where they are.
 // Before all that, the impulses the last step's particle collisions gave it (boundary/
-// body_impulses.wgsl) change its velocities at once. Under DIVERGENCE_FREE (DFSPH) a step
-// shortened to land on a time holds its loads for the next whole step (integrate_body).
+// body_impulses.wgsl) change its velocities at once. Under SOLVED_PRESSURE (DFSPH, PBF) a step
+// shortened to land on a time holds its loads for the next whole step, and under POSITION_BASED
+// (PBF) so does a step of dt = 0 after its projection (integrate_body).
 // in:  params, state.dt, solids, body_params, solid_load_partials, body_grab (body_mesh_contacts
 //      under SOLID_MESHES)
 // in/out: body_state, body_impulses
@@ -60,7 +61,7 @@ const BODY_THREADS: u32 = 64u;
 // Sweeps over a body's contact points per wall.
 const CONTACT_SWEEPS: u32 = 8u;
 
-var<workgroup> load_sums: array<array<vec3<f32>, 3>, 64>;
+var<workgroup> load_sums: array<array<vec4<f32>, 3>, 64>;
 
 fn conjugate(q: vec4<f32>) -> vec4<f32> {
     return vec4<f32>(-q.xyz, q.w);
@@ -76,35 +77,58 @@ fn inertia_times(k: u32, q: vec4<f32>, w: vec3<f32>) -> vec3<f32> {
     return rotate(q, rotate(conjugate(q), w) / body_params.bodies[k].inverse_inertia.xyz);
 }
 
-fn integrate_body(k: u32, fluid_force: vec3<f32>, fluid_torque: vec3<f32>) {
+// Body k's step from the fluid's loads on it (measure/solid_loads.wgsl: xyz the pressure force,
+// the viscous force, their torque; w the pressure force's torque).
+fn integrate_body(k: u32, fluid: array<vec4<f32>, 3>) {
+    var fluid_force = fluid[0].xyz + fluid[1].xyz;
+    var fluid_torque = fluid[2].xyz;
     var body = body_state[k];
     // The last step's collisions with particles, at once (even in a step of dt = 0).
     let collisions = take_body_impulse(k);
     body.velocity = vec4<f32>(body.velocity.xyz + collisions[0] * body_params.bodies[k].inverse_inertia.w, 0.0);
     let spin = inverse_inertia_times(k, body.rotation, collisions[1]);
     body.angular_velocity = vec4<f32>(body.angular_velocity.xyz + spin, 0.0);
+    let dt = state.dt;
+    let q = body.rotation;
+#if POSITION_BASED
+    // PBF's pressure load F_p is the impulse its projection gave the fluid, over the dt the
+    // controller chose (solid_loads.wgsl kick_span): a step shortened to land on a time gives the
+    // body F_p span too (and holds it, below). The projection runs before the time step, so in
+    // the step of dt = 0 after a reached target it has pushed as well: the body holds F_p span
+    // and its torque for the next whole step (no time passed, so the viscous load acted on
+    // nothing).
+    let span = state.last_step_dt;
+    let pressure_torque = vec3<f32>(fluid[0].w, fluid[1].w, fluid[2].w);
+    if (dt <= 0.0) {
+        body.held = vec4<f32>(body.held.xyz + span * fluid[0].xyz * body_params.bodies[k].inverse_inertia.w, 0.0);
+        body.held_spin = vec4<f32>(body.held_spin.xyz + span * inverse_inertia_times(k, q, pressure_torque), 0.0);
+    } else if (dt < span) {
+        let stretch = span / dt - 1.0;
+        fluid_force += stretch * fluid[0].xyz;
+        fluid_torque += stretch * pressure_torque;
+    }
+#endif
     let grab = grab_on(k, body);
     let force = fluid_force + grab[0];
     let torque = fluid_torque + cross(grab[1], grab[0]);
     body.previous_position = body.position;
     body.previous_rotation = body.rotation;
-    let dt = state.dt;
     if (dt <= 0.0) {
         body_state[k] = body;
         return;
     }
-    let q = body.rotation;
     let beta = body_params.bodies[k].reach.w;
     var unrelaxed = force * body_params.bodies[k].inverse_inertia.w + params.gravity;
     let w = body.angular_velocity.xyz;
     var turning = inverse_inertia_times(k, q, torque - cross(w, inertia_times(k, q, w)));
     var holds = false;
-#if DIVERGENCE_FREE
-    // DFSPH's solves push with velocity changes: in a step shortened to land on a time their
-    // loads are that step's share of a whole step's impulse over a fraction of its dt, a rate
-    // the relaxation would carry on into the next step many times over. Such a step moves the
-    // body with its last accelerations and holds what its loads would have added to them; the
-    // next whole step gives it (fluid and body keep their momentum, with the held velocity).
+#if SOLVED_PRESSURE
+    // DFSPH's solves and PBF's projection push with velocity changes: in a step shortened to
+    // land on a time their loads are a whole step's impulse, or a share of it, over a fraction
+    // of its dt, a rate the relaxation would carry on into the next step many times over. Such a
+    // step moves the body with its last accelerations and holds what its loads would have added
+    // to them; the next whole step gives it (fluid and body keep their momentum, with the held
+    // velocity).
     holds = dt < state.last_step_dt;
     if (!holds) {
         unrelaxed += body.held.xyz / dt;
@@ -303,10 +327,10 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         if (!is_body(k)) {
             continue;
         }
-        var load = array<vec3<f32>, 3>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+        var load = array<vec4<f32>, 3>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
         for (var w = lid; w < blocks; w += BODY_THREADS) {
             for (var c = 0u; c < 3u; c++) {
-                load[c] += solid_load_partials[3u * (MAX_SOLIDS * w + k) + c].xyz;
+                load[c] += solid_load_partials[3u * (MAX_SOLIDS * w + k) + c];
             }
         }
         load_sums[lid] = load;
@@ -320,7 +344,7 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         }
         workgroupBarrier();
         if (lid == 0u) {
-            integrate_body(k, load_sums[0][0] + load_sums[0][1], load_sums[0][2]);
+            integrate_body(k, load_sums[0]);
         }
         workgroupBarrier();
     }

@@ -100,6 +100,32 @@ fn solid_push_by(terms: SolidTerms, stiffness: f32) -> vec3<f32> {
     return stiffness * terms.push + terms.hydrostatic;
 }
 
+#if DYNAMIC_BODIES
+#if POSITION_BASED
+// Body k's share of x's boundary terms: its own, scaled by what the other boundaries leave of the
+// kernel (`left`, all of them together, over its own 1 - Phi), as the product rule composes them.
+fn body_share(terms: SolidTerms, left: f32) -> f32 {
+    return select(0.0, left / (1.0 - terms.missing), terms.missing < 1.0);
+}
+
+// PBF: the bodies' push at zero pressure at x (their hydrostatic extrapolation, each body's
+// share), which the accelerations pass adds to the prediction, as DFSPH's does for every
+// boundary: PBF's projection pushes with the mirrored fluid at lambda_i, the particle's own
+// multiplier, and the fluid beside a body's face would otherwise feel the pressure at its own
+// depth mirrored into the body. The loads pass gives each body the reaction.
+fn bodies_hydrostatic(x: vec3<f32>, left: f32) -> vec3<f32> {
+    var sum = vec3<f32>(0.0);
+    for (var k = 0u; k < solids.count; k++) {
+        if (is_body(k)) {
+            let terms = solid_terms(k, x);
+            sum += body_share(terms, left) * terms.hydrostatic;
+        }
+    }
+    return sum;
+}
+#endif
+#endif
+
 // The solids' kernel gradient at x, the factor of (p + p_wall) / rho in their push.
 fn solids_push(x: vec3<f32>) -> vec3<f32> {
     return solids_terms(x).push;

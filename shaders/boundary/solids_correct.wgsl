@@ -8,7 +8,7 @@
 // tests each point of it against the solid's pose at that point's time, a particle put back is
 // carried with the solid from the entry to the end, and the velocity is reflected relative to
 // the wall's. A body takes the particle's change of momentum, reversed (DYNAMIC_BODIES:
-// boundary/body_impulses.wgsl).
+// boundary/body_impulses.wgsl): within a projection, m times the correction over projection_dt.
 // The integration hook (boundary_correct); returns whether the particle had to be put back.
 // in:  params, state.time, solids (boundary/solids_params.wgsl)
 
@@ -45,6 +45,11 @@ fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: p
             continue;
         }
         corrected = true;
+#if DYNAMIC_BODIES
+#if POSITION_BASED
+        let uncorrected = *x;
+#endif
+#endif
         var normal = surface.yzw;
         let start = *x - moved;
         if (solid_surface(solid_during(k, span, 0.0), start).x >= 0.0) {
@@ -87,12 +92,17 @@ fn solids_correct(moved: vec3<f32>, span: f32, x: ptr<function, vec3<f32>>, v: p
         *v += wall;
 #endif
 #if DYNAMIC_BODIES
-        // The body takes what the particle's velocity lost (boundary/body_impulses.wgsl); within
+        // The body takes what the particle's velocity lost (boundary/body_impulses.wgsl). Within
         // a projection (span 0: PBF) the velocity is not the particle's, which follows its
-        // positions, so nothing is given.
+        // positions over the projection's dt: the body takes the reaction of that.
         if (is_body(k) && span > 0.0) {
             add_body_impulse(k, params.mass * (before - *v), *x);
         }
+#if POSITION_BASED
+        if (is_body(k) && span == 0.0) {
+            add_body_impulse(k, params.mass * (uncorrected - *x) / projection_dt(), *x);
+        }
+#endif
 #endif
     }
     return corrected;

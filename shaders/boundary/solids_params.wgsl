@@ -20,6 +20,17 @@ struct SolidsParams {
 
 @group(0) @binding(auto) var<uniform> solids: SolidsParams;
 
+#if DYNAMIC_BODIES
+// PBF's slot of particle i and solid k in `pbf_body_kick`, solids.count slots a particle (in the
+// step's sorted order): the velocity this step's projection gave the particle with the solid's
+// push (xyz), summed over its iterations (solver/pbf/project.wgsl) from zero at its start
+// (solver/pbf/positions.wgsl `begin`); a body's pressure load is its reaction
+// (measure/solid_loads.wgsl).
+fn body_kick_slot(i: u32, k: u32) -> u32 {
+    return i * solids.count + k;
+}
+#endif
+
 #if MOVING_SOLIDS
 // The time the step's forces see the solids at, its start: state.time in the passes before the
 // time step advances it, state.time - state.dt in a pass after it (AFTER_TIME_STEP: the loads).

@@ -92,6 +92,13 @@ struct StepState {
 
 @group(0) @binding(auto) var<storage, read_write> state: StepState;
 
+// The dt a position-based projection at a step's start spans (PBF: solver/pbf/, before this
+// step's time step): the last step's as its controller chose it, so a step shortened to land on
+// a target time, which predicted a fraction of the motion, has the rest removed as well.
+fn projection_dt() -> f32 {
+    return max(state.dt, state.last_step_dt);
+}
+
 #if OPEN_FLOW
 // The particle population of a scene with emitters or drains (src/sim/flow.rs `Population`):
 // slots 0..alive hold the live particles, in the order the last step left them; the emission

@@ -3,7 +3,8 @@
 // (SOLVED_PRESSURE: DFSPH, src/sim/solver/dfsph.rs; PBF, src/sim/solver/pbf.rs) the non-pressure
 // forces alone, for DFSPH with the walls' hydrostatic extrapolation (their push at zero pressure),
 // which the solve then completes (PBF, POSITION_BASED, projects its positions off the walls
-// instead). And the maxima the adaptive time step needs.
+// instead, and takes the dynamic bodies' alone: boundary/solids.wgsl bodies_hydrostatic). And the
+// maxima the adaptive time step needs.
 //   pressure, SESPH (seed eq. 4 / rho_i, the pair's pressures summed): a_i -= (1/rho_i) sum_j m
 //                                   (p_i + p_j) / rho_j grad W_ij. The seed's mean (p_i + p_j) / 2
 //                                   gives grad p / 2, since sum_j m/rho_j grad W_ij ~ 0: the fluid
@@ -101,6 +102,10 @@ fn particle_acceleration(i: u32) -> vec3<f32> {
 #if BOUNDARY_PRESSURE
 #if !POSITION_BASED
     pressure_acceleration = boundary_pressure_acceleration(x_i, 0.0, 0.0, rho_i);
+#else
+#if DYNAMIC_BODIES
+    pressure_acceleration = bodies_hydrostatic(x_i, 1.0 - boundary_coverage(x_i));
+#endif
 #endif
 #endif
 #else

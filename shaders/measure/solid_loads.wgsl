@@ -20,14 +20,20 @@
 // the mean of the totals), so that fluid and bodies keep their momentum to round-off. The
 // reported pressure weighs kappa by rho_hat and is the warm start in a step shortened to land on
 // a time, which is what a static solid's load reads (a smooth reading at the target time).
+// Under POSITION_BASED (PBF) a dynamic body's pressure force is the reaction of the velocity the
+// step's projection gave the particle with the body's push, F_p = -m kick_i,s / span
+// (pbf_body_kick, solver/pbf/project.wgsl; span the dt the controller chose, kick_span), so that
+// F_p span is the impulse the fluid took. Every partial's w holds the pressure force's own torque,
+// which the bodies pass scales with it (boundary/bodies.wgsl).
 // From the state the last step's forces were computed on (the sorted order, its density and
 // pressure; a moving solid where that step saw it, AFTER_TIME_STEP), so they are the loads
 // that step applied. Partial sums per workgroup and solid, in
 // the fixed tree order of core/statistics.wgsl; the host sums the workgroups in f64.
 // in:  params, state.dt, forces, solids, wall_table, sorted_position, sorted_velocity, cell_start,
-//      density, pressure, dfsph_stiffness (DIVERGENCE_FREE with bodies), the boundary models' tables
+//      density, pressure, dfsph_stiffness (DIVERGENCE_FREE with bodies), pbf_body_kick
+//      (POSITION_BASED with bodies), the boundary models' tables
 // out: solid_load_partials[3 (MAX_SOLIDS workgroup + s) + k], k: 0 pressure force, 1 viscous
-//      force, 2 torque (xyz)
+//      force, 2 torque (xyz); w of 0, 1, 2: the pressure force's torque
 
 @group(0) @binding(auto) var<storage, read> sorted_velocity: array<vec4<f32>>;
 @group(0) @binding(auto) var<storage, read> density: array<f32>;
@@ -48,7 +54,34 @@ var<private> stiffness_sum: f32;
 #endif
 #endif
 
-var<workgroup> loads: array<array<vec3<f32>, 3>, WORKGROUP_SIZE>;
+#if POSITION_BASED
+#if DYNAMIC_BODIES
+@group(0) @binding(auto) var<storage, read> pbf_body_kick: array<vec4<f32>>;
+
+// The span PBF's kicks are read as a force over: the dt the controller chose for this step
+// (or, at a reached target, for the last one), whether or not it was shortened, so that a step
+// shortened to land on a time reads no spike. The bodies pass gives the body F_p times it.
+fn kick_span() -> f32 {
+    return state.last_step_dt;
+}
+
+// Whether this step's projection gave particle i a kick from any body.
+fn kicked(i: u32) -> bool {
+    for (var k = 0u; k < solids.count; k++) {
+        if (any(pbf_body_kick[body_kick_slot(i, k)].xyz != vec3<f32>(0.0))) {
+            return true;
+        }
+    }
+    return false;
+}
+#endif
+#endif
+
+// Per thread, then per workgroup, a solid's loads: xyz the pressure force, the viscous force and
+// their torque (the order of solid_load_partials); w the pressure force's own torque, which the
+// bodies pass stretches with PBF's pressure force in a shortened step and holds alone in a step
+// of dt = 0.
+var<workgroup> loads: array<array<vec4<f32>, 3>, WORKGROUP_SIZE>;
 
 // The forces pass's pairs: those closer than 1e-6 h (i itself) are left out.
 fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
@@ -65,7 +98,7 @@ fn interact(i: u32, j: u32, x_ij: vec3<f32>, r2: f32) {
 
 // Solid k's load from particle i at x, given what the boundaries leave of its kernel and the
 // pressure gradient factors of its push: x for a static solid, y for a body (solid_push_by).
-fn particle_load(k: u32, i: u32, x: vec3<f32>, left: f32, stiffness: vec2<f32>) -> array<vec3<f32>, 3> {
+fn particle_load(k: u32, i: u32, x: vec3<f32>, left: f32, stiffness: vec2<f32>) -> array<vec4<f32>, 3> {
     let s = solid_at(k);
     let terms = solid_terms(k, x);
     let share = left / (1.0 - terms.missing);
@@ -80,13 +113,28 @@ fn particle_load(k: u32, i: u32, x: vec3<f32>, left: f32, stiffness: vec2<f32>) 
         reaction = solid_push_by(terms, stiffness.y);
     }
 #endif
-    let force = -params.mass * solids.gradient_calibration * share * reaction;
+    var force = -params.mass * solids.gradient_calibration * share * reaction;
+#if POSITION_BASED
+#if DYNAMIC_BODIES
+    // PBF: the reaction of the velocity the projection's push gave the particle, and of the
+    // push at zero pressure the accelerations give it over this step's dt (bodies_hydrostatic).
+    if (is_body(k)) {
+        let hydrostatic = state.dt * solids.gradient_calibration * body_share(terms, left) * terms.hydrostatic;
+        force = -params.mass * (pbf_body_kick[body_kick_slot(i, k)].xyz + hydrostatic) / max(kick_span(), 1e-30);
+    }
+#endif
+#endif
     var viscous = vec3<f32>(0.0);
 #if BOUNDARY_DRAG
     viscous = params.mass * share * solid_drag(terms, sorted_velocity[i].xyz, rho);
 #endif
-    let contact = x - surface.x * n;
-    return array<vec3<f32>, 3>(force, viscous, cross(contact - s.position.xyz, force + viscous));
+    let arm = x - surface.x * n - s.position.xyz;
+    let pressure_torque = cross(arm, force);
+    return array<vec4<f32>, 3>(
+        vec4<f32>(force, pressure_torque.x),
+        vec4<f32>(viscous, pressure_torque.y),
+        vec4<f32>(cross(arm, force + viscous), pressure_torque.z),
+    );
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -100,6 +148,12 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     if (i < live_count()) {
         x = sorted_position[i].xyz;
         near = solids_coverage(x) > 0.0;
+#if POSITION_BASED
+#if DYNAMIC_BODIES
+        // A particle the projection pushed from a body may have ended it out of the body's reach.
+        near = near || kicked(i);
+#endif
+#endif
         if (near) {
             let rho = density[i];
             shepard_start(rho, pressure[i]);
@@ -121,7 +175,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     }
     let w = workgroup_index(wid, nwg);
     for (var k = 0u; k < solids.count; k++) {
-        var load = array<vec3<f32>, 3>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+        var load = array<vec4<f32>, 3>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
         if (near) {
             load = particle_load(k, i, x, left, stiffness);
         }
@@ -138,7 +192,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         workgroupBarrier();
         if (lid == 0u) {
             for (var c = 0u; c < 3u; c++) {
-                solid_load_partials[3u * (MAX_SOLIDS * w + k) + c] = vec4<f32>(loads[0][c], 0.0);
+                solid_load_partials[3u * (MAX_SOLIDS * w + k) + c] = loads[0][c];
             }
         }
     }

@@ -104,6 +104,8 @@ mod tests {
             .set("MOVING_SOLIDS", true)
             .set("DYNAMIC_BODIES", true)
             .set("BODIES_PASS", true)
+            .set("SOLVED_PRESSURE", true)
+            .set("POSITION_BASED", true)
             .set("DIVERGENCE_FREE", true)
             .set("AFTER_TIME_STEP", false);
         let modules = [&["core/common"], SHAPE_MODULES, &["boundary/body_impulses", "boundary/bodies"]].concat();

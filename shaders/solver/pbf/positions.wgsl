@@ -1,7 +1,9 @@
 // PBF's per-particle bookkeeping around its projection (no neighbours; src/sim/solver/pbf.rs):
 //   begin:  the projection starts from the positions the last step predicted, y = sorted_position
+//           (and, with bodies, no kicks from them yet: pbf_body_kick)
 //   displace: y += delta, then the boundary models' correction (boundary_correct: back on a wall,
-//           out of a solid, wrapped along a periodic axis), so no iteration leaves the domain
+//           out of a solid, wrapped along a periodic axis), so no iteration leaves the domain; a
+//           body takes the reaction of the velocity its correction gives (solids_correct.wgsl)
 //   finish: the projected state: the velocity takes the projection's displacement over the last
 //           step's dt (the one the controller chose, if the step was shortened to land on a
 //           target time), v = sorted_velocity + (y - sorted_position) / dt (to the nearest image
@@ -12,8 +14,8 @@
 //           step. A step after one that did not move (the first, one after a reached target)
 //           leaves its state as it is.
 // in:  params, state.dt, sorted_velocity, density, pbf_delta, pbf_lambda_total
-// in/out: sorted_position, pbf_position, pbf_lambda_total (zeroed by begin), sorted_velocity or
-//         (PBF_XSPH) pbf_velocity, pressure; state.max_density_error_bits
+// in/out: sorted_position, pbf_position, pbf_lambda_total and pbf_body_kick (zeroed by begin),
+//         sorted_velocity or (PBF_XSPH) pbf_velocity, pressure; state.max_density_error_bits
 
 @group(0) @binding(auto) var<storage, read_write> sorted_position: array<vec4<f32>>;
 @group(0) @binding(auto) var<storage, read_write> sorted_velocity: array<vec4<f32>>;
@@ -24,6 +26,9 @@
 @group(0) @binding(auto) var<storage, read_write> pressure: array<f32>;
 #if PBF_XSPH
 @group(0) @binding(auto) var<storage, read_write> pbf_velocity: array<vec4<f32>>;
+#endif
+#if DYNAMIC_BODIES
+@group(0) @binding(auto) var<storage, read_write> pbf_body_kick: array<vec4<f32>>;
 #endif
 
 var<workgroup> workgroup_max_density_error: atomic<u32>;
@@ -37,6 +42,11 @@ fn begin(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: ve
     }
     pbf_position[i] = sorted_position[i];
     pbf_lambda_total[i] = 0.0;
+#if DYNAMIC_BODIES
+    for (var k = 0u; k < solids.count; k++) {
+        pbf_body_kick[body_kick_slot(i, k)] = vec4<f32>(0.0);
+    }
+#endif
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -61,9 +71,8 @@ fn projected(i: u32) -> vec4<f32> {
     if (state.dt <= 0.0) {
         return v;
     }
-    // A step shortened to land on a target time predicted a fraction of the motion, and its
-    // projection also removes what the last one left: over the dt chosen, not the fraction.
-    let dt = max(state.dt, state.last_step_dt);
+    // Over the dt the last step chose, not the fraction a step shortened to land on a time took.
+    let dt = projection_dt();
     let y = pbf_position[i];
     let moved = separation(y.xyz, sorted_position[i].xyz);
     sorted_position[i] = y;

@@ -27,13 +27,17 @@
 //! acceleration in a step shortened to land on a time, which the boundary's extrapolation
 //! (g − a_wall) turns into a pressure spike (measured: 195 N on a sphere weighing 1.1 N).
 //!
-//! Under DFSPH the loads are the exact reaction of its solves (their stiffness totals,
+//! Under DFSPH and PBF the pressure loads are the exact reaction of the solver's pushes (DFSPH's
+//! stiffness totals; the velocity PBF's projection gave each particle with the body's push,
 //! shaders/measure/solid_loads.wgsl), and those push with velocity changes: in a step shortened to
-//! land on a target time they are a share of a whole step's impulse given over a fraction of its
-//! dt, a rate that the relaxation's a would carry into the next, whole step many times over. Such
-//! a step moves the body with its last accelerations (a' = a, α' = α) and holds the rest,
-//! H' = H + dt (F / M + g − a) (and the spin likewise); the next whole step adds H / dt to its
-//! F / M + g. The momentum M (v + T + H) counts it.
+//! land on a target time they are a whole step's impulse, or a share of it, given over a fraction
+//! of its dt, a rate that the relaxation's a would carry into the next, whole step many times
+//! over. Such a step moves the body with its last accelerations (a' = a, α' = α) and holds the
+//! rest, H' = H + dt (F / M + g − a) (and the spin likewise); the next whole step adds H / dt to
+//! its F / M + g. PBF projects before the time step, so the step of dt = 0 after a target is
+//! reached has pushed too: it holds H' = H + span F_p / M (F_p the pressure load alone, a force
+//! over the last step's dt, span; the viscous load acts over no time). The momentum M (v + T + H)
+//! counts it.
 //!
 //! A particle that the correction after a step puts back out of a body (shaders/boundary/
 //! solids_correct.wgsl) changes its momentum by m Δv; the body takes −m Δv at that point
@@ -195,23 +199,36 @@ pub fn added_mass_ratio(shape: &SolidShape, body: &Body, rest_density: f64, h: f
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyStep {
     pub dt: f64,
-    /// Whether the step holds its loads for the next whole step (DFSPH's step shortened to land
-    /// on a time: the module's doc).
+    /// Whether the step holds its loads for the next whole step (DFSPH's or PBF's step shortened
+    /// to land on a time, PBF's step of dt = 0 after its projection: the module's doc).
     pub holds: bool,
+    /// In a step of dt = 0 that holds: the span its loads are a force over (the last step's dt).
+    pub span: f64,
 }
 
 impl BodyStep {
     /// A step that gives the body its loads.
     pub fn whole(dt: f64) -> Self {
-        Self { dt, holds: false }
+        Self { dt, holds: false, span: 0.0 }
+    }
+
+    /// A step shortened to land on a time, under a solver that pushes with velocity changes.
+    pub fn shortened(dt: f64) -> Self {
+        Self { dt, holds: true, span: 0.0 }
+    }
+
+    /// PBF's step of dt = 0 whose projection pushed with loads that are a force over `span`.
+    pub fn projected(span: f64) -> Self {
+        Self { dt: 0.0, holds: true, span }
     }
 }
 
 /// One step of a body: the last step's collision impulse applied, then the fluid's force and
 /// torque and gravity with the coupling's relaxation `added_mass_ratio` β, before the pass keeps
-/// it in the domain (the pass's integration, in f64). A step of dt = 0 applies the impulse only;
-/// a step that holds moves the body with its last accelerations and holds the rest of its loads,
-/// which the next whole step adds to its own.
+/// it in the domain (the pass's integration, in f64). A step of dt = 0 applies the impulse only,
+/// and if it holds (PBF's, after a projection; then `force` and `torque` are the pressure load's
+/// alone) it holds span (F / M, I⁻¹ τ); a step that holds moves the body with its last
+/// accelerations and holds the rest of its loads, which the next whole step adds to its own.
 pub fn integrate(
     state: &BodyState,
     body: &Body,
@@ -231,7 +248,14 @@ pub fn integrate(
         ..*state
     };
     if dt <= 0.0 {
-        return *state;
+        if !step.holds {
+            return *state;
+        }
+        return BodyState {
+            held: state.held + force / body.mass * step.span,
+            held_spin: state.held_spin + inertia.inverse() * torque * step.span,
+            ..*state
+        };
     }
     let beta = added_mass_ratio;
     let w = state.angular_velocity;
@@ -354,11 +378,18 @@ mod tests {
             let t = k as f64;
             let force = DVec3::new(t.sin(), (0.3 * t).cos(), 0.1 * t.sin() * t.cos());
             let dt = 1e-3 * (1.0 + 0.5 * (0.7 * t).sin());
-            // Every seventh step is one shortened to land on a time, with a solve's impulse-like load.
-            let holds = k % 7 == 3;
-            let (dt, force) = if holds { (0.03 * dt, 20.0 * force) } else { (dt, force) };
-            fluid -= dt * force;
-            state = integrate(&state, &body, beta, force, DVec3::ZERO, DVec3::ZERO, BodyStep { dt, holds });
+            // Every seventh step is one shortened to land on a time, with a solve's impulse-like
+            // load, and every eleventh one of PBF's of dt = 0 after a projection.
+            let step = if k % 7 == 3 {
+                BodyStep::shortened(0.03 * dt)
+            } else if k % 11 == 5 {
+                BodyStep::projected(dt)
+            } else {
+                BodyStep::whole(dt)
+            };
+            let force = if step.holds { 20.0 * force } else { force };
+            fluid -= step.dt.max(step.span) * force;
+            state = integrate(&state, &body, beta, force, DVec3::ZERO, DVec3::ZERO, step);
         }
         let total = fluid + state.momentum(body.mass);
         assert!((total - start).length() < 1e-14, "{total} against {start}");

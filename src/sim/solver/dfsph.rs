@@ -167,7 +167,7 @@ impl PressureSolver for Dfsph {
         let with_forces = [&recording[..], &["forces/params", "solver/summed_density"]].concat();
         let density =
             composer.compose_pass(&with_forces, &[HookSite::Density, HookSite::Forces], "solver/dfsph/density")?;
-        let accelerations = accelerations_pass(composer, &LISTED_LOOP, &["solver/dfsph/params"])?;
+        let accelerations = accelerations_pass(composer, &LISTED_LOOP, &["solver/dfsph/params"], &[])?;
         let with_error = [&shared[..], &["core/iteration_error"]].concat();
         let stages = SolveStages {
             velocities: composer.compose(&["core/common", "solver/dfsph/params", "solver/dfsph/velocities"])?,

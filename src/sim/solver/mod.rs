@@ -66,11 +66,13 @@ pub fn for_scene(scene: &Scene, boundaries: &BoundarySet) -> Box<dyn PressureSol
 /// The accelerations pass (shaders/forces/accelerations.wgsl) visiting its neighbours by
 /// `neighbour_loop` (NEIGHBOUR_LOOP, or the list's LISTED_LOOP), with the solver's modules
 /// `solver_modules`: its parameter block (which has its `gradient_calibration`) and any term of
-/// its own the pass calls.
+/// its own the pass calls; at the forces site, and at `sites` besides (PBF's bodies' push needs
+/// the coverage).
 pub fn accelerations_pass(
     composer: &Composer<'_>,
     neighbour_loop: &[&str],
     solver_modules: &[&str],
+    sites: &[HookSite],
 ) -> Result<String, ShaderError> {
     let modules = [
         neighbour_loop,
@@ -78,5 +80,6 @@ pub fn accelerations_pass(
         &["forces/params", "forces/viscosity", "forces/fields", "boundary/shepard_pressure"],
     ]
     .concat();
-    composer.compose_pass(&modules, &[HookSite::Forces], "forces/accelerations")
+    let sites = [sites, &[HookSite::Forces]].concat();
+    composer.compose_pass(&modules, &sites, "forces/accelerations")
 }

@@ -42,12 +42,20 @@
 //! still within h at y (one neighbour set through the iterations, as Macklin & Müller keep).
 //! A step after one that did not move (the first, or one after a reached target) projects
 //! nothing: its positions were not predicted.
+//!
+//! With dynamic bodies the projection sums, per particle and solid (`pbf_body_kick`), the
+//! velocity each body's share of the push term gives the particle, 2 γ λ_i P_s,i / dt_p over the
+//! iterations, and a particle put back out of a body gives it −m Δy / dt_p: the loads pass takes
+//! their reaction, so fluid and bodies keep their momentum (src/boundary/solids/body.rs). The
+//! accelerations pass adds the bodies' push at zero pressure (their hydrostatic term), which the
+//! mirrored fluid at λ_i lacks, and the body takes its reaction too.
 
 use super::{accelerations_pass, PressureSolver};
+use crate::boundary::solids::any_body;
 use crate::boundary::{BoundarySet, HookSite};
 use crate::gpu::shader::{Flags, ShaderError};
 use crate::scene::{PositionBased, Scene};
-use crate::sim::buffers::BufferSpec;
+use crate::sim::buffers::{BufferSpec, Extent};
 use crate::sim::neighbours::NEIGHBOUR_LOOP;
 use crate::sim::program::{Composer, Convergence, Dispatch, Part, ProgramEntry, Repeat, Stage};
 use crate::sim::vorticity::{self, VorticityParams};
@@ -99,6 +107,8 @@ pub struct Pbf {
     params: PbfParams,
     /// Whether walls or solids push (their per-particle terms are kept then).
     boundaries: bool,
+    /// The scene's solids where one is a body (the kicks' slots per particle), else 0.
+    body_slots: u32,
     /// The confinement's curl (measure/vorticity.wgsl).
     vorticity: VorticityParams,
 }
@@ -109,6 +119,7 @@ impl Pbf {
             solve,
             params: PbfParams::new(scene, &solve),
             boundaries: boundaries.pushes(),
+            body_slots: if any_body(&scene.solids) { scene.solids.len() as u32 } else { 0 },
             vorticity: VorticityParams::new(scene),
         }
     }
@@ -153,6 +164,10 @@ impl PressureSolver for Pbf {
         if self.boundaries {
             buffers.push(BufferSpec::per_particle("pbf_boundary", 16, particles));
         }
+        if self.body_slots > 0 {
+            let slots = particles as u64 * self.body_slots as u64;
+            buffers.push(BufferSpec::array("pbf_body_kick", 16, slots, Extent::Particles).working());
+        }
         if self.xsph() {
             buffers.push(BufferSpec::per_particle("pbf_velocity", 16, particles));
         }
@@ -173,7 +188,10 @@ impl PressureSolver for Pbf {
             &[HookSite::Density, HookSite::Forces],
             "solver/pbf/constraint",
         )?;
-        let project = composer.compose(&[&shared[..], &["solver/pbf/project"]].concat())?;
+        // With bodies the projection reads their push at y, and the accelerations their push at
+        // zero pressure: the solids' terms and the coverage, which the density site brings.
+        let project_sites: &[HookSite] = if self.body_slots > 0 { &[HookSite::Density] } else { &[] };
+        let project = composer.compose_pass(&shared, project_sites, "solver/pbf/project")?;
         let positions = composer.compose_pass(
             &["core/common", "core/guards", "core/separation", "solver/pbf/params"],
             &[HookSite::Integrate],
@@ -221,7 +239,7 @@ impl PressureSolver for Pbf {
             ));
             solver_modules.push("solver/pbf/confinement");
         }
-        let accelerations = accelerations_pass(composer, &NEIGHBOUR_LOOP, &solver_modules)?;
+        let accelerations = accelerations_pass(composer, &NEIGHBOUR_LOOP, &solver_modules, project_sites)?;
         entries.push(ProgramEntry::once(
             "accelerations",
             Part::Solve,

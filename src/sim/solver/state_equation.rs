@@ -74,7 +74,7 @@ impl PressureSolver for StateEquation {
         let density_modules =
             [&NEIGHBOUR_LOOP[..], &["solver/state_equation/params", "solver/summed_density"]].concat();
         let density = composer.compose_pass(&density_modules, &[HookSite::Density], "solver/state_equation/density")?;
-        let forces = accelerations_pass(composer, &NEIGHBOUR_LOOP, &["solver/state_equation/params"])?;
+        let forces = accelerations_pass(composer, &NEIGHBOUR_LOOP, &["solver/state_equation/params"], &[])?;
         Ok(vec![
             ProgramEntry::once("density", Part::Solve, vec![Stage::new("density", density, "main", each)]),
             ProgramEntry::once("forces", Part::Solve, vec![Stage::new("forces", forces, "main", each)]),
