@@ -36,8 +36,9 @@ struct BodyState {
     angular_acceleration: vec4<f32>,
     // xyz: the velocity the relaxation holds in transit, sum dt (F / M + g - a') (boundary/bodies.wgsl)
     transit: vec4<f32>,
-    // xyz: the velocity and the spin that steps shortened to land on a time held back of their
-    // loads, given in the next whole step (DIVERGENCE_FREE: boundary/bodies.wgsl)
+    // xyz: the velocity and the spin that steps shortened to land on a time (and PBF's steps of
+    // dt = 0 after a projection) held back of their loads, given in the next whole step
+    // (SOLVED_PRESSURE: boundary/bodies.wgsl)
     held: vec4<f32>,
     held_spin: vec4<f32>,
 }

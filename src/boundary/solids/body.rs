@@ -89,8 +89,9 @@ pub struct BodyState {
     /// collisions gave the body, which the next step applies first (the module's doc).
     pub impulse: DVec3,
     pub impulse_moment: DVec3,
-    /// The velocity and spin that steps shortened to land on a time held back of their loads
-    /// (DFSPH: the module's doc), which the next whole step gives.
+    /// The velocity and spin that steps shortened to land on a time (and PBF's steps of dt = 0
+    /// after a projection) held back of their loads (DFSPH, PBF: the module's doc), which the
+    /// next whole step gives.
     pub held: DVec3,
     pub held_spin: DVec3,
 }
