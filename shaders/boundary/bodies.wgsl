@@ -92,12 +92,12 @@ fn integrate_body(k: u32, fluid: array<vec4<f32>, 3>) {
     let q = body.rotation;
 #if POSITION_BASED
     // PBF's pressure load F_p is the impulse its projection gave the fluid, over the dt the
-    // controller chose (solid_loads.wgsl kick_span): a step shortened to land on a time gives the
+    // controller chose (kick_span): a step shortened to land on a time gives the
     // body F_p span too (and holds it, below). The projection runs before the time step, so in
     // the step of dt = 0 after a reached target it has pushed as well: the body holds F_p span
     // and its torque for the next whole step (no time passed, so the viscous load acted on
     // nothing).
-    let span = state.last_step_dt;
+    let span = kick_span();
     let pressure_torque = vec3<f32>(fluid[0].w, fluid[1].w, fluid[2].w);
     if (dt <= 0.0) {
         body.held = vec4<f32>(body.held.xyz + span * fluid[0].xyz * body_params.bodies[k].inverse_inertia.w, 0.0);

@@ -99,6 +99,14 @@ fn projection_dt() -> f32 {
     return max(state.dt, state.last_step_dt);
 }
 
+// The span a PBF body's pressure load is read as a force over, after the time step (the loads
+// and bodies passes): the dt the controller chose for this step (or, at a reached target, for
+// the last one), whether or not it was shortened, so that a step shortened to land on a time
+// reads no spike; the bodies pass gives the body that load times it.
+fn kick_span() -> f32 {
+    return state.last_step_dt;
+}
+
 #if OPEN_FLOW
 // The particle population of a scene with emitters or drains (src/sim/flow.rs `Population`):
 // slots 0..alive hold the live particles, in the order the last step left them; the emission

@@ -58,13 +58,6 @@ var<private> stiffness_sum: f32;
 #if DYNAMIC_BODIES
 @group(0) @binding(auto) var<storage, read> pbf_body_kick: array<vec4<f32>>;
 
-// The span PBF's kicks are read as a force over: the dt the controller chose for this step
-// (or, at a reached target, for the last one), whether or not it was shortened, so that a step
-// shortened to land on a time reads no spike. The bodies pass gives the body F_p times it.
-fn kick_span() -> f32 {
-    return state.last_step_dt;
-}
-
 // Whether this step's projection gave particle i a kick from any body.
 fn kicked(i: u32) -> bool {
     for (var k = 0u; k < solids.count; k++) {
@@ -119,7 +112,7 @@ fn particle_load(k: u32, i: u32, x: vec3<f32>, left: f32, stiffness: vec2<f32>) 
     // PBF: the reaction of the velocity the projection's push gave the particle, and of the
     // push at zero pressure the accelerations give it over this step's dt (bodies_hydrostatic).
     if (is_body(k)) {
-        let hydrostatic = state.dt * solids.gradient_calibration * body_share(terms, left) * terms.hydrostatic;
+        let hydrostatic = state.dt * solids.gradient_calibration * share * terms.hydrostatic;
         force = -params.mass * (pbf_body_kick[body_kick_slot(i, k)].xyz + hydrostatic) / max(kick_span(), 1e-30);
     }
 #endif
