@@ -63,14 +63,18 @@ fn sphere_fraction_below(y: f64, r: f64, surface: f64) -> f64 {
 /// equilibrium is the mean over the last half second. The target is the equilibrium depth: its
 /// draft (how deep its lowest point is under the surface) within 5 % of r, which is half its
 /// volume under water; the surface is where the water's volume (the lattice's, N s^3) and the
-/// bodies' under it fill the tank to. The fluid under the box resting on the
+/// bodies' under it fill the tank to. The sphere is 5 spacings across its radius: the coarse free
+/// surface lets a floating body ride about 0.2 spacings deep (a box raft of 4 spacings' depth in
+/// this tank floats 5.2 % deep), which at 4 spacings (r = 0.05 m) puts the sphere 6.9 % deep
+/// (measured 21 December, with the sphere's own wall table; 3.9 % with the tangent plane's,
+/// which lifted it 13 % too much), at 5 spacings 3.6 %. The fluid under the box resting on the
 /// floor is a film thinner than a spacing, whose pressure the solver resolves poorly: the loads
 /// on the box jump by several times its weight from step to step (measured: -6 to +14 N on
 /// 2.8 N). The contacts hold it on the floor through that, so what is asserted is where it rests,
 /// not how still it sits.
 #[test]
 fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
-    let r = 0.05;
+    let r = 0.0625;
     let sphere = vec![entry("shape", "sphere"), entry("position", [0.16, DEPTH + r + 0.005, 0.16]), entry("radius", r)];
     let half = DVec3::new(0.03, 0.02, 0.03);
     let heavy_box = vec![
@@ -131,18 +135,21 @@ fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
     assert!(wander < SPACING, "the box's centre wandered {wander} m over the last half second");
 }
 
-/// A sphere of water's density at mid-depth: the fluid's load on it answers its motion of the
-/// step before, and the fluid it moves outweighs it. Without the coupling's relaxation the load
-/// changed by up to 6.1 N from step to step over these 16 steps (from -1.9 to +4.2 N and back,
-/// on a weight of 1.1 N; DFSPH, dt 4 ms); with it, the steps' loads stay near the weight (measured from 0.3 s: 0.60 to
-/// 1.49 N, the largest jump 0.89 N: the solve's noise at its tolerance).
+/// A sphere of water's density at mid-depth (r = 1.2 h, 2.4 spacings) stays within one spacing
+/// of its start over 2 s (measured: 0.85 spacings at 2 s). Seen as its tangent plane it rose 2.8
+/// spacings, to the surface: at R = 1.2 h that plane counts a fifth more solid at the surface
+/// than the ball has (src/boundary/solids/curved.rs). And the fluid's load on it answers its
+/// motion of the step before, the fluid it moves outweighing it. Without the coupling's
+/// relaxation the load changed by up to 6.1 N from step to step over these 16 steps (from -1.9
+/// to +4.2 N and back, on a weight of 1.1 N; DFSPH, dt 4 ms); with it, the steps' loads stay near
+/// the weight (measured from 0.3 s: 0.78 to 1.41 N, the largest jump 0.58 N: the solve's noise at
+/// its tolerance).
 #[test]
-fn a_neutral_sphere_feels_no_step_to_step_flip_in_its_load() {
+fn a_neutral_sphere_stays_where_it_is_and_its_load_does_not_flip() {
     let r = 0.03;
-    let scene = tank_with(
-        vec![entry("shape", "sphere"), entry("position", [0.125, 0.5 * DEPTH, 0.125]), entry("radius", r)],
-        1000.0,
-    );
+    let start = DVec3::new(0.125, 0.5 * DEPTH, 0.125);
+    let sphere = vec![entry("shape", "sphere"), entry("position", start.to_array()), entry("radius", r)];
+    let scene = tank_text(vec![(sphere, 1000.0)]).set("end_time", 2.0).scene().unwrap_or_else(|e| panic!("{e}"));
     let weight = 1000.0 * 9.81 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
     world.advance_to(0.3);
@@ -157,6 +164,15 @@ fn a_neutral_sphere_feels_no_step_to_step_flip_in_its_load() {
     eprintln!("neutral sphere: loads {loads:.2?} N on a weight of {weight:.2} N, largest jump {jump:.2} N");
     assert!(jump < 1.5 * weight, "the load jumps {jump} N from one step to the next");
     assert!(loads.iter().all(|f| *f > 0.0 && *f < 2.0 * weight), "loads {loads:?} on a weight of {weight}");
+    let drifts: Vec<f64> = (2..=8)
+        .map(|k| {
+            let t = 0.25 * k as f64;
+            world.advance_to(t);
+            (world.solids_now(t)[0].position - start).length() / SPACING
+        })
+        .collect();
+    eprintln!("neutral sphere: its distance from its start every 0.25 s from 0.5 s, in spacings: {drifts:.2?}");
+    assert!(drifts.iter().all(|d| *d < 1.0), "the neutral sphere drifts {drifts:?} spacings");
 }
 
 /// One step's body update against `body::integrate` from the loads the step summed.

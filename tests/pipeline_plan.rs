@@ -115,7 +115,16 @@ fn solids_and_probes_are_compiled_only_when_the_scene_has_them() {
     assert!(obstacles.buffer("solid_motion").is_none());
     for (entry, stage) in obstacles.stages() {
         assert!(!stage.source.contains("fn posed_solid"), "{}: motion code for solids at rest", entry.name);
+        assert!(!stage.source.contains("solid_curved_table["), "{}: a sphere's table without a sphere", entry.name);
     }
+    // A box and a cylinder read the plane's table; a sphere brings its own, read where the solids' terms are.
+    assert!(obstacles.buffer("solid_curved_table").is_none());
+    let spheres = program(&common::load_scene("floating_bodies.toml"));
+    assert!(spheres.buffer("solid_curved_table").is_some());
+    for entry in ["density", "accelerations"] {
+        assert!(source(&spheres, entry).contains("solid_curved_table["), "{entry}: no sphere's table");
+    }
+    assert!(stage_source(&spheres, "solid loads").contains("solid_curved_table["), "the loads: no sphere's table");
     let stirred = program(&common::load_scene("stirred_tank.toml"));
     assert!(stirred.buffer("solid_motion").is_some() && stirred.buffer("dfsph_wall_flux").is_some());
     assert!(source(&stirred, "density").contains("dfsph_wall_flux[i] = boundary_flux(x_i);"));

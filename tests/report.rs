@@ -90,8 +90,8 @@ fn a_coarse_pipe_holds_its_poiseuille_flow() {
 
 #[test]
 fn momentum_is_conserved_where_no_external_force_acts() {
-    // Measured at n = 12 (SESPH): a drift of 2.3e-8, with the sphere trading 2.7 % of the
-    // momentum with the water.
+    // Measured at n = 12 (SESPH): a drift of 9.1e-8 (2.3e-8 before the sphere had its own wall
+    // table), with the sphere trading 2.7 % of the momentum with the water.
     let record = run("momentum", "sesph", 12);
     assert!(record.error() < 1e-6, "momentum drift {:e}", record.error());
     assert!(record.metric("body_momentum_traded") > 0.01, "traded {}", record.metric("body_momentum_traded"));
@@ -100,8 +100,8 @@ fn momentum_is_conserved_where_no_external_force_acts() {
 #[test]
 fn a_neutrally_buoyant_sphere_stays_within_a_spacing_of_its_start() {
     // The bodies case at n = 10 (1 798 particles, SESPH, 2 s): its sphere of water's density at
-    // mid-depth (r = 0.05 m, two spacings) moved at most 0.13 spacings from its start (DFSPH 0.10;
-    // at n = 20, four spacings, 0.26-0.27). The target is one spacing.
+    // mid-depth (r = 0.05 m, two spacings) moved at most 0.43 spacings from its start (every
+    // solver 0.27-0.49; at n = 20, four spacings, 0.39-0.67). The target is one spacing.
     let record = run("bodies", "sesph", 10);
     let drift = record.metric("ball_drift_spacings");
     assert!(drift < 1.0, "the neutral sphere moved {drift} spacings from its start");
@@ -123,9 +123,9 @@ fn the_report_command_writes_the_table_the_csv_and_the_plots() {
     // Column 11 is the status; the metrics after it are numbers, so the row splits on commas.
     assert!(rows[1..].iter().all(|r| r.starts_with("momentum,") && r.split(',').nth(10) == Some("ok")), "{csv}");
     // DFSPH's and PBF's bodies take the exact reaction of their solves, so DFSPH keeps the momentum
-    // as the state equations do (measured: 1.1-1.5e-8; with the reported pressure's reaction it
+    // as the state equations do (measured: 1.1-4.9e-8; with the reported pressure's reaction it
     // was 3e-4 to 1.7e-3), and PBF to the rounding of the positions its velocities are taken from
-    // (measured 1.1-3.1e-6, and 1.1-1.3e-6 with no body in the box; with the reported pressure's
+    // (measured 1.0-1.7e-6, and 1.1-1.3e-6 with no body in the box; with the reported pressure's
     // reaction 5.7e-3 to 1.2e-2).
     for (solver, bound) in [("dfsph", 1e-6), ("pbf", 1e-5)] {
         for row in rows[1..].iter().filter(|r| r.starts_with(&format!("momentum,{solver},"))) {

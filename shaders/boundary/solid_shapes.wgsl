@@ -23,8 +23,9 @@ struct Solid {
     shape: u32,
     // 1: a container, the fluid inside the shape
     contains_fluid: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // 1 + its curved face's table in solid_curved_table (a sphere's), 0: the plane's
+    curved_table: u32,
+    _pad: u32,
     // mesh: grid points per axis, first value's index in solid_mesh_sdf
     grid: vec4<u32>,
 }

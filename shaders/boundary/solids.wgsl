@@ -1,7 +1,8 @@
 // The solids boundary model (src/boundary/solids/mod.rs): obstacles and containers of any shape
 // (boundary/solid_shapes.wgsl), each seen from a particle as the plane wall tangent to its
 // nearest surface point, with the box walls' mirrored lattice (boundary/wall_table.wgsl) at the
-// distance d from it along its normal n. Per solid, from the table at d:
+// distance d from it along its normal n (a sphere's table its own, the plane's scaled for its
+// curvature: boundary/solid_curved_table.wgsl). Per solid, from the table at d:
 //   coverage Phi, push Gamma n (1/m), no-slip weight Lambda (1/m^2) and the hydrostatic
 //   extrapolation -(g . n) Pi n - Sigma (g - (g . n) n) (the box walls' per axis, turned onto n)
 // and over the solids the product rule: the coverage is 1 - prod (1 - Phi_s), and each solid's
@@ -34,7 +35,7 @@ struct SolidTerms {
 fn solid_terms(k: u32, x: vec3<f32>) -> SolidTerms {
     let s = solid_at(k);
     let surface = solid_surface(s, x);
-    let sample = wall_sample(surface.x);
+    let sample = solid_wall_sample(s, surface.x);
     let n = surface.yzw;
     var g = params.gravity;
 #if MOVING_SOLIDS

@@ -15,16 +15,34 @@ struct WallSample {
 
 const WALL_TABLE_LAST: u32 = 255u;
 
-// The table at distance d from a wall (zero from h on; a point past the wall reads d = 0).
-fn wall_sample(d: f32) -> WallSample {
+// Where distance d falls in a table: the sample below it and the fraction to the next, and
+// whether it is inside the support at all (q < 1; from h on every term is zero).
+struct TablePoint {
+    inside: bool,
+    k: u32,
+    f: f32,
+}
+
+fn table_point(d: f32) -> TablePoint {
     let q = d * params.inv_h;
-    if (q >= 1.0) {
-        return WallSample(vec4<f32>(0.0), vec4<f32>(0.0));
-    }
     let t = max(q, 0.0) * f32(WALL_TABLE_LAST);
     let k = min(u32(t), WALL_TABLE_LAST - 1u);
-    let a = wall_table[k];
-    let b = wall_table[k + 1u];
-    let f = t - f32(k);
-    return WallSample(mix(a.terms, b.terms, f), mix(a.hydrostatic, b.hydrostatic, f));
+    return TablePoint(q < 1.0, k, t - f32(k));
+}
+
+fn no_wall() -> WallSample {
+    return WallSample(vec4<f32>(0.0), vec4<f32>(0.0));
+}
+
+fn table_interpolate(a: WallSample, b: WallSample, at: TablePoint) -> WallSample {
+    return WallSample(mix(a.terms, b.terms, at.f), mix(a.hydrostatic, b.hydrostatic, at.f));
+}
+
+// The table at distance d from a wall (zero from h on; a point past the wall reads d = 0).
+fn wall_sample(d: f32) -> WallSample {
+    let at = table_point(d);
+    if (!at.inside) {
+        return no_wall();
+    }
+    return table_interpolate(wall_table[at.k], wall_table[at.k + 1u], at);
 }

@@ -182,7 +182,7 @@ pub struct DomainBoundary {
 }
 
 /// Every flag a model can declare (`BoundaryModel::flags`): declared off in a scene without it.
-const MODEL_FLAGS: [&str; 4] = ["PERIODIC", "SOLID_MESHES", "MOVING_SOLIDS", "DYNAMIC_BODIES"];
+const MODEL_FLAGS: [&str; 5] = ["PERIODIC", "SOLID_MESHES", "MOVING_SOLIDS", "DYNAMIC_BODIES", "CURVED_SOLIDS"];
 
 /// The registry: the models a domain has, in the order their corrections run.
 pub fn models(domain: &DomainBoundary) -> Vec<Box<dyn BoundaryModel>> {
@@ -410,7 +410,7 @@ mod tests {
         assert!(forces
             .contains("return box_walls_drag(x, v, rho) * left_solids + solids_drag(x, v, rho) * left_box_walls;"));
         let tables: Vec<&str> = set.tables().iter().map(|t| t.name).collect::<Vec<_>>().into_iter().collect();
-        assert_eq!(tables, ["wall_table", "box_walls", "solids"], "the wall table once");
+        assert_eq!(tables, ["wall_table", "box_walls", "solids", "solid_curved_table"], "the wall table once");
     }
 
     #[test]
@@ -430,6 +430,7 @@ mod tests {
                 "BODIES_PASS",
                 "BOUNDARY_DRAG",
                 "BOUNDARY_PRESSURE",
+                "CURVED_SOLIDS",
                 "DYNAMIC_BODIES",
                 "MOVING_SOLIDS",
                 "PERIODIC",

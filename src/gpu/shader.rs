@@ -68,6 +68,7 @@ const MODULES: &[(&str, &str)] = &[
     ("boundary/body_impulses", include_str!("../../shaders/boundary/body_impulses.wgsl")),
     ("boundary/solids_drag", include_str!("../../shaders/boundary/solids_drag.wgsl")),
     ("boundary/wall_table", include_str!("../../shaders/boundary/wall_table.wgsl")),
+    ("boundary/solid_curved_table", include_str!("../../shaders/boundary/solid_curved_table.wgsl")),
     ("boundary/box_walls_correct", include_str!("../../shaders/boundary/box_walls_correct.wgsl")),
     ("boundary/periodic", include_str!("../../shaders/boundary/periodic.wgsl")),
     ("flow/params", include_str!("../../shaders/flow/params.wgsl")),

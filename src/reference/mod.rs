@@ -69,7 +69,7 @@ pub use crate::boundary::PeriodicBox;
 pub use neighbours::{NeighbourList, BRUTE_FORCE_BELOW};
 pub use vorticity::vorticity;
 
-use crate::boundary::solids::{SolidLoad, SolidTerms};
+use crate::boundary::solids::{SolidLoad, SolidTerms, SolidWalls};
 use crate::boundary::{Solid, WallTable, WallTerms};
 use crate::kernel::{KernelKind, SmoothingKernel};
 use crate::scene::{ForceField, Scene, SolverMethod, StepMode, TimeControl, Viscosity};
@@ -105,6 +105,8 @@ pub struct ReferenceParams {
     pub time: TimeControl,
     /// The walls' kernel integrals, the same table the GPU interpolates.
     pub walls: WallTable,
+    /// The solids' tables: the walls' and each sphere's own.
+    pub solid_walls: SolidWalls,
     /// Factor on μ = ν ρ0 making the viscous sum exact on the rest lattice (1: none).
     pub viscosity_calibration: f64,
     /// Factor on the pressure acceleration making the gradient exact on the rest lattice (1: none).
@@ -145,6 +147,7 @@ impl ReferenceParams {
             friction: scene.domain.friction,
             time: scene.time,
             walls: WallTable::new(scene.solver.kernel, h, scene.fluid.spacing),
+            solid_walls: SolidWalls::new(scene.solver.kernel, h, scene.fluid.spacing, &scene.solids),
             viscosity_calibration: scene.viscosity_calibration(),
             gradient_calibration: scene.gradient_calibration(),
             periodic: scene.domain.periodic,
@@ -379,7 +382,7 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
     fn boundary_terms(&self, x: DVec3) -> (WallTerms, SolidTerms, Vec<SolidTerms>) {
         let p = self.params;
         let walls = p.walls.box_terms(x, p.domain_min, p.domain_max, p.h, p.periodic);
-        let (solids, shares) = p.walls.solids_terms(&p.solids, x, p.h, p.gravity);
+        let (solids, shares) = p.solid_walls.solids_terms(&p.solids, x, p.h, p.gravity);
         (walls, solids, shares)
     }
 

@@ -24,6 +24,7 @@ fn params(kernel: KernelKind) -> ReferenceParams {
         friction: 0.2,
         time: TimeControl { mode: StepMode::Adaptive, cfl: 0.4, dt_min: 1e-6, dt_max: 1.0, frame_interval: 0.01 },
         walls: crate::boundary::WallTable::new(kernel, 2.0 * SPACING, SPACING),
+        solid_walls: crate::boundary::solids::SolidWalls::new(kernel, 2.0 * SPACING, SPACING, &[]),
         viscosity_calibration: 1.0,
         gradient_calibration: 1.0,
         periodic: [false; 3],

@@ -13,7 +13,7 @@
 use super::buffers::{BufferSpec, Extent};
 use super::neighbours::NEIGHBOUR_LOOP;
 use super::program::{domain_boundary, Composer, Dispatch, Part, ProgramEntry, Stage, StepProgram};
-use crate::boundary::solids::{any_body, SolidLoad, MAX_SOLIDS, SHAPE_MODULES};
+use crate::boundary::solids::{any_body, SolidLoad, MAX_SOLIDS, SHAPE_MODULES, TERMS_MODULES};
 use crate::boundary::HookSite;
 use crate::gpu::binding::{BufferKind, DataLayout};
 use crate::gpu::shader::ShaderError;
@@ -81,8 +81,7 @@ pub fn add_load_partials(program: &mut StepProgram, particles: u32) {
 /// The loads pass, run after the time step (as a readout after the step, or in the step before
 /// the bodies pass): a moving solid is seen where that step's forces saw it.
 pub fn loads_stage(composer: &Composer<'_>, scene: &Scene, particles: u32) -> Result<Stage, ShaderError> {
-    let mut shared =
-        [&NEIGHBOUR_LOOP[..], &["forces/params", "boundary/wall_table"], SHAPE_MODULES, &["boundary/solids"]].concat();
+    let mut shared = [&NEIGHBOUR_LOOP[..], &["forces/params"], SHAPE_MODULES, TERMS_MODULES].concat();
     if domain_boundary(scene).no_slip {
         shared.push("boundary/solids_drag");
     }

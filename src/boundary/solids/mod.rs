@@ -15,6 +15,9 @@
 //!   and its tangential velocity reduced by their friction (shaders/boundary/solids_correct.wgsl).
 //!
 //! The tangent plane is exact on flat faces and, for a curved face of radius R, good to O(h/R).
+//! A sphere has a table of its own (curved.rs): the plane's, each term scaled by the ratio of its
+//! continuum integral over the ball to that over the half space, which takes a submerged sphere's
+//! load on a rest lattice from 5-27 % over its Archimedes weight (R = 4 h to h) to within 2 %.
 //! At an obstacle's convex edge or corner the solid fills less of the kernel than the tangent
 //! plane does, so Φ is overstated there (at worst the plane's Φ at the edge's distance against a
 //! quarter or an eighth of it); the fluid stands a little off sharp edges. This is what the
@@ -27,6 +30,7 @@
 //! frictionless face takes none.
 
 pub mod body;
+pub mod curved;
 pub mod mesh;
 pub mod motion;
 pub mod shape;
@@ -39,6 +43,7 @@ pub use shape::{box_corners, Solid, SolidShape, Surface};
 use super::{BoundaryModel, BoundaryTable, DomainBoundary, Hook, HookSite, WallTable};
 use crate::gpu::binding::{BufferKind, DataLayout};
 use crate::gpu::shader::Flags;
+use crate::kernel::KernelKind;
 use bytemuck::{Pod, Zeroable};
 use glam::DVec3;
 
@@ -65,6 +70,10 @@ pub const SHAPE_MODULES: &[&str] = &[
     "boundary/solids_params",
 ];
 
+/// The WGSL of the solids' terms, composed after `SHAPE_MODULES`: the wall tables (the curved
+/// faces' under CURVED_SOLIDS) and the terms.
+pub const TERMS_MODULES: &[&str] = &["boundary/wall_table", "boundary/solid_curved_table", "boundary/solids"];
+
 /// Host mirror of `Solid` in shaders/boundary/solid_shapes.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -75,7 +84,10 @@ pub struct SolidGpu {
     pub size: [f32; 4],
     pub shape: u32,
     pub contains_fluid: u32,
-    pub _pad: [u32; 2],
+    /// 1 + the index of its curved face's table in `solid_curved_table` (`SolidWalls`), 0 for
+    /// the plane's.
+    pub curved_table: u32,
+    pub _pad: u32,
     /// A mesh's grid: points per axis, and its first value's index in `solid_mesh_sdf`.
     pub grid: [u32; 4],
 }
@@ -95,7 +107,8 @@ impl SolidGpu {
             size,
             shape,
             contains_fluid: solid.contains_fluid as u32,
-            _pad: [0; 2],
+            curved_table: 0,
+            _pad: 0,
             grid,
         }
     }
@@ -324,7 +337,7 @@ fn bodies_gpu(domain: &DomainBoundary) -> Option<(BodiesGpu, Vec<BodyStateGpu>)>
 
 /// The model, present when the scene has solids.
 pub struct Solids {
-    table: WallTable,
+    walls: SolidWalls,
     params: SolidsParams,
     no_slip: bool,
     /// The meshes' distance grids, concatenated (empty without meshes).
@@ -354,10 +367,12 @@ fn mesh_contacts_gpu(solids: &[Solid]) -> Vec<[f32; 4]> {
 
 impl Solids {
     pub fn new(domain: &DomainBoundary) -> Self {
-        let (gpu, mesh_grids) = SolidGpu::all(&domain.solids);
+        let (mut gpu, mesh_grids) = SolidGpu::all(&domain.solids);
+        let walls = SolidWalls::new(domain.kernel, domain.h, domain.spacing, &domain.solids);
+        walls.number_tables(&mut gpu);
         Self {
-            table: WallTable::new(domain.kernel, domain.h, domain.spacing),
             params: SolidsParams::new(domain, &gpu),
+            walls,
             no_slip: domain.no_slip,
             motions: SolidMotions::new(&domain.solids),
             bodies: bodies_gpu(domain),
@@ -382,7 +397,7 @@ impl BoundaryModel for Solids {
     }
 
     fn modules(&self, site: HookSite) -> Vec<&'static str> {
-        let terms = [SHAPE_MODULES, &["boundary/wall_table", "boundary/solids"]].concat();
+        let terms = [SHAPE_MODULES, TERMS_MODULES].concat();
         match site {
             HookSite::Density => terms,
             HookSite::Forces if self.no_slip => [&terms[..], &["boundary/solids_drag"]].concat(),
@@ -395,11 +410,12 @@ impl BoundaryModel for Solids {
         flags.set("SOLID_MESHES", !self.mesh_grids.is_empty());
         flags.set("MOVING_SOLIDS", self.motions.is_some());
         flags.set("DYNAMIC_BODIES", self.bodies.is_some());
+        flags.set("CURVED_SOLIDS", self.walls.any_curved());
     }
 
     fn tables(&self) -> Vec<BoundaryTable> {
         let mut tables = vec![
-            self.table.boundary_table(),
+            self.walls.plane.boundary_table(),
             BoundaryTable {
                 name: "solids",
                 kind: BufferKind::Uniform,
@@ -407,6 +423,9 @@ impl BoundaryModel for Solids {
                 contents: bytemuck::bytes_of(&self.params).to_vec(),
             },
         ];
+        if self.walls.any_curved() {
+            tables.push(self.walls.curved_table());
+        }
         if !self.mesh_grids.is_empty() {
             tables.push(BoundaryTable {
                 name: "solid_mesh_sdf",
@@ -514,11 +533,77 @@ impl WallTable {
             flux: push.dot(u),
         }
     }
+}
+
+/// The wall tables the solids read, the f64 twin of `wall_table` and `solid_curved_table`: the
+/// plane's, for the faces the tangent plane holds, and a sphere's own, for its curved face
+/// (curved.rs says how it is made and what it corrects).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolidWalls {
+    pub plane: WallTable,
+    /// Per solid, its curved face's table, where it has one (a sphere).
+    pub curved: Vec<Option<WallTable>>,
+}
+
+impl SolidWalls {
+    pub fn new(kind: KernelKind, h: f64, spacing: f64, solids: &[Solid]) -> Self {
+        let sphere = |solid: &Solid| match solid.shape {
+            SolidShape::Sphere { radius } => Some((radius, solid.contains_fluid)),
+            _ => None,
+        };
+        // One table per distinct sphere, shared by the solids that are that sphere.
+        let mut distinct: Vec<(f64, bool)> = Vec::new();
+        for key in solids.iter().filter_map(sphere) {
+            if !distinct.contains(&key) {
+                distinct.push(key);
+            }
+        }
+        let tables = curved::sphere_tables(kind, h, spacing, &distinct);
+        let curved = solids
+            .iter()
+            .map(|solid| sphere(solid).map(|key| tables[distinct.iter().position(|d| *d == key).unwrap()].clone()))
+            .collect();
+        Self { plane: WallTable::new(kind, h, spacing), curved }
+    }
+
+    /// Whether any solid has a curved face's table (the CURVED_SOLIDS flag).
+    pub fn any_curved(&self) -> bool {
+        self.curved.iter().any(Option::is_some)
+    }
+
+    /// Solid k's table.
+    pub fn table(&self, k: usize) -> &WallTable {
+        self.curved.get(k).and_then(Option::as_ref).unwrap_or(&self.plane)
+    }
+
+    /// The solids' `curved_table` numbers, in the order `curved_table` lays the tables out.
+    fn number_tables(&self, gpu: &mut [SolidGpu]) {
+        let mut next = 1;
+        for (solid, table) in gpu.iter_mut().zip(&self.curved) {
+            if table.is_some() {
+                solid.curved_table = next;
+                next += 1;
+            }
+        }
+    }
+
+    /// `solid_curved_table` (boundary/solid_curved_table.wgsl): the curved faces' tables, one
+    /// after another, in the solids' order.
+    fn curved_table(&self) -> BoundaryTable {
+        let samples: Vec<[f32; 8]> = self.curved.iter().flatten().flat_map(|t| t.samples.iter().copied()).collect();
+        BoundaryTable {
+            name: "solid_curved_table",
+            kind: BufferKind::Storage,
+            layout: DataLayout::Array { stride: 32 },
+            contents: bytemuck::cast_slice(&samples).to_vec(),
+        }
+    }
 
     /// Every solid's terms at `x` by the product rule; and each solid's own share of the push and
     /// drag (scaled by the others' 1 − Φ), which is what the loads sum.
     pub fn solids_terms(&self, solids: &[Solid], x: DVec3, h: f64, g: DVec3) -> (SolidTerms, Vec<SolidTerms>) {
-        let alone: Vec<SolidTerms> = solids.iter().map(|s| self.solid_terms(s, x, h, g)).collect();
+        let alone: Vec<SolidTerms> =
+            solids.iter().enumerate().map(|(k, s)| self.table(k).solid_terms(s, x, h, g)).collect();
         let left: f64 = alone.iter().map(|t| 1.0 - t.missing).product();
         let shares: Vec<SolidTerms> = alone
             .iter()
@@ -624,10 +709,11 @@ mod tests {
     #[test]
     fn solids_combine_by_the_product_rule() {
         let (h, g) = (0.1, DVec3::new(0.0, -9.81, 0.0));
-        let table = WallTable::new(KernelKind::WendlandC2, h, 0.05);
         let solids = [plane(DVec3::ZERO, DVec3::Y), plane(DVec3::ZERO, DVec3::X)];
+        let walls = SolidWalls::new(KernelKind::WendlandC2, h, 0.05, &solids);
+        let table = &walls.plane;
         let x = DVec3::new(0.03, 0.02, 0.0);
-        let (total, shares) = table.solids_terms(&solids, x, h, g);
+        let (total, shares) = walls.solids_terms(&solids, x, h, g);
         let [a, b] = [0, 1].map(|k| table.solid_terms(&solids[k], x, h, g));
         assert!((total.missing - (1.0 - (1.0 - a.missing) * (1.0 - b.missing))).abs() < 1e-12);
         assert!((shares[0].push - a.push * (1.0 - b.missing)).length() < 1e-12);
