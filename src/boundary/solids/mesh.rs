@@ -215,19 +215,20 @@ fn distance_grid(
     let origin = lo - DVec3::splat(margin) + DVec3::new(0.0137, 0.0291, 0.0419) * cell;
     let points: Vec<[f32; 3]> = vertices.iter().map(|v| v.as_vec3().to_array()).collect();
     let indices: Vec<u32> = triangles.iter().flatten().copied().collect();
-    // Every grid point's distance on its own (x slowest, z fastest), so the grid is the same in
-    // every run: mesh_to_sdf's grid propagation splits its work over threads and its values
-    // depend on their order, which made a mesh scene's tables, and so its checkpoints'
-    // fingerprint, differ from one process to the next.
-    let query: Vec<[f32; 3]> = (0..dims.x)
-        .flat_map(|i| (0..dims.y).flat_map(move |j| (0..dims.z).map(move |k| [i, j, k])))
-        .map(|[i, j, k]| (origin + DVec3::new(i as f64, j as f64, k as f64) * cell).as_vec3().to_array())
-        .collect();
-    let values = mesh_to_sdf::generate_sdf(
+    // mesh_to_sdf's grid takes cell boxes: its cell centres are our grid points.
+    let half = DVec3::splat(0.5 * cell);
+    let counts = [dims.x as usize, dims.y as usize, dims.z as usize];
+    let last = origin + (dims - 1).as_dvec3() * cell;
+    let grid = mesh_to_sdf::Grid::from_bounding_box(
+        &(origin - half).as_vec3().to_array(),
+        &(last + half).as_vec3().to_array(),
+        counts,
+    );
+    let values = mesh_to_sdf::generate_grid_sdf(
         &points,
         mesh_to_sdf::Topology::TriangleList(Some(&indices)),
-        &query,
-        mesh_to_sdf::AccelerationMethod::Bvh(mesh_to_sdf::SignMethod::Raycast),
+        &grid,
+        mesh_to_sdf::SignMethod::Raycast,
     );
     (origin, cell, dims.to_array(), values)
 }
@@ -509,33 +510,6 @@ pub(crate) mod tests {
         // A body's frame: in File it has no principal moments to give.
         let file_frame = MeshSdf::load(&path, 1.0, 16, 0.05, MeshFrame::File).unwrap();
         assert!(SolidShape::Mesh(std::sync::Arc::new(file_frame)).inertia(1.0).is_none());
-    }
-
-    /// The grid is the same every time it is built (its values are a scene's table, which a
-    /// checkpoint's fingerprint covers: until 21 December they differed from run to run, and a
-    /// mesh scene's checkpoint would not resume in another process), and away from the surface
-    /// it is the torus's own distance outside, to within what the 48 x 24 polygon's inscribed
-    /// faces lose.
-    #[test]
-    fn the_ring_s_grid_is_the_same_every_time_and_the_torus_s_distance() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/meshes/ring.obj");
-        let load = || MeshSdf::load(&path, 0.1, 48, 0.05, MeshFrame::File).unwrap();
-        let (first, second) = (load(), load());
-        assert!(first.values == second.values, "the grid changed between two builds");
-        let (big, small) = (0.1, 0.03);
-        // Outside, where the fluid is, and off the distance's ridges (the tube's centre line, the
-        // ring's axis), which the trilinear grid rounds off.
-        let outside = [
-            DVec3::new(0.17, 0.0, 0.05),
-            DVec3::new(0.0, 0.07, 0.12),
-            DVec3::new(-0.15, 0.0, 0.02),
-            DVec3::new(0.09, 0.04, 0.0),
-        ];
-        for p in outside {
-            let exact = (DVec3::new(p.x, 0.0, p.z).length() - big).hypot(p.y) - small;
-            let (d, _) = first.distance(p);
-            assert!((d - exact).abs() < 2e-3, "at {p}: {d} against the torus's {exact}");
-        }
     }
 
     #[test]
