@@ -41,11 +41,17 @@ enum Beyond {
     Hollow(f64),
 }
 
-/// The tables of spheres, each of a radius and a side (true: the fluid inside it), made from the
-/// plane's: the plane's continuum integrals are worked out once for them all.
-pub fn sphere_tables(kind: KernelKind, h: f64, spacing: f64, spheres: &[(f64, bool)]) -> Vec<WallTable> {
+/// The tables of spheres, each of a radius and a side (true: the fluid inside it), made from
+/// `plane`, the plane's table for this kernel, h and spacing: the plane's continuum integrals
+/// are worked out once for them all.
+pub fn sphere_tables(
+    kind: KernelKind,
+    h: f64,
+    spacing: f64,
+    plane: &WallTable,
+    spheres: &[(f64, bool)],
+) -> Vec<WallTable> {
     let kernel = kind.with_support(h);
-    let plane = WallTable::new(kind, h, spacing);
     let last = (plane.samples.len() - 1) as f64;
     let distance = |k: usize| h * k as f64 / last;
     let flat: Vec<[f64; 5]> = (0..plane.samples.len())
@@ -71,7 +77,7 @@ pub fn sphere_tables(kind: KernelKind, h: f64, spacing: f64, spheres: &[(f64, bo
 
 /// The table of one sphere (`sphere_tables`).
 pub fn sphere_table(kind: KernelKind, h: f64, spacing: f64, radius: f64, contains_fluid: bool) -> WallTable {
-    sphere_tables(kind, h, spacing, &[(radius, contains_fluid)]).remove(0)
+    sphere_tables(kind, h, spacing, &WallTable::new(kind, h, spacing), &[(radius, contains_fluid)]).remove(0)
 }
 
 impl Beyond {

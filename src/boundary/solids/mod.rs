@@ -558,12 +558,13 @@ impl SolidWalls {
                 distinct.push(key);
             }
         }
-        let tables = curved::sphere_tables(kind, h, spacing, &distinct);
+        let plane = WallTable::new(kind, h, spacing);
+        let tables = curved::sphere_tables(kind, h, spacing, &plane, &distinct);
         let curved = solids
             .iter()
             .map(|solid| sphere(solid).map(|key| tables[distinct.iter().position(|d| *d == key).unwrap()].clone()))
             .collect();
-        Self { plane: WallTable::new(kind, h, spacing), curved }
+        Self { plane, curved }
     }
 
     /// Whether any solid has a curved face's table (the CURVED_SOLIDS flag).
