@@ -248,8 +248,12 @@ fn run_whole_and_resumed(dir: &Path, run: &[&str], table: &str) -> (PathBuf, Pat
 #[test]
 fn a_run_resumed_from_an_exported_frame_continues_bit_for_bit() {
     // One scene per solver family: WCSPH, DFSPH (warm starts carried between steps) and PBF
-    // (the predicted positions and last dt carried), each with its time step adapting.
-    for (scene, particles) in [("hydrostatic", "800"), ("dam_break_large", "1200"), ("dam_break_pbf", "1200")] {
+    // (the predicted positions and last dt carried), each with its time step adapting; and a
+    // mesh body, whose distance grid the checkpoint's fingerprint covers (each process builds
+    // it again, and until 22 December its last digits differed from one build to the next).
+    for (scene, particles) in
+        [("hydrostatic", "800"), ("dam_break_large", "1200"), ("dam_break_pbf", "1200"), ("floating_ring", "1500")]
+    {
         let dir = common::temp_dir(&format!("resume-{scene}"));
         let (whole, resumed) = (dir.join("whole"), dir.join("resumed"));
         let run = ["run", scene, "--particles", particles, "--time", "0.1", "--export", "vtk", "--with-state"];

@@ -51,19 +51,18 @@ pub fn sphere_tables(
     plane: &WallTable,
     spheres: &[(f64, bool)],
 ) -> Vec<WallTable> {
-    let kernel = kind.with_support(h);
+    let shells = Shells::new(kind.with_support(h).as_ref(), h);
     let last = (plane.samples.len() - 1) as f64;
     let distance = |k: usize| h * k as f64 / last;
-    let flat: Vec<[f64; 5]> = (0..plane.samples.len())
-        .map(|k| continuum_terms(kernel.as_ref(), h, spacing, distance(k), Beyond::Plane))
-        .collect();
+    let flat: Vec<[f64; 5]> =
+        (0..plane.samples.len()).map(|k| shells.continuum_terms(h, spacing, distance(k), Beyond::Plane)).collect();
     spheres
         .iter()
         .map(|&(radius, contains_fluid)| {
             let sphere = if contains_fluid { Beyond::Hollow(radius) } else { Beyond::Ball(radius) };
             let mut table = plane.clone();
             for (k, sample) in table.samples.iter_mut().enumerate() {
-                let curved = continuum_terms(kernel.as_ref(), h, spacing, distance(k), sphere);
+                let curved = shells.continuum_terms(h, spacing, distance(k), sphere);
                 for term in 0..5 {
                     if flat[k][term].abs() > 1e-12 {
                         sample[term] = (sample[term] as f64 * curved[term] / flat[k][term]) as f32;
@@ -117,28 +116,48 @@ fn rise(a: f64, b: f64, start: f64) -> f64 {
     2.0 / (3.0 * b) * (cube(1.0) - cube(start))
 }
 
-/// The continuum's [Φ, h Γ, h² Λ, Π, Σ] at distance `d` from a face with `beyond` behind it, as
-/// the lattice table sums them (box_walls.rs `WallTable::new`: W, −∇W·n̂, β L, δ (−∇W·n̂) and
-/// t_x (−∇W·t̂_x), β = 1 + d_B / max(d, s/2) with d_B the depth in the solid), each over the
-/// kernel's full integral. Over the cap μ > μ0 of a shell, with δ = r μ and t_x² averaging
-/// r² (1 − μ²) / 2: ∫ dμ = 1 − μ0, ∫ μ = (1 − μ0²)/2, ∫ μ² = (1 − μ0³)/3.
-fn continuum_terms(kernel: &dyn SmoothingKernel, h: f64, spacing: f64, d: f64, beyond: Beyond) -> [f64; 5] {
-    let dr = h / SHELLS as f64;
-    let (mut full, mut terms) = (0.0, [0.0; 5]);
-    for shell in 0..SHELLS {
-        let r = (shell as f64 + 0.5) * dr;
-        let area = 2.0 * PI * r * r * dr;
-        let (w, push) = (kernel.w(r), -kernel.dw(r));
-        full += 2.0 * area * w;
-        let (start, depth_integral) = beyond.cap(d, r);
-        let (m0, m1, m2) = (1.0 - start, 0.5 * (1.0 - start * start), (1.0 - start.powi(3)) / 3.0);
-        terms[0] += area * w * m0;
-        terms[1] += area * push * m1;
-        terms[2] += area * kernel.laplacian(r) * (m0 + depth_integral / d.max(0.5 * spacing));
-        terms[3] += area * push * r * m2;
-        terms[4] += area * push * r * 0.5 * (m0 - m2);
+/// The kernel on the quadrature's shells in r, at their midpoints: every distance and every
+/// side of every sphere sums over the same shells.
+struct Shells {
+    /// Per shell: r, the shell's 2π r² dr (its area over the two hemispheres' μ range), W(r),
+    /// −W'(r) and the kernel's Laplacian L(r).
+    shell: Vec<[f64; 5]>,
+    /// The kernel's full integral by the same rule, the terms' normalisation.
+    full: f64,
+}
+
+impl Shells {
+    fn new(kernel: &dyn SmoothingKernel, h: f64) -> Shells {
+        let dr = h / SHELLS as f64;
+        let shell: Vec<[f64; 5]> = (0..SHELLS)
+            .map(|k| {
+                let r = (k as f64 + 0.5) * dr;
+                [r, 2.0 * PI * r * r * dr, kernel.w(r), -kernel.dw(r), kernel.laplacian(r)]
+            })
+            .collect();
+        let full = shell.iter().fold(0.0, |full, &[_, area, w, _, _]| full + 2.0 * area * w);
+        Shells { shell, full }
     }
-    [terms[0] / full, terms[1] * h / full, terms[2] * h * h / full, terms[3] / full, terms[4] / full]
+
+    /// The continuum's [Φ, h Γ, h² Λ, Π, Σ] at distance `d` from a face with `beyond` behind
+    /// it, as the lattice table sums them (box_walls.rs `WallTable::new`: W, −∇W·n̂, β L,
+    /// δ (−∇W·n̂) and t_x (−∇W·t̂_x), β = 1 + d_B / max(d, s/2) with d_B the depth in the
+    /// solid), each over the kernel's full integral. Over the cap μ > μ0 of a shell, with δ = r μ
+    /// and t_x² averaging r² (1 − μ²) / 2: ∫ dμ = 1 − μ0, ∫ μ = (1 − μ0²)/2, ∫ μ² = (1 − μ0³)/3.
+    fn continuum_terms(&self, h: f64, spacing: f64, d: f64, beyond: Beyond) -> [f64; 5] {
+        let mut terms = [0.0; 5];
+        for &[r, area, w, push, laplacian] in &self.shell {
+            let (start, depth_integral) = beyond.cap(d, r);
+            let (m0, m1, m2) = (1.0 - start, 0.5 * (1.0 - start * start), (1.0 - start.powi(3)) / 3.0);
+            terms[0] += area * w * m0;
+            terms[1] += area * push * m1;
+            terms[2] += area * laplacian * (m0 + depth_integral / d.max(0.5 * spacing));
+            terms[3] += area * push * r * m2;
+            terms[4] += area * push * r * 0.5 * (m0 - m2);
+        }
+        let full = self.full;
+        [terms[0] / full, terms[1] * h / full, terms[2] * h * h / full, terms[3] / full, terms[4] / full]
+    }
 }
 
 #[cfg(test)]

@@ -134,7 +134,7 @@ impl MeshSdf {
                 placement
             }
         };
-        let (origin, cell, dims, values) = distance_grid(&vertices, &triangles, resolution, reach);
+        let (origin, cell, dims, values) = distance_grid(&vertices, &triangles, resolution, reach)?;
         Ok(Self {
             file: path.to_owned(),
             triangles: triangles.len(),
@@ -189,13 +189,13 @@ impl MeshSdf {
 
 /// The signed distance grid of the closed surface `triangles` over `vertices` (the module's doc):
 /// `resolution` points along its longest side, reaching at least `reach` past it. Its first point,
-/// spacing, points per axis and values (x slowest, z fastest).
+/// spacing, points per axis and values (x slowest, z fastest), the same in every run.
 fn distance_grid(
     vertices: &[DVec3],
     triangles: &[[u32; 3]],
     resolution: u32,
     reach: f64,
-) -> (DVec3, f64, [u32; 3], Vec<f32>) {
+) -> Result<(DVec3, f64, [u32; 3], Vec<f32>), String> {
     let (lo, hi) = vertices
         .iter()
         .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
@@ -224,13 +224,23 @@ fn distance_grid(
         &(last + half).as_vec3().to_array(),
         counts,
     );
-    let values = mesh_to_sdf::generate_grid_sdf(
-        &points,
-        mesh_to_sdf::Topology::TriangleList(Some(&indices)),
-        &grid,
-        mesh_to_sdf::SignMethod::Raycast,
-    );
-    (origin, cell, dims.to_array(), values)
+    // mesh_to_sdf shares its propagation out over as many heaps as its rayon pool has threads,
+    // and which heap reaches a grid point first decides that point's last digits: in a pool of
+    // one the grid is the same in every run (a scene's tables, and so its checkpoints'
+    // fingerprint, cover it), and a mesh scene's checkpoint resumes in another process.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| format!("its distance grid needs a worker thread: {e}"))?;
+    let values = pool.install(|| {
+        mesh_to_sdf::generate_grid_sdf(
+            &points,
+            mesh_to_sdf::Topology::TriangleList(Some(&indices)),
+            &grid,
+            mesh_to_sdf::SignMethod::Raycast,
+        )
+    });
+    Ok((origin, cell, dims.to_array(), values))
 }
 
 /// The mass properties at unit density of the closed, outward-wound surface `triangles` over
@@ -510,6 +520,33 @@ pub(crate) mod tests {
         // A body's frame: in File it has no principal moments to give.
         let file_frame = MeshSdf::load(&path, 1.0, 16, 0.05, MeshFrame::File).unwrap();
         assert!(SolidShape::Mesh(std::sync::Arc::new(file_frame)).inertia(1.0).is_none());
+    }
+
+    /// The grid is the same every time it is built (its values are a scene's table, which a
+    /// checkpoint's fingerprint covers: until 22 December they differed from run to run, and a
+    /// mesh scene's checkpoint would not resume in another process), and away from the surface
+    /// it is the torus's own distance outside, to within what the 48 x 24 polygon's inscribed
+    /// faces lose.
+    #[test]
+    fn the_ring_s_grid_is_the_same_every_time_and_the_torus_s_distance() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/meshes/ring.obj");
+        let load = || MeshSdf::load(&path, 0.1, 48, 0.05, MeshFrame::File).unwrap();
+        let (first, second) = (load(), load());
+        assert!(first.values == second.values, "the grid changed between two builds");
+        let (big, small) = (0.1, 0.03);
+        // Outside, where the fluid is, and off the distance's ridges (the tube's centre line, the
+        // ring's axis), which the trilinear grid rounds off.
+        let outside = [
+            DVec3::new(0.17, 0.0, 0.05),
+            DVec3::new(0.0, 0.07, 0.12),
+            DVec3::new(-0.15, 0.0, 0.02),
+            DVec3::new(0.09, 0.04, 0.0),
+        ];
+        for p in outside {
+            let exact = (DVec3::new(p.x, 0.0, p.z).length() - big).hypot(p.y) - small;
+            let (d, _) = first.distance(p);
+            assert!((d - exact).abs() < 2e-3, "at {p}: {d} against the torus's {exact}");
+        }
     }
 
     #[test]
