@@ -1,8 +1,8 @@
 // The curved faces' wall tables (src/boundary/solids/curved.rs): a sphere's is the plane's
 // (boundary/wall_table.wgsl) with each term scaled by the ratio of its integral over the ball to
 // its integral over the half space, its samples laid out as the plane's, one table after another
-// in `solid_curved_table`. A solid numbers its own in `curved_table` (0: none, the tangent
-// plane's). Without a sphere (no CURVED_SOLIDS) every solid reads the plane's table and this
+// in `solid_curved_table`, one per distinct sphere (equal spheres share theirs). A solid numbers
+// its own in `curved_table` (0: none, the tangent plane's). Without a sphere (no CURVED_SOLIDS) every solid reads the plane's table and this
 // binds nothing.
 // in:  wall_table, solid_curved_table
 

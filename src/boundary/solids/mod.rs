@@ -541,8 +541,10 @@ impl WallTable {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolidWalls {
     pub plane: WallTable,
-    /// Per solid, its curved face's table, where it has one (a sphere).
-    pub curved: Vec<Option<WallTable>>,
+    /// The curved faces' tables, one per distinct sphere (a radius and a side).
+    pub curved: Vec<WallTable>,
+    /// Per solid, the index in `curved` of its face's table, where it has one (a sphere).
+    pub curved_of: Vec<Option<usize>>,
 }
 
 impl SolidWalls {
@@ -559,39 +561,34 @@ impl SolidWalls {
             }
         }
         let plane = WallTable::new(kind, h, spacing);
-        let tables = curved::sphere_tables(kind, h, spacing, &plane, &distinct);
-        let curved = solids
-            .iter()
-            .map(|solid| sphere(solid).map(|key| tables[distinct.iter().position(|d| *d == key).unwrap()].clone()))
-            .collect();
-        Self { plane, curved }
+        let curved = curved::sphere_tables(kind, h, spacing, &plane, &distinct);
+        let curved_of =
+            solids.iter().map(|solid| sphere(solid).and_then(|key| distinct.iter().position(|d| *d == key))).collect();
+        Self { plane, curved, curved_of }
     }
 
     /// Whether any solid has a curved face's table (the CURVED_SOLIDS flag).
     pub fn any_curved(&self) -> bool {
-        self.curved.iter().any(Option::is_some)
+        !self.curved.is_empty()
     }
 
     /// Solid k's table.
     pub fn table(&self, k: usize) -> &WallTable {
-        self.curved.get(k).and_then(Option::as_ref).unwrap_or(&self.plane)
+        self.curved_of.get(k).copied().flatten().map_or(&self.plane, |t| &self.curved[t])
     }
 
-    /// The solids' `curved_table` numbers, in the order `curved_table` lays the tables out.
+    /// The solids' `curved_table` numbers: 1 + their table's place in `curved_table`, 0 for the
+    /// plane's.
     fn number_tables(&self, gpu: &mut [SolidGpu]) {
-        let mut next = 1;
-        for (solid, table) in gpu.iter_mut().zip(&self.curved) {
-            if table.is_some() {
-                solid.curved_table = next;
-                next += 1;
-            }
+        for (solid, table) in gpu.iter_mut().zip(&self.curved_of) {
+            solid.curved_table = table.map_or(0, |t| 1 + t as u32);
         }
     }
 
-    /// `solid_curved_table` (boundary/solid_curved_table.wgsl): the curved faces' tables, one
-    /// after another, in the solids' order.
+    /// `solid_curved_table` (boundary/solid_curved_table.wgsl): the distinct curved faces' tables,
+    /// one after another; equal spheres share theirs.
     fn curved_table(&self) -> BoundaryTable {
-        let samples: Vec<[f32; 8]> = self.curved.iter().flatten().flat_map(|t| t.samples.iter().copied()).collect();
+        let samples: Vec<[f32; 8]> = self.curved.iter().flat_map(|t| t.samples.iter().copied()).collect();
         BoundaryTable {
             name: "solid_curved_table",
             kind: BufferKind::Storage,
