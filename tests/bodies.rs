@@ -9,6 +9,7 @@ use common::gpu;
 use common::incompressible::to_dvec3;
 use glam::DVec3;
 use tamshy::boundary::solids::{body, box_corners};
+use tamshy::report::metrics::water_compression;
 use tamshy::scene::text::{entry, table};
 use tamshy::scene::{Scene, SceneText};
 use tamshy::sim::World;
@@ -62,16 +63,17 @@ fn sphere_fraction_below(y: f64, r: f64, surface: f64) -> f64 {
 /// The sphere bobs with a period of about 0.45 s, the oscillation halving each period; its
 /// equilibrium is the mean over the last half second. The target is the equilibrium depth: its
 /// draft (how deep its lowest point is under the surface) within 5 % of r, which is half its
-/// volume under water; the surface is where the water's volume (the lattice's, N s^3) and the
-/// bodies' under it fill the tank to. The sphere is 5 spacings across its radius: the coarse free
-/// surface lets a floating body ride about 0.2 spacings deep (a box raft of 4 spacings' depth in
-/// this tank floats 5.2 % deep), which at 4 spacings (r = 0.05 m) puts the sphere 6.9 % deep
-/// (measured 21 December, with the sphere's own wall table; 3.9 % with the tangent plane's,
-/// which lifted it 13 % too much), at 5 spacings 3.6 %. The fluid under the box resting on the
-/// floor is a film thinner than a spacing, whose pressure the solver resolves poorly: the loads
-/// on the box jump by several times its weight from step to step (measured: -6 to +14 N on
-/// 2.8 N). The contacts hold it on the floor through that, so what is asserted is where it rests,
-/// not how still it sits.
+/// volume under water; the surface is where the water's volume and the bodies' under it fill
+/// the tank to, the water's volume its lattice's, N s^3, less what the solve leaves it compressed
+/// by (measured 0.46 % at the tolerance of 0.5 %: 0.6 mm of surface). The sphere is 5 spacings
+/// across its radius: at 4 (r = 0.05 m) it read 6.9 % deep, about 0.2 spacings, as a box raft of
+/// 4 spacings' depth in this tank read 5.2 % (both against the lattice's volume, 21 December,
+/// with the sphere's own wall table; 3.9 % with the tangent plane's, which lifted it 13 % too
+/// much); at 5 spacings it floats 2.4 % deep (22 December; 3.6 % against the lattice's
+/// volume). The fluid under the box resting on the floor is a film thinner than a spacing, whose
+/// pressure the solver resolves poorly: the loads on the box jump by several times its weight
+/// from step to step (measured: -6 to +14 N on 2.8 N). The contacts hold it on the floor through
+/// that, so what is asserted is where it rests, not how still it sits.
 #[test]
 fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
     let r = 0.0625;
@@ -87,7 +89,7 @@ fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
     let mut world = World::new(gpu(), &scene).unwrap_or_else(|e| panic!("{e}"));
     let started = std::time::Instant::now();
     let corners = box_corners(half);
-    let (mut heights, mut centres) = (Vec::new(), Vec::new());
+    let (mut heights, mut centres, mut compressions) = (Vec::new(), Vec::new(), Vec::new());
     for frame in 0..=10 {
         let time = 1.0 + 0.05 * frame as f64;
         world.advance_to(time);
@@ -97,19 +99,27 @@ fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
         let lowest = corners.iter().map(|c| (block.rotation * *c + block.position).y).fold(f64::INFINITY, f64::min);
         assert!(lowest > -1e-4 && lowest < 0.002, "t = {time}: the box's lowest corner is {lowest} m off the floor");
         let particles = world.read_particles();
+        let positions = to_dvec3(&particles.position);
         for solid in &solids {
-            let inside = to_dvec3(&particles.position).iter().filter(|x| solid.surface(**x).distance < -1e-6).count();
+            let inside = positions.iter().filter(|x| solid.surface(**x).distance < -1e-6).count();
             assert_eq!(inside, 0, "t = {time}: {inside} particles inside the {}", solid.name);
         }
         centres.push(block.position);
+        if frame > 0 {
+            let column = positions.iter().zip(&particles.density).map(|(x, &rho)| (x.y, rho as f64));
+            // Under the still water's surface (the bodies raise it by less than h).
+            compressions.push(water_compression(column, 1000.0, SPACING.powi(3), DEPTH, 2.0 * SPACING));
+        }
     }
     let mean = heights[1..].iter().sum::<f64>() / (heights.len() - 1) as f64;
     let swing = heights[1..].iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b))
         - heights[1..].iter().fold(f64::INFINITY, |a, &b| a.min(b));
-    // The water's surface: its volume (the lattice's, at rest density) plus what the bodies
-    // displace (the box all of its volume).
+    // The water's surface: its volume (the lattice's at rest density, less what the solve leaves
+    // it compressed by) plus what the bodies displace (the box all of its volume).
     let area = SIDE * SIDE;
-    let water = world.particle_count() as f64 * SPACING.powi(3) + 8.0 * half.element_product();
+    let lattice = world.particle_count() as f64 * SPACING.powi(3);
+    let compression = compressions.iter().sum::<f64>() / compressions.len() as f64;
+    let water = lattice - compression + 8.0 * half.element_product();
     let sphere = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let mut fraction = 0.5;
     for _ in 0..50 {
@@ -121,7 +131,7 @@ fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
     eprintln!(
         "floating sphere and sunk box, {} particles, {:.1} s wall: the sphere's centre at {mean:.4} m on average \
          from 1 s to 1.5 s ({:.1} mm crest to trough), its draft {:.2} mm against r = {:.0} mm ({:+.1} %), {:.1} % \
-         of it submerged; the box on the floor, its centre within {wander:.5} m",
+         of it submerged (the water {:.2} % compressed); the box on the floor, its centre within {wander:.5} m",
         world.particle_count(),
         started.elapsed().as_secs_f64(),
         1e3 * swing,
@@ -129,6 +139,7 @@ fn a_light_sphere_floats_half_submerged_and_a_heavy_box_sinks_to_the_floor() {
         1e3 * r,
         100.0 * (draft / r - 1.0),
         100.0 * fraction,
+        100.0 * compression / lattice,
     );
     assert!((draft / r - 1.0).abs() < 0.05, "the sphere's draft is {draft} m against r = {r} m");
     assert!(swing < 0.3 * r, "still bobbing {swing} m from crest to trough");

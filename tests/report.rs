@@ -99,9 +99,10 @@ fn momentum_is_conserved_where_no_external_force_acts() {
 
 #[test]
 fn a_neutrally_buoyant_sphere_stays_within_a_spacing_of_its_start() {
-    // The bodies case at n = 10 (1 798 particles, SESPH, 2 s): its sphere of water's density at
-    // mid-depth (r = 0.05 m, two spacings) moved at most 0.43 spacings from its start (every
-    // solver 0.27-0.49; at n = 20, four spacings, 0.39-0.67). The target is one spacing.
+    // The bodies case at n = 10 (1 798 particles, SESPH; 3.5 s, its sphere judged over the first
+    // 2 s): its sphere of water's density at mid-depth (r = 0.05 m, two spacings) moved at most
+    // 0.43 spacings from its start (every solver 0.27-0.49; at n = 20, four spacings,
+    // 0.39-0.67). The target is one spacing.
     let record = run("bodies", "sesph", 10);
     let drift = record.metric("ball_drift_spacings");
     assert!(drift < 1.0, "the neutral sphere moved {drift} spacings from its start");

@@ -64,6 +64,25 @@ pub fn connected_reach(coordinates: impl IntoIterator<Item = f64>, origin: f64, 
     reach
 }
 
+/// How much less room a body of water takes than its rest lattice (m³): Σ s³ (1 − ρ0/ρ) over the
+/// particles at (height, density) more than `h` below `surface`, s³ = `cell` a lattice point's
+/// volume at rest. Those particles' SPH densities are whole sums (the walls' and bodies' tables
+/// complete them near a solid), and each one's room scales as 1/ρ; the top layers' sums are
+/// short of the neighbours above them, so they count at rest. A free surface's own compression
+/// is small within h of it (ρ0 g h / K of a state equation's, 2e-5 at c0 = 25 m/s, h = 2.5 cm).
+/// The water's surface at its rest lattice's volume N s³ reads high by this over the tank's
+/// area: a state-equation solver compresses its water by ρ0 g depth / (2 K) on average, an
+/// iterative one by what its tolerance leaves.
+pub fn water_compression(
+    particles: impl IntoIterator<Item = (f64, f64)>,
+    rest_density: f64,
+    cell: f64,
+    surface: f64,
+    h: f64,
+) -> f64 {
+    particles.into_iter().filter(|(y, _)| *y < surface - h).map(|(_, rho)| cell * (1.0 - rest_density / rho)).sum()
+}
+
 /// The order p of error ∝ resolution^−p: minus the least-squares slope of ln(error) against
 /// ln(resolution). None with fewer than two usable (finite, positive) points.
 pub fn convergence_order(resolutions: &[f64], errors: &[f64]) -> Option<f64> {
@@ -89,6 +108,17 @@ pub fn convergence_order(resolutions: &[f64], errors: &[f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn water_compression_counts_only_the_particles_below_the_surface_s_layers() {
+        // Two particles pressed 1 % and 4 % over ρ0 deep down, one at ρ0, one 0.1 under a
+        // surface at 1 with h = 0.2 whose short sum must not count, cells of 0.5.
+        let particles = [(0.1, 1010.0), (0.2, 1040.0), (0.3, 1000.0), (0.9, 700.0)];
+        let saved = water_compression(particles, 1000.0, 0.5, 1.0, 0.2);
+        let exact = 0.5 * (1.0 - 1000.0 / 1010.0) + 0.5 * (1.0 - 1000.0 / 1040.0);
+        assert!((saved - exact).abs() < 1e-15, "{saved} against {exact}");
+        assert_eq!(water_compression([(0.9, 2000.0)], 1000.0, 0.5, 1.0, 0.2), 0.0);
+    }
 
     #[test]
     fn bin_means_average_each_bin_and_clamp_the_ends() {

@@ -2,16 +2,20 @@
 //! known answers, sampled every 0.05 s:
 //! - the raft, a flat box of half water's density, floats with half its height under water
 //!   (Archimedes). The headline error is |d / height − 1/2| / (1/2), d its mean depth under the
-//!   surface over the last 0.5 s; the surface is where the water's volume (the lattice's, N s³)
-//!   and the bodies' under it fill the tank to, the raft level;
+//!   surface over the last 0.5 s; the surface is where the water's volume and the bodies' under
+//!   it fill the tank to, the raft level. The water's volume is its rest lattice's, N s³, less
+//!   what the solver compresses it by (metrics.rs `water_compression`, from the densities under
+//!   the surface's layers; the metric `water_compression` is that over N s³);
 //! - the ball, a sphere of water's density at mid-depth, stays where it is: `ball_drift_spacings`,
-//!   its largest distance from its start over the run, in spacings (target: at most one);
+//!   its largest distance from its start over the first 2 s, in spacings (target: at most one),
+//!   and `ball_end_drift_mm`, its distance at the end (3.5 s);
 //! - the sinker, a box of twice water's density, sinks and rests on the floor:
 //!   `sinker_gap_spacings`, its lowest corner's height above the floor at the end, in spacings, and
 //!   `sinker_wander_mm`, how far its centre moves over the last 0.5 s.
 
 use super::{draw, linear, metric, Case, Curve, Measurement, MetricTarget, Plan, Target};
 use crate::boundary::solids::{box_corners, BodyState};
+use crate::report::metrics::water_compression;
 use crate::report::plot::{Chart, Marker};
 use crate::report::run::Run;
 use crate::report::{Mode, RunRecord};
@@ -27,6 +31,11 @@ const SAMPLE: f64 = 0.05;
 /// The raft's depth and the sinker's rest are judged over this last stretch of the run (s): about
 /// one period of the raft's bobbing.
 const SETTLED: f64 = 0.5;
+/// The ball's drift is judged over the run's first seconds, the target's 2 s (the run goes on to
+/// 3.5 s, which the sinker needs: the state-equation solvers' artificial viscosity, of order
+/// α c0 h / 10 = 6e-3 m²/s at n = 20, sixty times the water's, lets it sink at about 5 cm/s, and
+/// at 2 s it was still 1.6 spacings above the floor there).
+const NEUTRAL_SPAN: f64 = 2.0;
 
 /// The index of the body named `name`.
 fn body_index(scene: &Scene, name: &str) -> Result<usize> {
@@ -55,6 +64,8 @@ fn lowest_corner(state: &BodyState, half_size: DVec3) -> f64 {
 struct Samples {
     drift: Vec<(f64, f64)>,
     submerged: Vec<(f64, f64)>,
+    /// The water's compression: the room it saves against its rest lattice, over that.
+    compression: Vec<f64>,
     sinker: Vec<(f64, DVec3)>,
     last: Vec<BodyState>,
 }
@@ -74,7 +85,7 @@ impl Case for Bodies {
 
     fn error_definition(&self) -> &'static str {
         "relative error of the raft's (ρ0/2) submerged fraction against 1/2, its mean over the last 0.5 s \
-         (ball_drift_spacings: the largest distance of the sphere of ρ0 from its start; sinker_gap_spacings: \
+         (ball_drift_spacings: the largest distance of the sphere of ρ0 from its start over 2 s; sinker_gap_spacings: \
          the lowest corner of the box of 2ρ0 above the floor at the end)"
     }
 
@@ -123,14 +134,18 @@ impl Case for Bodies {
         let rest: Vec<DVec3> = samples.sinker.iter().filter(|p| settled(p.0)).map(|p| p.1).collect();
         let wander = rest.iter().map(|c| c.distance(rest[0])).fold(0.0, f64::max);
         let gap = lowest_corner(&samples.last[sinker], sinker_half) - scene.domain.min.y;
-        let drift = samples.drift.iter().map(|p| p.1).fold(0.0, f64::max);
+        let drift = samples.drift.iter().filter(|p| p.0 <= NEUTRAL_SPAN + 1e-9).map(|p| p.1).fold(0.0, f64::max);
         let error = (fraction - 0.5).abs() / 0.5;
+        let settled_compression: Vec<f64> =
+            samples.submerged.iter().zip(&samples.compression).filter(|(p, _)| settled(p.0)).map(|(_, &c)| c).collect();
+        let compression = settled_compression.iter().sum::<f64>() / settled_compression.len().max(1) as f64;
         Ok(Measurement {
             error,
             metrics: vec![
                 metric("raft_submerged", fraction),
                 metric("raft_error", error),
                 metric("raft_swing_mm", 1e3 * swing * 2.0 * raft_half.y),
+                metric("water_compression", compression),
                 metric("ball_drift_spacings", drift),
                 metric("ball_end_drift_mm", 1e3 * samples.drift.last().map_or(0.0, |p| p.1) * spacing),
                 metric("sinker_gap_spacings", gap / spacing),
@@ -165,21 +180,38 @@ fn sample(run: &mut Run, scene: &Scene, [raft, ball, sinker]: [usize; 3], raft_h
     let spacing = scene.fluid.spacing;
     let size = scene.domain.size();
     let (tank_area, raft_area) = (size.x * size.z, 4.0 * raft_half.x * raft_half.z);
-    // Under the surface: the water and every body but the raft, whole.
-    let under: f64 = run.world.particle_count() as f64 * spacing.powi(3)
-        + [ball, sinker].iter().filter_map(|&k| scene.solids[k].shape.volume()).sum::<f64>();
+    // Under the surface: the water (its lattice's volume at rest density, less what it is
+    // compressed by) and every body but the raft, whole.
+    let rest_water = run.world.particle_count() as f64 * spacing.powi(3);
+    let under: f64 = [ball, sinker].iter().filter_map(|&k| scene.solids[k].shape.volume()).sum::<f64>();
     let start = run.world.read_bodies()[ball].position;
-    let mut samples = Samples { drift: vec![(0.0, 0.0)], submerged: Vec::new(), sinker: Vec::new(), last: Vec::new() };
+    let mut samples = Samples {
+        drift: vec![(0.0, 0.0)],
+        submerged: Vec::new(),
+        compression: Vec::new(),
+        sinker: Vec::new(),
+        last: Vec::new(),
+    };
     let count = (scene.end_time / SAMPLE).round().max(1.0) as usize;
     for k in 1..=count {
         let t = scene.end_time * k as f64 / count as f64;
         run.advance_to(t)?;
         let bodies = run.world.read_bodies();
         samples.drift.push((t, (bodies[ball].position - start).length() / spacing));
-        // The raft level, partly under: the surface H fills the tank with `under` and the raft's
-        // (H − bottom) raft_area below it.
+        // The raft level, partly under: the surface H fills the tank with the water and the
+        // bodies under it, and the raft's (H − bottom) raft_area below it.
         let bottom = bodies[raft].position.y - raft_half.y;
-        let surface = (under - raft_area * bottom) / (tank_area - raft_area);
+        let level = |water: f64| (water + under - raft_area * bottom) / (tank_area - raft_area);
+        let particles = run.snapshot();
+        let shrink = water_compression(
+            particles.position.iter().zip(&particles.density).map(|(x, &rho)| (x.y, rho)),
+            scene.fluid.rest_density,
+            spacing.powi(3),
+            level(rest_water),
+            scene.smoothing_length(),
+        );
+        let surface = level(rest_water - shrink);
+        samples.compression.push(shrink / rest_water);
         samples.submerged.push((t, ((surface - bottom) / (2.0 * raft_half.y)).clamp(0.0, 1.0)));
         samples.sinker.push((t, bodies[sinker].position));
         samples.last = bodies;
