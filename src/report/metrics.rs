@@ -68,8 +68,9 @@ pub fn connected_reach(coordinates: impl IntoIterator<Item = f64>, origin: f64, 
 /// particles at (height, density) more than `h` below `surface`, s³ = `cell` a lattice point's
 /// volume at rest. Those particles' SPH densities are whole sums (the walls' and bodies' tables
 /// complete them near a solid), and each one's room scales as 1/ρ; the top layers' sums are
-/// short of the neighbours above them, so they count at rest. A free surface's own compression
-/// is small within h of it (ρ0 g h / K of a state equation's, 2e-5 at c0 = 25 m/s, h = 2.5 cm).
+/// short of the neighbours above them, so they count at rest: within h of a free surface a state
+/// equation compresses water by at most ρ0 g h / K (4e-4 at c0 = 25 m/s, h = 2.5 cm, against
+/// 2e-3 on average over the bodies case's 0.25 m of water).
 /// The water's surface at its rest lattice's volume N s³ reads high by this over the tank's
 /// area: a state-equation solver compresses its water by ρ0 g depth / (2 K) on average, an
 /// iterative one by what its tolerance leaves.

@@ -181,7 +181,7 @@ fn sample(run: &mut Run, scene: &Scene, [raft, ball, sinker]: [usize; 3], raft_h
     let size = scene.domain.size();
     let (tank_area, raft_area) = (size.x * size.z, 4.0 * raft_half.x * raft_half.z);
     // Under the surface: the water (its lattice's volume at rest density, less what it is
-    // compressed by) and every body but the raft, whole.
+    // compressed by, each sample's) and every body but the raft, whole (`under`).
     let rest_water = run.world.particle_count() as f64 * spacing.powi(3);
     let under: f64 = [ball, sinker].iter().filter_map(|&k| scene.solids[k].shape.volume()).sum::<f64>();
     let start = run.world.read_bodies()[ball].position;
