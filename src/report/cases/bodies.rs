@@ -33,8 +33,8 @@ const SAMPLE: f64 = 0.05;
 const SETTLED: f64 = 0.5;
 /// The ball's drift is judged over the run's first seconds, the target's 2 s (the run goes on to
 /// 3.5 s, which the sinker needs: the state-equation solvers' artificial viscosity, of order
-/// α c0 h / 10 = 6e-3 m²/s at n = 20, sixty times the water's, lets it sink at about 5 cm/s, and
-/// at 2 s it was still 1.6 spacings above the floor there).
+/// α c0 h / 10 = 6e-3 m²/s at n = 20, sixty times the scene's, limits its fall to 2.5-4.5 cm/s,
+/// and at 2 s it was still 1.6-1.7 spacings above the floor there).
 const NEUTRAL_SPAN: f64 = 2.0;
 
 /// The index of the body named `name`.
@@ -64,7 +64,8 @@ fn lowest_corner(state: &BodyState, half_size: DVec3) -> f64 {
 struct Samples {
     drift: Vec<(f64, f64)>,
     submerged: Vec<(f64, f64)>,
-    /// The water's compression: the room it saves against its rest lattice, over that.
+    /// The water's compression: the room it saves against its rest lattice, divided by the
+    /// lattice's volume N s³.
     compression: Vec<f64>,
     sinker: Vec<(f64, DVec3)>,
     last: Vec<BodyState>,
