@@ -2,8 +2,8 @@
 // (boundary/wall_table.wgsl) with each term scaled by the ratio of its integral over the ball to
 // its integral over the half space, its samples laid out as the plane's, one table after another
 // in `solid_curved_table`, one per distinct sphere (equal spheres share theirs). A solid numbers
-// its own in `curved_table` (0: none, the tangent plane's). Without a sphere (no CURVED_SOLIDS) every solid reads the plane's table and this
-// binds nothing.
+// its own in `curved_table` (0: none, the tangent plane's). Without a sphere (no CURVED_SOLIDS)
+// every solid reads the plane's table and this binds nothing.
 // in:  wall_table, solid_curved_table
 
 #if CURVED_SOLIDS

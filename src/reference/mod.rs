@@ -70,7 +70,7 @@ pub use neighbours::{NeighbourList, BRUTE_FORCE_BELOW};
 pub use vorticity::vorticity;
 
 use crate::boundary::solids::{SolidLoad, SolidTerms, SolidWalls};
-use crate::boundary::{Solid, WallTable, WallTerms};
+use crate::boundary::{Solid, WallTerms};
 use crate::kernel::{KernelKind, SmoothingKernel};
 use crate::scene::{ForceField, Scene, SolverMethod, StepMode, TimeControl, Viscosity};
 use glam::DVec3;
@@ -103,10 +103,9 @@ pub struct ReferenceParams {
     /// Fraction of the tangential velocity removed at a wall.
     pub friction: f64,
     pub time: TimeControl,
-    /// The walls' kernel integrals, the same table the GPU interpolates.
-    pub walls: WallTable,
-    /// The solids' tables: the walls' and each sphere's own.
-    pub solid_walls: SolidWalls,
+    /// The walls' kernel integrals, the same tables the GPU interpolates: the plane's (the box
+    /// walls' and the solids' flat faces') and each sphere's own.
+    pub walls: SolidWalls,
     /// Factor on μ = ν ρ0 making the viscous sum exact on the rest lattice (1: none).
     pub viscosity_calibration: f64,
     /// Factor on the pressure acceleration making the gradient exact on the rest lattice (1: none).
@@ -146,8 +145,7 @@ impl ReferenceParams {
             restitution: scene.domain.restitution,
             friction: scene.domain.friction,
             time: scene.time,
-            walls: WallTable::new(scene.solver.kernel, h, scene.fluid.spacing),
-            solid_walls: SolidWalls::new(scene.solver.kernel, h, scene.fluid.spacing, &scene.solids),
+            walls: SolidWalls::new(scene.solver.kernel, h, scene.fluid.spacing, &scene.solids),
             viscosity_calibration: scene.viscosity_calibration(),
             gradient_calibration: scene.gradient_calibration(),
             periodic: scene.domain.periodic,
@@ -381,8 +379,8 @@ impl<'a, K: SmoothingKernel> Evaluator<'a, K> {
     /// The box walls' terms at x, the solids' together, and each solid's share.
     fn boundary_terms(&self, x: DVec3) -> (WallTerms, SolidTerms, Vec<SolidTerms>) {
         let p = self.params;
-        let walls = p.walls.box_terms(x, p.domain_min, p.domain_max, p.h, p.periodic);
-        let (solids, shares) = p.solid_walls.solids_terms(&p.solids, x, p.h, p.gravity);
+        let walls = p.walls.plane.box_terms(x, p.domain_min, p.domain_max, p.h, p.periodic);
+        let (solids, shares) = p.walls.solids_terms(&p.solids, x, p.h, p.gravity);
         (walls, solids, shares)
     }
 

@@ -51,6 +51,11 @@ pub fn sphere_tables(
     plane: &WallTable,
     spheres: &[(f64, bool)],
 ) -> Vec<WallTable> {
+    // Without a sphere (most scenes with solids, and the f64 reference's without any) the
+    // continuum sums would be start-up work for nothing.
+    if spheres.is_empty() {
+        return Vec::new();
+    }
     let shells = Shells::new(kind.with_support(h).as_ref(), h);
     let last = (plane.samples.len() - 1) as f64;
     let distance = |k: usize| h * k as f64 / last;

@@ -66,7 +66,7 @@ struct Samples {
     submerged: Vec<(f64, f64)>,
     /// The water's compression: the room it saves against its rest lattice, divided by the
     /// lattice's volume N s³.
-    compression: Vec<f64>,
+    compression: Vec<(f64, f64)>,
     sinker: Vec<(f64, DVec3)>,
     last: Vec<BodyState>,
 }
@@ -128,8 +128,11 @@ impl Case for Bodies {
         let samples = sample(run, &scene, [raft, ball, sinker], raft_half)?;
         let spacing = scene.fluid.spacing;
         let settled = |t: f64| t > scene.end_time - SETTLED + 1e-9;
-        let fractions: Vec<f64> = samples.submerged.iter().filter(|p| settled(p.0)).map(|p| p.1).collect();
-        let fraction = fractions.iter().sum::<f64>() / fractions.len().max(1) as f64;
+        let last_stretch =
+            |series: &[(f64, f64)]| -> Vec<f64> { series.iter().filter(|p| settled(p.0)).map(|p| p.1).collect() };
+        let mean = |values: &[f64]| values.iter().sum::<f64>() / values.len().max(1) as f64;
+        let fractions = last_stretch(&samples.submerged);
+        let fraction = mean(&fractions);
         let swing = fractions.iter().copied().fold(f64::NEG_INFINITY, f64::max)
             - fractions.iter().copied().fold(f64::INFINITY, f64::min);
         let rest: Vec<DVec3> = samples.sinker.iter().filter(|p| settled(p.0)).map(|p| p.1).collect();
@@ -137,9 +140,7 @@ impl Case for Bodies {
         let gap = lowest_corner(&samples.last[sinker], sinker_half) - scene.domain.min.y;
         let drift = samples.drift.iter().filter(|p| p.0 <= NEUTRAL_SPAN + 1e-9).map(|p| p.1).fold(0.0, f64::max);
         let error = (fraction - 0.5).abs() / 0.5;
-        let settled_compression: Vec<f64> =
-            samples.submerged.iter().zip(&samples.compression).filter(|(p, _)| settled(p.0)).map(|(_, &c)| c).collect();
-        let compression = settled_compression.iter().sum::<f64>() / settled_compression.len().max(1) as f64;
+        let compression = mean(&last_stretch(&samples.compression));
         Ok(Measurement {
             error,
             metrics: vec![
@@ -212,7 +213,7 @@ fn sample(run: &mut Run, scene: &Scene, [raft, ball, sinker]: [usize; 3], raft_h
             scene.smoothing_length(),
         );
         let surface = level(rest_water - shrink);
-        samples.compression.push(shrink / rest_water);
+        samples.compression.push((t, shrink / rest_water));
         samples.submerged.push((t, ((surface - bottom) / (2.0 * raft_half.y)).clamp(0.0, 1.0)));
         samples.sinker.push((t, bodies[sinker].position));
         samples.last = bodies;
